@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.20)
+project(sidestep VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SIDESTEP_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SIDESTEP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(SIDESTEP_BUILD_HOST_SIM "Build host_sim (needs nlohmann_json, CLI11)" ON)
+option(SIDESTEP_WITH_NLOPT "Build the NLopt reference solver (host only)" ON)
+option(SIDESTEP_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+
+# Warnings that are errors in everything this project compiles itself.
+set(SIDESTEP_WARNINGS
+  -Wall -Wextra -Wpedantic -Werror -Wconversion -Wsign-conversion -Wshadow
+  -Wdouble-promotion -Wold-style-cast -Wcast-align -Wnull-dereference -Wnon-virtual-dtor
+  -Woverloaded-virtual -Wduplicated-cond -Wlogical-op -Wuseless-cast -Wformat=2)
+
+if(SIDESTEP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Eigen: headers only. Found through the host's CMake package even when cross-compiling.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE NO_CMAKE_FIND_ROOT_PATH)
+
+add_subdirectory(lib)
+
+if(NOT CMAKE_CROSSCOMPILING)
+  if(SIDESTEP_WITH_NLOPT)
+    find_package(NLopt REQUIRED)
+  endif()
+  if(SIDESTEP_BUILD_HOST_SIM)
+    add_subdirectory(host_sim)
+  endif()
+  if(SIDESTEP_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+  endif()
+  if(SIDESTEP_BUILD_BENCHMARKS)
+    add_subdirectory(bench)
+  endif()
+  add_subdirectory(examples)
+endif()

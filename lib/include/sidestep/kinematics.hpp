@@ -1,0 +1,125 @@
+// Forward kinematics and the analytic position Jacobian (ALGORITHM.md section 4).
+//
+// One walk along the chain keeps the running rotation as three column vectors and applies each
+// elementary rotation as two column mixes, with the twist's cos/sin precomputed in Robot: a joint
+// costs one sin/cos pair and a handful of 3-vector operations, no 4x4 products.
+// Jacobian column i is z_i x (p_tip - p_i), where z_i is joint i's axis and p_i a point on it.
+#pragma once
+
+#include <cmath>
+
+#include "sidestep/robot.hpp"
+#include "sidestep/types.hpp"
+
+namespace sidestep {
+
+// Every frame of one configuration: what link collisions and the Jacobian need.
+template <typename Scalar, int MaxJoints>
+struct Frames {
+  Vec3<Scalar> axis[static_cast<std::size_t>(MaxJoints)];        // unit axis of joint i, in the base frame
+  Vec3<Scalar> axis_point[static_cast<std::size_t>(MaxJoints)];  // a point on that axis
+  Vec3<Scalar> origin[static_cast<std::size_t>(MaxJoints) + 1];  // origin[0]: base; origin[i]: frame i (after joint i)
+  Mat3<Scalar> tip_rotation;           // orientation of the last frame
+  Vec3<Scalar> tip;                    // tool point in the base frame
+};
+
+namespace detail {
+
+// Walks the chain. visit(i, axis, point_on_axis, frame_origin_after_joint) is called per joint;
+// returns the tip. R and p end as the last frame's rotation and origin.
+template <typename Scalar, int MaxJoints, typename Visit>
+Vec3<Scalar> walk_chain(const Robot<Scalar, MaxJoints>& robot,
+                        const JointVector<Scalar, MaxJoints>& q, Mat3<Scalar>& R, Visit&& visit) {
+  Vec3<Scalar> c0(Scalar(1), Scalar(0), Scalar(0));
+  Vec3<Scalar> c1(Scalar(0), Scalar(1), Scalar(0));
+  Vec3<Scalar> c2(Scalar(0), Scalar(0), Scalar(1));
+  Vec3<Scalar> p = Vec3<Scalar>::Zero();
+  const int n = robot.joints();
+  if (robot.convention() == DhConvention::modified) {
+    for (int i = 0; i < n; ++i) {
+      const DhJoint<Scalar>& jt = robot.joint(i);
+      const Scalar ca = robot.cos_alpha(i);
+      const Scalar sa = robot.sin_alpha(i);
+      const Scalar th = q[i] + jt.offset;
+      const Scalar ct = std::cos(th);
+      const Scalar st = std::sin(th);
+      p += jt.a * c0;                                // TransX(a_{i-1}) along the old x
+      const Vec3<Scalar> y = ca * c1 + sa * c2;      // RotX(alpha_{i-1})
+      const Vec3<Scalar> z = ca * c2 - sa * c1;
+      p += jt.d * z;                                 // TransZ(d_i) along the new z
+      const Vec3<Scalar> x = ct * c0 + st * y;       // RotZ(theta_i)
+      c1 = ct * y - st * c0;
+      c0 = x;
+      c2 = z;
+      visit(i, c2, p, p);
+    }
+  } else {
+    for (int i = 0; i < n; ++i) {
+      const DhJoint<Scalar>& jt = robot.joint(i);
+      const Scalar ca = robot.cos_alpha(i);
+      const Scalar sa = robot.sin_alpha(i);
+      const Scalar th = q[i] + jt.offset;
+      const Scalar ct = std::cos(th);
+      const Scalar st = std::sin(th);
+      const Vec3<Scalar> axis = c2;                  // joint i turns about z_{i-1} ...
+      const Vec3<Scalar> on_axis = p;                // ... through origin_{i-1}
+      const Vec3<Scalar> x = ct * c0 + st * c1;      // RotZ(theta_i)
+      const Vec3<Scalar> y = ct * c1 - st * c0;
+      p += jt.d * c2 + jt.a * x;                     // TransZ(d_i), TransX(a_i)
+      c0 = x;                                        // RotX(alpha_i)
+      c1 = ca * y + sa * c2;
+      c2 = ca * c2 - sa * y;
+      visit(i, axis, on_axis, p);
+    }
+  }
+  R.col(0) = c0;
+  R.col(1) = c1;
+  R.col(2) = c2;
+  return p + R * robot.tool();
+}
+
+}  // namespace detail
+
+// Tip position only.
+template <typename Scalar, int MaxJoints>
+Vec3<Scalar> tip_position(const Robot<Scalar, MaxJoints>& robot,
+                          const JointVector<Scalar, MaxJoints>& q) {
+  Mat3<Scalar> R;
+  return detail::walk_chain(robot, q, R, [](int, const Vec3<Scalar>&, const Vec3<Scalar>&,
+                                            const Vec3<Scalar>&) {});
+}
+
+// Every frame origin, every joint axis, and the tip.
+template <typename Scalar, int MaxJoints>
+void forward_kinematics(const Robot<Scalar, MaxJoints>& robot,
+                        const JointVector<Scalar, MaxJoints>& q, Frames<Scalar, MaxJoints>& out) {
+  out.origin[0].setZero();
+  out.tip = detail::walk_chain(
+      robot, q, out.tip_rotation,
+      [&out](int i, const Vec3<Scalar>& axis, const Vec3<Scalar>& on_axis,
+             const Vec3<Scalar>& origin) {
+        out.axis[i] = axis;
+        out.axis_point[i] = on_axis;
+        out.origin[i + 1] = origin;
+      });
+}
+
+// Tip position and its 3 x n position Jacobian d tip / d q.
+template <typename Scalar, int MaxJoints>
+void tip_jacobian(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scalar, MaxJoints>& q,
+                  Vec3<Scalar>& tip, PositionJacobian<Scalar, MaxJoints>& J) {
+  Vec3<Scalar> axis[static_cast<std::size_t>(MaxJoints)];
+  Vec3<Scalar> on_axis[static_cast<std::size_t>(MaxJoints)];
+  Mat3<Scalar> R;
+  tip = detail::walk_chain(robot, q, R,
+                           [&](int i, const Vec3<Scalar>& z, const Vec3<Scalar>& p,
+                               const Vec3<Scalar>&) {
+                             axis[i] = z;
+                             on_axis[i] = p;
+                           });
+  const int n = robot.joints();
+  J.resize(3, n);
+  for (int i = 0; i < n; ++i) J.col(i) = axis[i].cross(tip - on_axis[i]);
+}
+
+}  // namespace sidestep

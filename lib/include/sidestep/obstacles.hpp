@@ -1,0 +1,138 @@
+// Obstacles and the signed clearance of a point (ALGORITHM.md section 5).
+//
+// Clearance is the least signed distance from a point to any obstacle surface, negative inside.
+// Ellipsoids use the paper's model by default: the bounding sphere of radius max(semi-axes)
+// ("represented only by their major semi-axis"). EllipsoidModel::exact is reserved for the exact
+// surface distance; this version reports it as Status::unsupported rather than approximating it
+// silently.
+#pragma once
+
+#include <cmath>
+#include <limits>
+
+#include "sidestep/status.hpp"
+#include "sidestep/types.hpp"
+
+namespace sidestep {
+
+enum class ObstacleShape : std::uint8_t { sphere, ellipsoid };
+enum class EllipsoidModel : std::uint8_t { bounding_sphere, exact };
+
+constexpr const char* to_string(EllipsoidModel m) {
+  return m == EllipsoidModel::bounding_sphere ? "bounding_sphere" : "exact";
+}
+
+template <typename Scalar>
+struct Obstacle {
+  ObstacleShape shape = ObstacleShape::sphere;
+  Vec3<Scalar> center = Vec3<Scalar>::Zero();
+  Vec3<Scalar> semi_axes = Vec3<Scalar>::Zero();  // sphere: all three equal the radius
+  Mat3<Scalar> rotation = Mat3<Scalar>::Identity();  // ellipsoid axes in the base frame
+  Scalar detected_at = Scalar(0);  // s; when a recorded sensor first reports it (replay)
+
+  static Obstacle sphere(const Vec3<Scalar>& c, Scalar r) {
+    Obstacle o;
+    o.shape = ObstacleShape::sphere;
+    o.center = c;
+    o.semi_axes = Vec3<Scalar>::Constant(r);
+    return o;
+  }
+
+  // rpy = (roll, pitch, yaw) in radians, rotation = Rz(yaw) Ry(pitch) Rx(roll).
+  static Obstacle ellipsoid(const Vec3<Scalar>& c, const Vec3<Scalar>& semi,
+                            const Vec3<Scalar>& rpy) {
+    Obstacle o;
+    o.shape = ObstacleShape::ellipsoid;
+    o.center = c;
+    o.semi_axes = semi;
+    const Scalar cr = std::cos(rpy[0]), sr = std::sin(rpy[0]);
+    const Scalar cp = std::cos(rpy[1]), sp = std::sin(rpy[1]);
+    const Scalar cy = std::cos(rpy[2]), sy = std::sin(rpy[2]);
+    o.rotation << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,  //
+        sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,            //
+        -sp, cp * sr, cp * cr;
+    return o;
+  }
+
+  // Radius of the sphere that stands in for this obstacle (the bounding-sphere model).
+  Scalar bounding_radius() const { return semi_axes.maxCoeff(); }
+
+  bool valid() const {
+    return center.allFinite() && semi_axes.allFinite() && rotation.allFinite() &&
+           semi_axes.minCoeff() >= Scalar(0) && std::isfinite(detected_at);
+  }
+};
+
+// Result of a clearance query: the distance, its gradient with respect to the point, and which
+// obstacle is closest (-1 when the set is empty).
+template <typename Scalar>
+struct ClearanceValue {
+  Scalar distance;
+  Vec3<Scalar> gradient;
+  int obstacle;
+};
+
+template <typename Scalar, int MaxObstacles>
+class ObstacleSet {
+ public:
+  static constexpr int kMaxObstacles = MaxObstacles;
+
+  Status add(const Obstacle<Scalar>& o) {
+    if (count_ >= MaxObstacles) return Status::capacity_exceeded;
+    if (!o.valid()) return Status::invalid_obstacle;
+    obstacles_[count_++] = o;
+    return Status::ok;
+  }
+  void clear() { count_ = 0; }
+
+  Status set_model(EllipsoidModel m) {
+    if (m == EllipsoidModel::exact) return Status::unsupported;
+    model_ = m;
+    return Status::ok;
+  }
+
+  int size() const { return count_; }
+  const Obstacle<Scalar>& operator[](int i) const { return obstacles_[i]; }
+  EllipsoidModel model() const { return model_; }
+
+  // Signed distance of x to obstacle i's surface under the current model.
+  Scalar distance_to(int i, const Vec3<Scalar>& x) const {
+    const Obstacle<Scalar>& o = obstacles_[i];
+    return (x - o.center).norm() - o.bounding_radius();
+  }
+
+  // Least signed distance to any obstacle (+infinity for an empty set).
+  Scalar clearance(const Vec3<Scalar>& x) const {
+    Scalar best = std::numeric_limits<Scalar>::infinity();
+    for (int i = 0; i < count_; ++i) {
+      const Scalar d = distance_to(i, x);
+      if (d < best) best = d;
+    }
+    return best;
+  }
+
+  // Least signed distance and its gradient. The gradient is the outward unit normal of the
+  // closest obstacle at x; at an obstacle's exact centre it is undefined and +z is returned.
+  ClearanceValue<Scalar> clearance_gradient(const Vec3<Scalar>& x) const {
+    ClearanceValue<Scalar> out{std::numeric_limits<Scalar>::infinity(), Vec3<Scalar>::Zero(), -1};
+    for (int i = 0; i < count_; ++i) {
+      const Obstacle<Scalar>& o = obstacles_[i];
+      const Vec3<Scalar> r = x - o.center;
+      const Scalar len = r.norm();
+      const Scalar d = len - o.bounding_radius();
+      if (d < out.distance) {
+        out.distance = d;
+        out.obstacle = i;
+        out.gradient = len > Scalar(0) ? Vec3<Scalar>(r / len) : Vec3<Scalar>::UnitZ();
+      }
+    }
+    return out;
+  }
+
+ private:
+  Obstacle<Scalar> obstacles_[static_cast<std::size_t>(MaxObstacles)];
+  int count_ = 0;
+  EllipsoidModel model_ = EllipsoidModel::bounding_sphere;
+};
+
+}  // namespace sidestep

@@ -1,0 +1,38 @@
+// Platform profile: the one place that knows about the build environment.
+//
+// The library never throws, never allocates and never uses RTTI, so the only platform facts it
+// needs are how to assert (debug builds only) and which capacities to use by default. A firmware
+// build overrides these with -D flags instead of patching headers (ETL-style profile).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#ifndef SIDESTEP_ASSERT
+#  ifdef NDEBUG
+#    define SIDESTEP_ASSERT(cond) ((void)0)
+#  else
+#    include <cassert>
+#    define SIDESTEP_ASSERT(cond) assert(cond)
+#  endif
+#endif
+
+namespace sidestep {
+
+// Default capacities used by the explicit instantiations in the static library. They bound every
+// array inside the library: nothing is sized at run time beyond these.
+#ifndef SIDESTEP_MAX_JOINTS
+#  define SIDESTEP_MAX_JOINTS 7
+#endif
+#ifndef SIDESTEP_MAX_WINDOWS
+#  define SIDESTEP_MAX_WINDOWS 4
+#endif
+#ifndef SIDESTEP_MAX_OBSTACLES
+#  define SIDESTEP_MAX_OBSTACLES 8
+#endif
+
+inline constexpr int kMaxJoints = SIDESTEP_MAX_JOINTS;
+inline constexpr int kMaxWindows = SIDESTEP_MAX_WINDOWS;
+inline constexpr int kMaxObstacles = SIDESTEP_MAX_OBSTACLES;
+
+}  // namespace sidestep

@@ -1,0 +1,109 @@
+// Revolute serial arms described by Denavit-Hartenberg parameters (ALGORITHM.md section 4).
+//
+//   modified (Craig):   T_{i-1,i} = RotX(alpha_{i-1}) TransX(a_{i-1}) RotZ(theta_i) TransZ(d_i)
+//   standard (classic): T_{i-1,i} = RotZ(theta_i) TransZ(d_i) TransX(a_i) RotX(alpha_i)
+//
+// theta_i = q_i + offset_i. In the modified convention row i holds alpha_{i-1} and a_{i-1}; in
+// the standard one it holds alpha_i and a_i: each table is stored exactly as published.
+#pragma once
+
+#include <cmath>
+#include <limits>
+
+#include "sidestep/status.hpp"
+#include "sidestep/types.hpp"
+
+namespace sidestep {
+
+enum class DhConvention : std::uint8_t { modified, standard };
+
+constexpr const char* to_string(DhConvention c) {
+  return c == DhConvention::modified ? "modified" : "standard";
+}
+
+template <typename Scalar>
+struct DhJoint {
+  Scalar alpha = Scalar(0);
+  Scalar a = Scalar(0);
+  Scalar d = Scalar(0);
+  Scalar offset = Scalar(0);
+  Scalar lower = -std::numeric_limits<Scalar>::infinity();  // no limit by default
+  Scalar upper = std::numeric_limits<Scalar>::infinity();
+};
+
+template <typename Scalar, int MaxJoints>
+class Robot {
+ public:
+  using Vector = JointVector<Scalar, MaxJoints>;
+  static constexpr int kMaxJoints = MaxJoints;
+
+  Robot() = default;
+
+  // Builds the robot from a DH table; returns a status instead of failing later in kinematics.
+  Status configure(DhConvention convention, const DhJoint<Scalar>* joints, int count,
+                   const Vec3<Scalar>& tool = Vec3<Scalar>::Zero()) {
+    if (count < 1 || count > MaxJoints) return Status::invalid_joint_count;
+    if (!tool.allFinite()) return Status::invalid_value;
+    for (int i = 0; i < count; ++i) {
+      const DhJoint<Scalar>& j = joints[i];
+      if (!std::isfinite(j.alpha) || !std::isfinite(j.a) || !std::isfinite(j.d) ||
+          !std::isfinite(j.offset) || std::isnan(j.lower) || std::isnan(j.upper))
+        return Status::invalid_value;
+      if (j.lower > j.upper) return Status::invalid_limits;
+    }
+    convention_ = convention;
+    count_ = count;
+    tool_ = tool;
+    for (int i = 0; i < count; ++i) {
+      joints_[i] = joints[i];
+      cos_alpha_[i] = std::cos(joints[i].alpha);
+      sin_alpha_[i] = std::sin(joints[i].alpha);
+      // Twists of real arms are multiples of pi/2: snap the rounding noise of cos(pi/2) to an
+      // exact zero so the printed tables' symmetries (planar tips, exact zeros) survive.
+      if (std::abs(cos_alpha_[i]) < Scalar(8) * std::numeric_limits<Scalar>::epsilon())
+        cos_alpha_[i] = Scalar(0);
+      if (std::abs(sin_alpha_[i]) < Scalar(8) * std::numeric_limits<Scalar>::epsilon())
+        sin_alpha_[i] = Scalar(0);
+    }
+    return Status::ok;
+  }
+
+  int joints() const { return count_; }
+  DhConvention convention() const { return convention_; }
+  const DhJoint<Scalar>& joint(int i) const { return joints_[i]; }
+  const Vec3<Scalar>& tool() const { return tool_; }
+  Scalar cos_alpha(int i) const { return cos_alpha_[i]; }
+  Scalar sin_alpha(int i) const { return sin_alpha_[i]; }
+
+  bool has_limits(int i) const {
+    return std::isfinite(joints_[i].lower) || std::isfinite(joints_[i].upper);
+  }
+
+  // True when every joint of q is within [lower, upper] (q must have joints() entries).
+  bool within_limits(const Vector& q) const {
+    for (int i = 0; i < count_; ++i)
+      if (!(q[i] >= joints_[i].lower && q[i] <= joints_[i].upper)) return false;
+    return true;
+  }
+
+  Vector lower() const {
+    Vector v(count_);
+    for (int i = 0; i < count_; ++i) v[i] = joints_[i].lower;
+    return v;
+  }
+  Vector upper() const {
+    Vector v(count_);
+    for (int i = 0; i < count_; ++i) v[i] = joints_[i].upper;
+    return v;
+  }
+
+ private:
+  DhConvention convention_ = DhConvention::modified;
+  int count_ = 0;
+  DhJoint<Scalar> joints_[static_cast<std::size_t>(MaxJoints)] = {};
+  Scalar cos_alpha_[static_cast<std::size_t>(MaxJoints)] = {};
+  Scalar sin_alpha_[static_cast<std::size_t>(MaxJoints)] = {};
+  Vec3<Scalar> tool_ = Vec3<Scalar>::Zero();
+};
+
+}  // namespace sidestep

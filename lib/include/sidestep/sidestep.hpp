@@ -1,0 +1,13 @@
+// Umbrella header: everything a user of sidestep needs.
+#pragma once
+
+#include "sidestep/bump.hpp"
+#include "sidestep/kinematics.hpp"
+#include "sidestep/obstacles.hpp"
+#include "sidestep/platform.hpp"
+#include "sidestep/presets.hpp"
+#include "sidestep/profile.hpp"
+#include "sidestep/robot.hpp"
+#include "sidestep/status.hpp"
+#include "sidestep/trajectory.hpp"
+#include "sidestep/types.hpp"

@@ -1,0 +1,47 @@
+// Status codes: every fallible call returns one; nothing throws.
+#pragma once
+
+#include <cstdint>
+
+namespace sidestep {
+
+enum class Status : std::uint8_t {
+  ok = 0,
+  // Bad input, detected before any work is done.
+  invalid_joint_count,     // zero joints, or more than the compile-time capacity
+  invalid_duration,        // duration not finite or not > 0
+  invalid_window,          // window duration <= 0, or window not inside [0, T]
+  invalid_value,           // a non-finite number where a finite one is required
+  invalid_obstacle,        // negative radius / semi-axis, or non-finite geometry
+  invalid_limits,          // lower > upper
+  start_outside_limits,    // start configuration violates a joint limit
+  goal_outside_limits,     // goal configuration violates a joint limit
+  capacity_exceeded,       // more windows / obstacles / samples than the capacity allows
+  unsupported,             // a documented option this build does not implement
+  // Planning outcomes.
+  start_in_collision,      // the start tip is closer than the clearance: no window can help
+  goal_in_collision,       // the goal tip is closer than the clearance
+  no_feasible_solution,    // no amplitudes found that satisfy every constraint
+};
+
+constexpr const char* to_string(Status s) {
+  switch (s) {
+    case Status::ok: return "ok";
+    case Status::invalid_joint_count: return "invalid_joint_count";
+    case Status::invalid_duration: return "invalid_duration";
+    case Status::invalid_window: return "invalid_window";
+    case Status::invalid_value: return "invalid_value";
+    case Status::invalid_obstacle: return "invalid_obstacle";
+    case Status::invalid_limits: return "invalid_limits";
+    case Status::start_outside_limits: return "start_outside_limits";
+    case Status::goal_outside_limits: return "goal_outside_limits";
+    case Status::capacity_exceeded: return "capacity_exceeded";
+    case Status::unsupported: return "unsupported";
+    case Status::start_in_collision: return "start_in_collision";
+    case Status::goal_in_collision: return "goal_in_collision";
+    case Status::no_feasible_solution: return "no_feasible_solution";
+  }
+  return "unknown";
+}
+
+}  // namespace sidestep

@@ -1,0 +1,31 @@
+// Vector and matrix types: Eigen with storage fixed at compile time.
+//
+// Joint-space quantities use Eigen's "dynamic size, fixed maximum" matrices: the storage is an
+// inline array of MaxJoints elements (no heap, ever), while the size is the robot's joint count
+// chosen at run time. Cartesian quantities are plain fixed 3-vectors.
+#pragma once
+
+#include <cstddef>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>  // cross products
+
+namespace sidestep {
+
+template <typename Scalar>
+using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+
+template <typename Scalar>
+using Mat3 = Eigen::Matrix<Scalar, 3, 3>;
+
+template <typename Scalar, int MaxJoints>
+using JointVector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1, Eigen::ColMajor, MaxJoints, 1>;
+
+// Position Jacobian of the tip: 3 rows, one column per joint.
+template <typename Scalar, int MaxJoints>
+using PositionJacobian = Eigen::Matrix<Scalar, 3, Eigen::Dynamic, Eigen::ColMajor, 3, MaxJoints>;
+
+template <typename Scalar>
+inline constexpr Scalar kPi = Scalar(3.141592653589793238462643383279502884L);
+
+}  // namespace sidestep

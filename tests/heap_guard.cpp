@@ -1,0 +1,71 @@
+#include "heap_guard.hpp"
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<std::size_t> g_count{0};
+inline void note() {
+  if (g_counting.load(std::memory_order_relaxed)) g_count.fetch_add(1, std::memory_order_relaxed);
+}
+}  // namespace
+
+namespace sidestep::test {
+void HeapCounter::start() {
+  g_count = 0;
+  g_counting = true;
+}
+std::size_t HeapCounter::stop() {
+  g_counting = false;
+  return g_count.load();
+}
+}  // namespace sidestep::test
+
+// Replaceable global allocation functions ([new.delete]): counted, then served by malloc.
+void* operator new(std::size_t n) {
+  note();
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  note();
+  return std::malloc(n ? n : 1);
+}
+void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return operator new(n, t); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+// The C allocator: glibc exports its implementation as __libc_*, so these definitions interpose
+// malloc for the whole program and still reach the real allocator. Sanitizer builds bring their
+// own malloc; there only operator new is counted.
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* malloc(std::size_t n) {
+  note();
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t a, std::size_t b) {
+  note();
+  return __libc_calloc(a, b);
+}
+void* realloc(void* p, std::size_t n) {
+  note();
+  return __libc_realloc(p, n);
+}
+}
+namespace sidestep::test {
+bool HeapCounter::malloc_interposed() { return true; }
+}
+#else
+namespace sidestep::test {
+bool HeapCounter::malloc_interposed() { return false; }
+}
+#endif

@@ -1,0 +1,78 @@
+// Planning-path code must never touch the heap: sampling, kinematics and clearance are run
+// inside a counting region that fails on any allocation. The guard is itself tested first, so a
+// broken counter cannot make this suite pass vacuously.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <vector>
+
+#include "heap_guard.hpp"
+#include "test_support.hpp"
+
+namespace sidestep::test {
+namespace {
+
+TEST(NoHeap, TheCounterSeesAllocations) {
+  HeapCounter::start();
+  std::vector<int>* v = new std::vector<int>(100);
+  delete v;
+  EXPECT_GE(HeapCounter::stop(), 2u);
+  if (HeapCounter::malloc_interposed()) {
+    HeapCounter::start();
+    void* volatile p = std::malloc(64);
+    std::free(p);
+    EXPECT_EQ(HeapCounter::stop(), 1u);
+  }
+}
+
+TEST(NoHeap, SamplingKinematicsAndClearance) {
+  Rng rng(51);
+  const RobotD robot = melfa_rv1a<double, J>();
+  ObstacleSet<double, O> obstacles;
+  obstacles.add(Obstacle<double>::sphere({0.2, 0.1, 0.5}, 0.05));
+  obstacles.add(Obstacle<double>::ellipsoid({0.1, 0.2, 0.3}, {0.05, 0.03, 0.02}, {0, 0, 0.5}));
+  const Vec start = rng.vector(6, -1, 1), goal = rng.vector(6, -1, 1), rho = rng.vector(6, -1, 1);
+  double sink = 0;
+
+  HeapCounter::start();
+  TrajD traj;
+  traj.configure(start, goal, 15.0);
+  traj.add_window(4.0, 5.0, rho);
+  for (int k = 0; k <= 1500; ++k) {
+    const double t = 0.01 * k;
+    const TrajD::State s = traj.sample(t);
+    Vec3<double> tip;
+    PositionJacobian<double, J> jac;
+    tip_jacobian(robot, s.q, tip, jac);
+    Frames<double, J> frames;
+    forward_kinematics(robot, s.q, frames);
+    const ClearanceValue<double> c = obstacles.clearance_gradient(tip);
+    sink += c.distance + jac(0, 0) + frames.origin[3].x() + s.qddd[0] + traj.position(t)[1];
+  }
+  traj.set_rho(0, -rho);
+  const std::size_t allocations = HeapCounter::stop();
+
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_TRUE(std::isfinite(sink));
+}
+
+TEST(NoHeap, FloatVariant) {
+  const Robot<float, J> robot = melfa_rv1a<float, J>();
+  JointVector<float, J> start = JointVector<float, J>::Zero(6), goal = JointVector<float, J>::Ones(6);
+  float sink = 0;
+  HeapCounter::start();
+  Trajectory<float, J, W> traj;
+  traj.configure(start, goal, 15.0f);
+  traj.add_window(4.0f, 4.0f, goal);
+  for (int k = 0; k <= 1500; ++k) {
+    Vec3<float> tip;
+    PositionJacobian<float, J> jac;
+    tip_jacobian(robot, traj.sample(0.01f * static_cast<float>(k)).q, tip, jac);
+    sink += tip.x();
+  }
+  EXPECT_EQ(HeapCounter::stop(), 0u);
+  EXPECT_TRUE(std::isfinite(sink));
+}
+
+}  // namespace
+}  // namespace sidestep::test

@@ -1,0 +1,59 @@
+// Shared helpers for the test suite: seeded random inputs and central finite differences.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <random>
+
+#include <Eigen/LU>  // determinants in checks
+
+#include "sidestep/sidestep.hpp"
+
+namespace sidestep::test {
+
+constexpr int J = kMaxJoints;
+constexpr int W = kMaxWindows;
+constexpr int O = kMaxObstacles;
+using Vec = JointVector<double, J>;
+using RobotD = Robot<double, J>;
+using TrajD = Trajectory<double, J, W>;
+
+class Rng {
+ public:
+  explicit Rng(std::uint32_t seed) : gen_(seed) {}
+  double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(gen_); }
+  int integer(int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(gen_); }
+  Vec vector(int n, double lo, double hi) {
+    Vec v(n);
+    for (int i = 0; i < n; ++i) v[i] = uniform(lo, hi);
+    return v;
+  }
+  Vec3<double> vec3(double lo, double hi) { return {uniform(lo, hi), uniform(lo, hi), uniform(lo, hi)}; }
+
+ private:
+  std::mt19937 gen_;
+};
+
+// A random revolute arm: twists drawn from the values real arms use (0, +-pi/2, pi) and from
+// arbitrary angles, so both the exact-zero snapping and the general path are exercised.
+inline RobotD random_robot(Rng& rng, DhConvention convention, int joints) {
+  DhJoint<double> t[J];
+  const double special[4] = {0.0, kPi<double> / 2, -kPi<double> / 2, kPi<double>};
+  for (int i = 0; i < joints; ++i) {
+    t[i].alpha = rng.integer(0, 1) ? special[rng.integer(0, 3)] : rng.uniform(-3.0, 3.0);
+    t[i].a = rng.uniform(-0.4, 0.4);
+    t[i].d = rng.uniform(-0.4, 0.4);
+    t[i].offset = rng.uniform(-3.0, 3.0);
+  }
+  RobotD r;
+  r.configure(convention, t, joints, rng.vec3(-0.2, 0.2));
+  return r;
+}
+
+// Central difference of a scalar function of one variable.
+template <typename F>
+double central_difference(F&& f, double x, double h) {
+  return (f(x + h) - f(x - h)) / (2 * h);
+}
+
+}  // namespace sidestep::test
