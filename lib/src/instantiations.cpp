@@ -22,3 +22,8 @@ SIDESTEP_INSTANTIATE(double)
 #undef SIDESTEP_INSTANTIATE
 
 }  // namespace sidestep
+
+namespace sidestep {
+template class Planner<float>;
+template class Planner<double>;
+}  // namespace sidestep

@@ -1,9 +1,11 @@
 // Umbrella header: everything a user of sidestep needs.
 #pragma once
 
+#include "sidestep/baseline.hpp"
 #include "sidestep/bump.hpp"
 #include "sidestep/kinematics.hpp"
 #include "sidestep/obstacles.hpp"
+#include "sidestep/planner.hpp"
 #include "sidestep/platform.hpp"
 #include "sidestep/presets.hpp"
 #include "sidestep/profile.hpp"

@@ -1,0 +1,141 @@
+// A small dense convex QP, solved exactly by the dual active-set method of Goldfarb and Idnani:
+//
+//   minimise  1/2 d^T H d + g^T d   subject to  lo <= d <= hi,  a_i^T d >= b_i  (i < m)
+//
+// H must be positive definite. The method starts at the unconstrained minimum and adds the most
+// violated constraint in turn, dropping active ones whose multiplier would turn negative, so the
+// multipliers stay dual feasible and every step is exact (no tolerance-driven sweeps: conditioning
+// of H does not slow it down). Each constraint is added at most a bounded number of times; the
+// loop is capped so the worst case is fixed. The returned d is always inside the box.
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <limits>
+
+#include "sidestep/types.hpp"
+
+namespace sidestep {
+
+template <typename Scalar, int MaxN, int MaxM>
+struct BoxQp {
+  using Vector = JointVector<Scalar, MaxN>;
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, MaxN, MaxN>;
+  static constexpr int kMaxRows = MaxM + 2 * MaxN;  // general rows, then lower and upper bounds
+
+  enum class Outcome : std::uint8_t { solved, infeasible, step_limit };
+
+  // mu[i] receives the multiplier of general constraint i (0 when inactive).
+  static Outcome solve(const Matrix& H, const Vector& g, const Vector& lo, const Vector& hi,
+                       const Vector* a, const Scalar* b, int m, Vector& d, Scalar* mu) {
+    const int n = static_cast<int>(g.size());
+    const int rows = m + 2 * n;
+    Matrix Hinv = Matrix::Identity(n, n);
+    Eigen::LLT<Matrix>(H).solveInPlace(Hinv);
+    d = -(Hinv * g);
+    int active[static_cast<std::size_t>(MaxN)];
+    Scalar u[static_cast<std::size_t>(MaxN) + 1];
+    int k = 0;  // active count
+    Outcome outcome = Outcome::step_limit;
+    const Scalar eps = Scalar(1e3) * std::numeric_limits<Scalar>::epsilon();
+    const int max_steps = 4 * kMaxRows;
+    for (int step = 0; step < max_steps; ++step) {
+      // Most violated constraint, scaled by its normal's length.
+      int p = -1;
+      Scalar worst = Scalar(0);
+      for (int r = 0; r < rows; ++r) {
+        bool is_active = false;
+        for (int i = 0; i < k; ++i) is_active = is_active || active[i] == r;
+        if (is_active) continue;
+        const Scalar s = slack(r, d, a, b, lo, hi, m, n);
+        const Scalar scale = r < m ? a[r].norm() : Scalar(1);
+        const Scalar tol = eps * (Scalar(1) + std::abs(rhs(r, b, lo, hi, m, n)));
+        if (s < -tol * scale && s / scale < worst) {
+          worst = s / scale;
+          p = r;
+        }
+      }
+      if (p < 0) {
+        outcome = Outcome::solved;
+        break;
+      }
+      const Vector np = normal(p, a, m, n);
+      u[k] = Scalar(0);
+      bool added = false;
+      for (int inner = 0; inner < max_steps && !added; ++inner) {
+        // Primal direction z = Hinv (n_p - N r) and dual direction r = (N' Hinv N)^-1 N' Hinv n_p.
+        Vector hp = Hinv * np;
+        Vector r = Vector::Zero(k);
+        Vector z = hp;
+        if (k > 0) {
+          Matrix N(n, k);
+          for (int i = 0; i < k; ++i) N.col(i) = normal(active[i], a, m, n);
+          const Matrix HN = Hinv * N;
+          const Matrix M = N.transpose() * HN;
+          r = Eigen::LDLT<Matrix>(M).solve(N.transpose() * hp);
+          z = hp - HN * r;
+        }
+        // Partial step: the first active multiplier to reach zero.
+        Scalar t1 = std::numeric_limits<Scalar>::infinity();
+        int drop = -1;
+        for (int i = 0; i < k; ++i)
+          if (r[i] > eps && u[i] / r[i] < t1) {
+            t1 = u[i] / r[i];
+            drop = i;
+          }
+        // Full step: constraint p becomes satisfied.
+        const Scalar zn = z.dot(np);
+        const Scalar t2 = zn > eps * np.squaredNorm()
+                              ? -slack(p, d, a, b, lo, hi, m, n) / zn
+                              : std::numeric_limits<Scalar>::infinity();
+        const Scalar t = t1 < t2 ? t1 : t2;
+        if (!std::isfinite(t)) {
+          outcome = Outcome::infeasible;
+          step = max_steps;
+          break;
+        }
+        if (std::isfinite(t2)) d += t * z;
+        for (int i = 0; i < k; ++i) u[i] -= t * r[i];
+        u[k] += t;
+        if (t2 <= t1) {
+          active[k++] = p;
+          added = true;
+        } else {  // drop the constraint whose multiplier reached zero and try again
+          for (int i = drop; i < k; ++i) {
+            active[i] = active[i + 1];
+            u[i] = u[i + 1];
+          }
+          --k;
+        }
+      }
+      if (!added && outcome == Outcome::infeasible) break;
+    }
+    for (int i = 0; i < m; ++i) mu[i] = Scalar(0);
+    for (int i = 0; i < k; ++i)
+      if (active[i] < m) mu[active[i]] = u[i];
+    d = d.cwiseMax(lo).cwiseMin(hi);
+    return outcome;
+  }
+
+ private:
+  static Vector normal(int r, const Vector* a, int m, int n) {
+    if (r < m) return a[r];
+    Vector e = Vector::Zero(n);
+    if (r < m + n)
+      e[r - m] = Scalar(1);  // d_j >= lo_j
+    else
+      e[r - m - n] = Scalar(-1);  // -d_j >= -hi_j
+    return e;
+  }
+  static Scalar rhs(int r, const Scalar* b, const Vector& lo, const Vector& hi, int m, int n) {
+    if (r < m) return b[r];
+    return r < m + n ? lo[r - m] : -hi[r - m - n];
+  }
+  static Scalar slack(int r, const Vector& d, const Vector* a, const Scalar* b, const Vector& lo,
+                      const Vector& hi, int m, int n) {
+    if (r < m) return a[r].dot(d) - b[r];
+    return r < m + n ? d[r - m] - lo[r - m] : hi[r - m - n] - d[r - m - n];
+  }
+};
+
+}  // namespace sidestep

@@ -1,0 +1,256 @@
+// The rho optimiser of one window (ALGORITHM.md section 9): projected gradient in a second-order
+// metric, i.e. each step is the gradient step projected, in the metric of the Gauss-Newton
+// curvature, onto the box and the clearance linearised at its local minima (a small QP, box_qp),
+// followed by a backtracking line search on the l1 merit  f + nu * sum(violation).
+//
+// Guarantees, all by construction:
+// - bounded: at most max_iterations iterations per start, each at most kLineSearch evaluations,
+//   and the plan-wide evaluation cap is honoured before any evaluation starts;
+// - deterministic: no randomness, fixed iteration order;
+// - anytime-feasible: a point is returned only after a full-grid check says it is feasible, and
+//   the best such point over every start is kept (a feasible start is a candidate itself);
+// - allocation-free: every buffer is a fixed-capacity Eigen object on the stack.
+#pragma once
+
+#include "sidestep/box_qp.hpp"
+#include "sidestep/settings.hpp"
+#include "sidestep/window_problem.hpp"
+
+namespace sidestep {
+
+template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
+class WindowOptimiser {
+ public:
+  using Problem = WindowProblem<Scalar, MaxJoints, MaxWindows, MaxObstacles>;
+  using Vector = JointVector<Scalar, MaxJoints>;
+  using Evaluation = typename Problem::Evaluation;
+  using Qp = BoxQp<Scalar, MaxJoints, kMaxActiveConstraints>;
+  static constexpr int kLineSearch = 6;  // evaluations per iteration at most
+
+  struct Result {
+    bool feasible = false;
+    Vector rho;
+    Scalar length = Scalar(0);     // full-grid length of the window's segments
+    Scalar objective = Scalar(0);  // full-grid length + lambda sum A^2 (what is compared)
+    Scalar min_clearance = Scalar(0);
+    bool hit_iteration_limit = false;
+    bool hit_evaluation_limit = false;
+  };
+
+  // Budget shared by every window of one plan.
+  struct Budget {
+    int evaluations_left = 0;
+    int evaluations = 0;
+    int iterations = 0;
+    int verifications = 0;
+    int starts = 0;
+    int feasible_starts = 0;
+  };
+
+  // Optimises window w of problem p (already set up). hazard_sample: the pre-designed path's
+  // least-clearance sample in this window, used to aim the starting points.
+  static Result run(Problem& p, const ObstacleSet<Scalar, MaxObstacles>& obstacles,
+                    int hazard_sample, const PlannerSettings<Scalar>& s, Budget& budget) {
+    Result best;
+    const int n = p.joints();
+    best.rho = Vector::Zero(n);
+    Vector starts[kMaxStarts];
+    const int count = starting_points(p, obstacles, hazard_sample, s, starts);
+    for (int i = 0; i < count; ++i) {
+      if (budget.evaluations_left <= 0) {
+        best.hit_evaluation_limit = true;
+        break;
+      }
+      ++budget.starts;
+      const bool feasible_before = best.feasible;
+      p.clear_pins();
+      Vector rho = starts[i];
+      for (int repair = 0; repair <= s.max_repairs; ++repair) {
+        descend(p, s, budget, rho, best);
+        const WindowCheck<Scalar> check = p.verify(rho);
+        ++budget.verifications;
+        if (check.feasible) {
+          consider(p, s, rho, check, best);
+          break;
+        }
+        // The coarse grid missed a violation: pin the worst full-grid sample and descend again.
+        if (!p.pin(check.worst_sample)) break;
+      }
+      if (best.feasible && !feasible_before) ++budget.feasible_starts;
+    }
+    return best;
+  }
+
+  // Worst-case coarse evaluations of one window: known before plan() runs.
+  static int worst_case_evaluations(const PlannerSettings<Scalar>& s) {
+    return s.max_starts * (1 + s.max_repairs) * (1 + s.max_iterations * kLineSearch);
+  }
+
+  static constexpr int kMaxStarts = 8;
+
+ private:
+  static void consider(const Problem& p, const PlannerSettings<Scalar>& s, const Vector& rho,
+                       const WindowCheck<Scalar>& check, Result& best) {
+    const Scalar objective =
+        check.length + s.joint_motion_weight * p.scale().cwiseProduct(rho).squaredNorm();
+    if (best.feasible && !(objective < best.objective)) return;
+    best.feasible = true;
+    best.rho = rho;
+    best.length = check.length;
+    best.objective = objective;
+    best.min_clearance = check.min_clearance;
+  }
+
+  static Scalar merit(const Evaluation& e, Scalar nu) { return e.objective + nu * e.violation(); }
+
+  // SQP descent from rho (updated in place). The metric starts as the Gauss-Newton curvature of
+  // the path length and is then refined by damped BFGS updates of the Lagrangian's Hessian
+  // (Powell's damping keeps it positive definite), which brings in the curvature of the
+  // clearance constraints that bends the path around the obstacle. Stops on the step tolerance,
+  // the iteration cap or the evaluation budget.
+  static void descend(const Problem& p, const PlannerSettings<Scalar>& s, Budget& budget,
+                      Vector& rho, Result& best) {
+    using Matrix = typename Qp::Matrix;
+    const int n = p.joints();
+    Evaluation e, trial;
+    rho = p.clamp(rho);
+    if (!spend(budget)) return;
+    p.evaluate(rho, e);
+    Matrix H = e.curvature;
+    const Scalar reg = Scalar(1e-6) * (H.trace() / Scalar(n)) + Scalar(1e-12);
+    H.diagonal().array() += reg;
+    Scalar nu = Scalar(10);
+    Scalar radius = s.rho_max / Scalar(4);  // trust region on the step, rho units
+    Scalar mu[kMaxActiveConstraints];
+    Scalar b[kMaxActiveConstraints];
+    for (int it = 0; it < s.max_iterations; ++it) {
+      ++budget.iterations;
+      const Vector lo = (p.lower() - rho).cwiseMax(Vector::Constant(n, -radius));
+      const Vector hi = (p.upper() - rho).cwiseMin(Vector::Constant(n, radius));
+      for (int i = 0; i < e.constraints; ++i) b[i] = -e.value[i];
+      Vector d;
+      Qp::solve(H, e.gradient, lo, hi, e.constraint_gradient, b, e.constraints, d, mu);
+      Scalar mu_max = Scalar(0);
+      for (int i = 0; i < e.constraints; ++i) mu_max = std::max(mu_max, mu[i]);
+      if (Scalar(2) * mu_max > nu) nu = Scalar(2) * mu_max;
+      const Scalar step = d.cwiseAbs().maxCoeff();
+      if (step <= s.step_tolerance && e.violation() <= Scalar(0)) return;
+      const Scalar slope = e.gradient.dot(d) - nu * e.violation();
+      const Scalar m0 = merit(e, nu);
+      Scalar alpha = Scalar(1);
+      bool accepted = false;
+      Vector candidate;
+      for (int ls = 0; ls < kLineSearch; ++ls) {
+        if (!spend(budget)) {
+          best.hit_evaluation_limit = true;
+          return;
+        }
+        candidate = p.clamp(rho + alpha * d);
+        p.evaluate(candidate, trial);
+        // Armijo on the l1 merit, or a filter-style acceptance that lets the iterate slide along
+        // the curved clearance boundary (the Maratos effect otherwise halves every step):
+        // objective down while the violation stays tiny.
+        const Scalar small = Scalar(1e-6) * p.target();
+        const bool filter_ok = trial.objective < e.objective &&
+                               trial.violation() <= std::max(small, e.violation());
+        if (filter_ok || merit(trial, nu) <= m0 + Scalar(1e-4) * alpha * std::min(slope, Scalar(0))) {
+          accepted = true;
+          break;
+        }
+        alpha *= Scalar(0.5);
+      }
+      if (!accepted) {
+        radius = step * Scalar(0.25);
+        if (radius <= s.step_tolerance) return;
+        continue;
+      }
+      // Lagrangian gradient change over the step, with the old constraints' multipliers.
+      const Vector sk = candidate - rho;
+      Vector yk = trial.gradient - e.gradient;
+      for (int i = 0; i < e.constraints; ++i)
+        if (mu[i] > Scalar(0))
+          yk -= mu[i] * (p.clearance_gradient(e.sample[i], candidate) - e.constraint_gradient[i]);
+      bfgs_update(H, sk, yk);
+      rho = candidate;
+      e = trial;
+      if (alpha == Scalar(1) && step >= radius * Scalar(0.99)) radius *= Scalar(2);
+      if (radius > s.rho_max) radius = s.rho_max;
+      if (alpha * step <= s.step_tolerance && e.violation() <= Scalar(0)) return;
+    }
+    best.hit_iteration_limit = true;
+  }
+
+  // Damped BFGS (Powell): y is blended towards H s so that s^T y >= 0.2 s^T H s.
+  template <typename Matrix>
+  static void bfgs_update(Matrix& H, const Vector& sk, Vector yk) {
+    const Vector Hs = H * sk;
+    const Scalar sHs = sk.dot(Hs);
+    if (!(sHs > Scalar(0))) return;
+    const Scalar sy = sk.dot(yk);
+    if (sy < Scalar(0.2) * sHs) {
+      const Scalar theta = Scalar(0.8) * sHs / (sHs - sy);
+      yk = theta * yk + (Scalar(1) - theta) * Hs;
+    }
+    const Scalar sy2 = sk.dot(yk);
+    if (!(sy2 > Scalar(0))) return;
+    H.noalias() += yk * yk.transpose() / sy2 - Hs * Hs.transpose() / sHs;
+  }
+
+  static bool spend(Budget& budget) {
+    if (budget.evaluations_left <= 0) return false;
+    --budget.evaluations_left;
+    ++budget.evaluations;
+    return true;
+  }
+
+  // Starting points aimed to pass the obstacle on different sides: at the hazard's least-clearance
+  // sample, the tip is asked to sit at the clearance shell in a direction e perpendicular to the
+  // path, and rho is the regularised least-squares answer to that linearised request.
+  static int starting_points(const Problem& p, const ObstacleSet<Scalar, MaxObstacles>& obstacles,
+                             int hazard_sample, const PlannerSettings<Scalar>& s,
+                             Vector* starts) {
+    const int n = p.joints();
+    int max = s.max_starts < kMaxStarts ? s.max_starts : kMaxStarts;
+    if (max < 1) max = 1;
+    const Vector zero = Vector::Zero(n);
+    int k = hazard_sample;
+    if (k < p.first_sample()) k = p.first_sample();
+    if (k > p.last_sample()) k = p.last_sample();
+    Vec3<Scalar> x, xn;
+    PositionJacobian<Scalar, MaxJoints> G(3, n);
+    p.tip_at(k, zero, x, &G);
+    p.tip_at(k + 1 <= p.last_sample() ? k + 1 : k - 1, zero, xn, nullptr);
+    const ClearanceValue<Scalar> c = obstacles.clearance_gradient(x);
+    if (c.obstacle < 0) {
+      starts[0] = zero;
+      return 1;
+    }
+    const Obstacle<Scalar>& o = obstacles[c.obstacle];
+    Vec3<Scalar> tangent = xn - x;
+    if (tangent.norm() > Scalar(0)) tangent.normalize();
+    Vec3<Scalar> normal = c.gradient - tangent * tangent.dot(c.gradient);
+    if (!(normal.norm() > Scalar(1e-6))) normal = tangent.unitOrthogonal();
+    normal.normalize();
+    const Vec3<Scalar> binormal = tangent.cross(normal);
+    const Scalar r = o.bounding_radius() + p.target();
+    const Scalar h = Scalar(0.7071067811865476);
+    const Vec3<Scalar> dirs[6] = {normal, binormal, -binormal, h * (normal + binormal),
+                                  h * (normal - binormal), -normal};
+    // rho = argmin |G rho - delta|^2 + mu |rho|^2, mu small against G's scale.
+    Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, 0, MaxJoints, MaxJoints> N =
+        G.transpose() * G;
+    const Scalar mu = Scalar(1e-3) * (N.trace() / Scalar(n)) + Scalar(1e-12);
+    N.diagonal().array() += mu;
+    const Eigen::LLT<decltype(N)> llt(N);
+    int count = 0;
+    for (int i = 0; i < 6 && count < max - 1; ++i) {
+      const Vec3<Scalar> delta = o.center + r * dirs[i] - x;
+      Vector rho = llt.solve(G.transpose() * delta);
+      starts[count++] = p.clamp(rho);
+    }
+    starts[count++] = zero;  // the pre-designed path itself: the SQP pushes it out
+    return count;
+  }
+};
+
+}  // namespace sidestep

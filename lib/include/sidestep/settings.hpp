@@ -1,0 +1,71 @@
+// Planner settings and the statistics a plan reports. Every cap that bounds the optimiser's work
+// is here, so the worst case is fixed before plan() runs (ALGORITHM.md section 9).
+#pragma once
+
+#include "sidestep/obstacles.hpp"
+#include "sidestep/trajectory.hpp"
+
+namespace sidestep {
+
+enum class WindowPolicy : std::uint8_t { centred, on_entry };
+
+constexpr const char* to_string(WindowPolicy p) {
+  return p == WindowPolicy::centred ? "centred" : "on_entry";
+}
+
+template <typename Scalar>
+struct PlannerSettings {
+  // The problem (ALGORITHM.md 6-7; SCENARIOS.md "avoidance" defaults).
+  Scalar clearance = Scalar(0.1);             // a (m)
+  Scalar window = Scalar(4.0);                // T_w (s)
+  int samples = 1501;                         // N
+  Scalar rho_max = Scalar(2.0);
+  Amplitude amplitude = Amplitude::relative;
+  WindowPolicy window_policy = WindowPolicy::centred;
+  EllipsoidModel ellipsoid_model = EllipsoidModel::bounding_sphere;
+  Scalar joint_motion_weight = Scalar(0.001);  // lambda (m/rad^2)
+
+  // The optimiser's budget. Worst case = max_starts x max_iterations evaluations of the coarse
+  // window problem, plus max_starts x (1 + max_repairs) full-grid verifications per window.
+  int coarse_stride = 8;      // optimise on every stride-th window sample (1 = the full grid)
+  int max_starts = 5;         // starting points per window (the problem has several minima)
+  int max_iterations = 40;    // SQP iterations per start
+  int max_evaluations = 600;  // cap on coarse evaluations for the whole plan
+  int max_repairs = 2;        // re-optimisations after a full-grid check finds a violation
+  Scalar step_tolerance = Scalar(1e-7);  // stop when the step is this small (rho units)
+};
+
+// How the optimiser of one plan ended.
+enum class OptimiserStatus : std::uint8_t {
+  not_run,          // nothing to optimise (no hazard) or planning stopped before it
+  converged,        // every start ended on the step tolerance
+  iteration_limit,  // some start used all its iterations; the best feasible point is returned
+  evaluation_limit, // the evaluation cap stopped the search; best feasible point returned
+};
+
+constexpr const char* to_string(OptimiserStatus s) {
+  switch (s) {
+    case OptimiserStatus::not_run: return "not_run";
+    case OptimiserStatus::converged: return "converged";
+    case OptimiserStatus::iteration_limit: return "iteration_limit";
+    case OptimiserStatus::evaluation_limit: return "evaluation_limit";
+  }
+  return "unknown";
+}
+
+template <typename Scalar>
+struct PlanStatistics {
+  OptimiserStatus optimiser = OptimiserStatus::not_run;
+  int windows = 0;
+  int iterations = 0;
+  int evaluations = 0;     // coarse-grid evaluations (objective, constraints and gradient)
+  int verifications = 0;   // full-grid feasibility checks
+  int starts = 0;          // starting points tried
+  int feasible_starts = 0; // starts that ended feasible on the full grid
+  Scalar predesigned_length = Scalar(0);
+  Scalar optimised_length = Scalar(0);
+  Scalar predesigned_min_clearance = Scalar(0);
+  Scalar min_clearance = Scalar(0);  // of the returned trajectory, over every sample
+};
+
+}  // namespace sidestep

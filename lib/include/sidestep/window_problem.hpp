@@ -1,0 +1,353 @@
+// The discretised problem of one avoidance window (ALGORITHM.md section 6).
+//
+// Windows never overlap (placement merges them), so a sample is moved by one window at most and
+// the problem separates: window w's amplitudes rho_w change only the samples inside it, the two
+// segments at its edges, and the clearance and joint limits there. Each window is therefore
+// solved on its own, with n <= MaxJoints variables:
+//
+//   minimise   f(rho) = p_w(rho) - p_w(0) + lambda sum_j A_j^2       (p_w: length over the window)
+//   subject to clearance(x_k) >= a at every window sample k
+//              lower_j <= q_j(t_k) <= upper_j, |rho_j| <= rho_max   (together: a box on rho)
+//
+// The joint limits are an exact box because q_j(t_k) = q0_j(t_k) + scale_j rho_j B(u_k) with
+// B in [0, 2] depends on rho_j alone.
+//
+// evaluate() works on a coarse sub-grid (every stride-th window sample) and returns f, its
+// gradient, a Gauss-Newton curvature estimate of the path length, and the clearance linearised at
+// the local minima of clearance, each refined on the full grid. verify() checks the full grid.
+#pragma once
+
+#include <cmath>
+#include <limits>
+
+#include "sidestep/kinematics.hpp"
+#include "sidestep/obstacles.hpp"
+#include "sidestep/sample_grid.hpp"
+#include "sidestep/trajectory.hpp"
+
+namespace sidestep {
+
+// Capacity of linearised clearance constraints per evaluation: local minima of clearance plus
+// samples pinned by a failed full-grid check.
+inline constexpr int kMaxActiveConstraints = 8;
+inline constexpr int kMaxPinned = 4;
+
+template <typename Scalar, int MaxJoints>
+struct WindowEvaluation {
+  using Vector = JointVector<Scalar, MaxJoints>;
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, MaxJoints,
+                               MaxJoints>;
+  Scalar objective = Scalar(0);
+  Vector gradient;
+  Matrix curvature;  // Gauss-Newton estimate of the objective's Hessian
+  int constraints = 0;
+  Scalar value[kMaxActiveConstraints] = {};           // clearance - target (>= 0 is feasible)
+  int sample[kMaxActiveConstraints] = {};             // full-grid index of each constraint
+  Vector constraint_gradient[kMaxActiveConstraints];  // d value / d rho
+  Scalar violation() const {  // sum of constraint violations (the merit's penalty term)
+    Scalar v = Scalar(0);
+    for (int i = 0; i < constraints; ++i)
+      if (value[i] < Scalar(0)) v -= value[i];
+    return v;
+  }
+};
+
+template <typename Scalar>
+struct WindowCheck {
+  bool feasible = false;
+  Scalar length = Scalar(0);         // path length over the window's segments, full grid
+  Scalar min_clearance = Scalar(0);  // least clearance over the window's samples
+  int worst_sample = -1;             // least-clearance sample
+};
+
+template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
+class WindowProblem {
+ public:
+  using Vector = JointVector<Scalar, MaxJoints>;
+  using Evaluation = WindowEvaluation<Scalar, MaxJoints>;
+  using Traj = Trajectory<Scalar, MaxJoints, MaxWindows>;
+
+  // traj holds every window (w among them); points outside window w are read from it as they
+  // are, so windows solved earlier are seen at their solution.
+  void setup(const Robot<Scalar, MaxJoints>& robot,
+             const ObstacleSet<Scalar, MaxObstacles>& obstacles, const Traj& traj, int w,
+             int samples, int stride, Scalar clearance, Scalar margin, Scalar rho_max,
+             Scalar lambda) {
+    robot_ = &robot;
+    obstacles_ = &obstacles;
+    traj_ = &traj;
+    window_ = w;
+    grid_ = SampleGrid<Scalar>{samples, traj.duration()};
+    const Window<Scalar, MaxJoints>& win = traj.window(w);
+    first_ = grid_.first_after(win.start);
+    last_ = grid_.last_before(win.end());
+    stride_ = stride < 1 ? 1 : stride;
+    clearance_ = clearance;
+    target_ = clearance + margin;
+    lambda_ = lambda;
+    pinned_ = 0;
+    const int n = traj.joints();
+    scale_ = traj.amplitude_mode() == Amplitude::relative ? traj.delta() : Vector::Ones(n);
+    // Fixed end points of the window's outer segments.
+    before_ = tip_position(robot, traj.position(grid_.time(first_ - 1 < 0 ? 0 : first_ - 1)));
+    after_ = tip_position(robot, traj.position(grid_.time(last_ + 1 >= samples ? samples - 1
+                                                                                : last_ + 1)));
+    build_box(rho_max);
+    base_length_ = Scalar(0);
+    base_length_ = coarse_length(Vector::Zero(n));
+  }
+
+  bool empty() const { return last_ < first_; }
+  int first_sample() const { return first_; }
+  int last_sample() const { return last_; }
+  int joints() const { return traj_->joints(); }
+  const Vector& lower() const { return lower_; }
+  const Vector& upper() const { return upper_; }
+  const Vector& scale() const { return scale_; }
+  Scalar target() const { return target_; }
+
+  // Pins a full-grid sample as a permanent constraint (after a failed check). False when full.
+  bool pin(int k) {
+    for (int i = 0; i < pinned_; ++i)
+      if (pinned_sample_[i] == k) return true;
+    if (pinned_ >= kMaxPinned) return false;
+    pinned_sample_[pinned_++] = k;
+    return true;
+  }
+  void clear_pins() { pinned_ = 0; }
+
+  // Tip position and d tip / d rho (3 x n) at full-grid sample k for amplitudes rho.
+  void tip_at(int k, const Vector& rho, Vec3<Scalar>& x, PositionJacobian<Scalar, MaxJoints>* G,
+              Scalar* bump_out = nullptr) const {
+    const Scalar t = grid_.time(k);
+    const Window<Scalar, MaxJoints>& win = traj_->window(window_);
+    const Scalar b = bump(win.phase(t)).value;
+    const Vector q = traj_->start() + traj_->delta() * profile345(t / grid_.duration).value +
+                     scale_.cwiseProduct(rho) * b;
+    if (bump_out) *bump_out = b;
+    if (G == nullptr) {
+      x = tip_position(*robot_, q);
+      return;
+    }
+    tip_jacobian(*robot_, q, x, *G);
+    for (int j = 0; j < q.size(); ++j) G->col(j) *= scale_[j] * b;
+  }
+
+  // d clearance / d rho at full-grid sample k (for the Lagrangian's gradient at a new point).
+  Vector clearance_gradient(int k, const Vector& rho) const {
+    Vec3<Scalar> x;
+    PositionJacobian<Scalar, MaxJoints> g(3, joints());
+    tip_at(k, rho, x, &g);
+    return g.transpose() * obstacles_->clearance_gradient(x).gradient;
+  }
+
+  // Objective, gradient, curvature and linearised constraints on the coarse grid.
+  void evaluate(const Vector& rho, Evaluation& e) const {
+    const int n = joints();
+    e.gradient.setZero(n);
+    e.curvature.setZero(n, n);
+    e.constraints = 0;
+    Scalar length = Scalar(0);
+    Vec3<Scalar> prev_x = before_;
+    PositionJacobian<Scalar, MaxJoints> prev_g = PositionJacobian<Scalar, MaxJoints>::Zero(3, n);
+    PositionJacobian<Scalar, MaxJoints> g(3, n);
+    Vec3<Scalar> x;
+    // Coarse clearance history for local-minimum detection: (c[k-2], c[k-1]) and their samples.
+    Scalar c_prev2 = std::numeric_limits<Scalar>::infinity(), c_prev = c_prev2;
+    int k_prev = -1;
+    Candidates cand;
+    for (int k = first_;; k += stride_) {
+      if (k > last_) k = last_;
+      tip_at(k, rho, x, &g);
+      accumulate_segment(x - prev_x, g - prev_g, length, e);
+      prev_x = x;
+      prev_g = g;
+      const Scalar c = obstacles_->clearance(x) - target_;
+      if (k_prev >= 0 && c_prev <= c && c_prev <= c_prev2) cand.add(k_prev, c_prev, c_prev2, c);
+      c_prev2 = c_prev;
+      c_prev = c;
+      k_prev = k;
+      if (k == last_) break;
+    }
+    // The last coarse sample is a candidate when clearance still falls towards the window end.
+    if (c_prev <= c_prev2) cand.add(k_prev, c_prev, c_prev2, std::numeric_limits<Scalar>::infinity());
+    accumulate_segment(after_ - prev_x, -prev_g, length, e);
+    e.objective = length - base_length_;
+    const Vector amp = scale_.cwiseProduct(rho);
+    e.objective += lambda_ * amp.squaredNorm();
+    e.gradient += Scalar(2) * lambda_ * scale_.cwiseProduct(amp);
+    e.curvature.diagonal() += Scalar(2) * lambda_ * scale_.cwiseProduct(scale_);
+    // Refine every candidate minimum on the full grid, then add the pinned samples.
+    for (int i = 0; i < cand.count; ++i) add_constraint(refine(cand, i, rho), rho, e);
+    for (int i = 0; i < pinned_; ++i) add_constraint(pinned_sample_[i], rho, e);
+  }
+
+  // Full-grid check of window w at rho: clearance >= a at every sample (joint limits hold by the
+  // box). Also returns the full-grid path length over the window's segments.
+  WindowCheck<Scalar> verify(const Vector& rho) const {
+    WindowCheck<Scalar> out;
+    out.min_clearance = std::numeric_limits<Scalar>::infinity();
+    Vec3<Scalar> prev = before_, x;
+    for (int k = first_; k <= last_; ++k) {
+      tip_at(k, rho, x, nullptr);
+      out.length += (x - prev).norm();
+      prev = x;
+      const Scalar c = obstacles_->clearance(x);
+      if (c < out.min_clearance) {
+        out.min_clearance = c;
+        out.worst_sample = k;
+      }
+    }
+    out.length += (after_ - prev).norm();
+    out.feasible = !(out.min_clearance < clearance_) && within_box(rho);
+    return out;
+  }
+
+  bool within_box(const Vector& rho) const {
+    for (int j = 0; j < rho.size(); ++j)
+      if (!(rho[j] >= lower_[j] && rho[j] <= upper_[j])) return false;
+    return true;
+  }
+
+  Vector clamp(const Vector& rho) const { return rho.cwiseMax(lower_).cwiseMin(upper_); }
+
+ private:
+  // Up to kMaxActiveConstraints coarse local minima, the deepest kept.
+  struct Candidates {
+    int count = 0;
+    int sample[kMaxActiveConstraints] = {};
+    Scalar c[kMaxActiveConstraints] = {};
+    Scalar left[kMaxActiveConstraints] = {};
+    Scalar right[kMaxActiveConstraints] = {};
+    void add(int k, Scalar ck, Scalar cl, Scalar cr) {
+      int slot = count;
+      if (count == kMaxActiveConstraints - kMaxPinned) {  // full: replace the shallowest
+        slot = 0;
+        for (int i = 1; i < count; ++i)
+          if (c[i] > c[slot]) slot = i;
+        if (!(ck < c[slot])) return;
+      } else {
+        ++count;
+      }
+      sample[slot] = k;
+      c[slot] = ck;
+      left[slot] = cl;
+      right[slot] = cr;
+    }
+  };
+
+  void accumulate_segment(const Vec3<Scalar>& d, const PositionJacobian<Scalar, MaxJoints>& dd,
+                          Scalar& length, Evaluation& e) const {
+    const Scalar len = d.norm();
+    length += len;
+    if (!(len > Scalar(0))) return;
+    const Vec3<Scalar> u = d / len;
+    e.gradient.noalias() += dd.transpose() * u;
+    // Hessian of |d| is (I - u u^T) / |d|: the segment resists sideways change only.
+    const PositionJacobian<Scalar, MaxJoints> side = dd - u * (u.transpose() * dd);
+    e.curvature.noalias() += side.transpose() * side / len;
+  }
+
+  // Full-grid sample of least clearance near coarse candidate i: the vertex of the parabola
+  // through the candidate and its coarse neighbours, then its full-grid neighbours.
+  int refine(const Candidates& cand, int i, const Vector& rho) const {
+    const int k = cand.sample[i];
+    if (stride_ == 1) return k;
+    Scalar shift = Scalar(0);
+    const Scalar l = cand.left[i], c = cand.c[i], r = cand.right[i];
+    if (std::isfinite(l) && std::isfinite(r)) {
+      const Scalar den = l - Scalar(2) * c + r;
+      if (den > Scalar(0)) shift = Scalar(0.5) * (l - r) / den;  // in units of the stride
+    } else if (std::isfinite(r)) {
+      shift = Scalar(-0.5);
+    } else if (std::isfinite(l)) {
+      shift = Scalar(0.5);
+    }
+    int centre = k + static_cast<int>(std::lround(shift * Scalar(stride_)));
+    int best = -1;
+    Scalar best_c = std::numeric_limits<Scalar>::infinity();
+    Vec3<Scalar> x;
+    for (int kk = centre - 1; kk <= centre + 1; ++kk) {
+      const int s = kk < first_ ? first_ : (kk > last_ ? last_ : kk);
+      tip_at(s, rho, x, nullptr);
+      const Scalar cc = obstacles_->clearance(x);
+      if (cc < best_c) {
+        best_c = cc;
+        best = s;
+      }
+    }
+    return best;
+  }
+
+  void add_constraint(int k, const Vector& rho, Evaluation& e) const {
+    for (int i = 0; i < e.constraints; ++i)
+      if (e.sample[i] == k) return;
+    if (e.constraints >= kMaxActiveConstraints) return;
+    Vec3<Scalar> x;
+    PositionJacobian<Scalar, MaxJoints> g(3, joints());
+    tip_at(k, rho, x, &g);
+    const ClearanceValue<Scalar> c = obstacles_->clearance_gradient(x);
+    const int i = e.constraints++;
+    e.value[i] = c.distance - target_;
+    e.sample[i] = k;
+    e.constraint_gradient[i] = g.transpose() * c.gradient;
+  }
+
+  Scalar coarse_length(const Vector& rho) const {
+    Scalar length = Scalar(0);
+    Vec3<Scalar> prev = before_, x;
+    for (int k = first_;; k += stride_) {
+      if (k > last_) k = last_;
+      tip_at(k, rho, x, nullptr);
+      length += (x - prev).norm();
+      prev = x;
+      if (k == last_) break;
+    }
+    return length + (after_ - prev).norm();
+  }
+
+  // The exact box from |rho| <= rho_max and the joint limits at every window sample.
+  void build_box(Scalar rho_max) {
+    const int n = joints();
+    lower_ = Vector::Constant(n, -rho_max);
+    upper_ = Vector::Constant(n, rho_max);
+    // Keep a hair inside so rounding in q = q0 + A B cannot step over a limit.
+    const Scalar shrink = Scalar(1) - Scalar(64) * std::numeric_limits<Scalar>::epsilon();
+    for (int j = 0; j < n; ++j) {
+      if (scale_[j] == Scalar(0)) {  // this joint cannot move (relative amplitude, D_j = 0)
+        lower_[j] = upper_[j] = Scalar(0);
+        continue;
+      }
+      if (!robot_->has_limits(j)) continue;
+      const Scalar lo = robot_->joint(j).lower, hi = robot_->joint(j).upper;
+      for (int k = first_; k <= last_; ++k) {
+        const Scalar t = grid_.time(k);
+        const Scalar b = bump(traj_->window(window_).phase(t)).value * scale_[j];
+        if (b == Scalar(0)) continue;
+        const Scalar q0 = traj_->start()[j] + traj_->delta()[j] * profile345(t / grid_.duration).value;
+        // lo <= q0 + b rho <= hi
+        Scalar r1 = (lo - q0) / b, r2 = (hi - q0) / b;
+        if (r1 > r2) std::swap(r1, r2);
+        if (r1 * shrink > lower_[j]) lower_[j] = r1 * shrink;
+        if (r2 * shrink < upper_[j]) upper_[j] = r2 * shrink;
+      }
+      if (lower_[j] > Scalar(0)) lower_[j] = Scalar(0);  // rho = 0 is always inside (q0 is)
+      if (upper_[j] < Scalar(0)) upper_[j] = Scalar(0);
+    }
+  }
+
+  const Robot<Scalar, MaxJoints>* robot_ = nullptr;
+  const ObstacleSet<Scalar, MaxObstacles>* obstacles_ = nullptr;
+  const Traj* traj_ = nullptr;
+  int window_ = 0;
+  SampleGrid<Scalar> grid_;
+  int first_ = 0, last_ = -1, stride_ = 1;
+  Scalar clearance_ = Scalar(0), target_ = Scalar(0), lambda_ = Scalar(0);
+  Scalar base_length_ = Scalar(0);
+  Vector scale_, lower_, upper_;
+  Vec3<Scalar> before_ = Vec3<Scalar>::Zero(), after_ = Vec3<Scalar>::Zero();
+  int pinned_ = 0;
+  int pinned_sample_[kMaxPinned] = {};
+};
+
+}  // namespace sidestep

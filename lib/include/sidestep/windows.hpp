@@ -1,0 +1,137 @@
+// Window placement (ALGORITHM.md section 7).
+//
+// The pre-designed tip path is scanned on the N-sample grid; each maximal run of samples with
+// clearance < a is a hazard interval [t_s, t_e] with its least-clearance sample t_c.
+//   centred (default): duration max(T_w, 1.2 (t_e - t_s)), centred on t_c, shifted (not shrunk)
+//                      into [0, T]; [0, T] if longer than T.
+//   on_entry (paper):  starts at t_s and lasts T_w (shifted back inside [0, T] if needed).
+// Windows that would overlap are merged into one that covers both. An end point closer than a
+// makes the problem infeasible: no window moves q(0) or q(T).
+#pragma once
+
+#include "sidestep/kinematics.hpp"
+#include "sidestep/obstacles.hpp"
+#include "sidestep/sample_grid.hpp"
+#include "sidestep/settings.hpp"
+#include "sidestep/trajectory.hpp"
+
+namespace sidestep {
+
+template <typename Scalar>
+struct HazardInterval {
+  int first = 0;   // sample index of t_s
+  int last = 0;    // sample index of t_e
+  int closest = 0; // sample index of t_c
+};
+
+template <typename Scalar, int MaxWindows>
+struct WindowPlacement {
+  Status status = Status::ok;
+  int count = 0;
+  Scalar start[static_cast<std::size_t>(MaxWindows)] = {};
+  Scalar duration[static_cast<std::size_t>(MaxWindows)] = {};
+  int closest[static_cast<std::size_t>(MaxWindows)] = {};          // least-clearance sample
+  Scalar closest_clearance[static_cast<std::size_t>(MaxWindows)] = {};
+  int hazards = 0;                    // hazard intervals found (before merging)
+  Scalar min_clearance = Scalar(0);   // of the pre-designed path
+  Scalar path_length = Scalar(0);     // of the pre-designed path (it is scanned anyway)
+};
+
+namespace detail {
+
+template <typename Scalar>
+void window_for_hazard(const SampleGrid<Scalar>& grid, const HazardInterval<Scalar>& h,
+                       const PlannerSettings<Scalar>& s, Scalar& start, Scalar& duration) {
+  const Scalar T = grid.duration;
+  const Scalar ts = grid.time(h.first), te = grid.time(h.last), tc = grid.time(h.closest);
+  if (s.window_policy == WindowPolicy::centred) {
+    const Scalar wide = Scalar(1.2) * (te - ts);
+    duration = s.window > wide ? s.window : wide;
+    start = tc - duration / Scalar(2);
+  } else {
+    duration = s.window;
+    start = ts;
+  }
+  if (duration >= T) {
+    start = Scalar(0);
+    duration = T;
+    return;
+  }
+  if (start < Scalar(0)) start = Scalar(0);
+  if (start + duration > T) start = T - duration;
+}
+
+}  // namespace detail
+
+// Scans the pre-designed motion of traj (its windows are ignored) and places windows.
+template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
+WindowPlacement<Scalar, MaxWindows> place_windows(
+    const Robot<Scalar, MaxJoints>& robot, const ObstacleSet<Scalar, MaxObstacles>& obstacles,
+    const Trajectory<Scalar, MaxJoints, MaxWindows>& traj, const PlannerSettings<Scalar>& s) {
+  WindowPlacement<Scalar, MaxWindows> out;
+  const SampleGrid<Scalar> grid{s.samples, traj.duration()};
+  const Scalar a = s.clearance;
+  out.min_clearance = std::numeric_limits<Scalar>::infinity();
+  HazardInterval<Scalar> h;
+  bool in_hazard = false;
+  Scalar hazard_min = Scalar(0);
+  Vec3<Scalar> prev = Vec3<Scalar>::Zero();
+  for (int k = 0; k < grid.samples; ++k) {
+    const Scalar t = grid.time(k);
+    const JointVector<Scalar, MaxJoints> q =
+        traj.start() + traj.delta() * profile345(t / traj.duration()).value;
+    const Vec3<Scalar> x = tip_position(robot, q);
+    if (k > 0) out.path_length += (x - prev).norm();
+    prev = x;
+    const Scalar c = obstacles.clearance(x);
+    if (c < out.min_clearance) out.min_clearance = c;
+    if (c < a) {
+      if (k == 0 && out.status == Status::ok) out.status = Status::start_in_collision;
+      if (k == grid.samples - 1 && out.status == Status::ok) out.status = Status::goal_in_collision;
+      if (!in_hazard) {
+        in_hazard = true;
+        h.first = k;
+        h.closest = k;
+        hazard_min = c;
+      } else if (c < hazard_min) {
+        hazard_min = c;
+        h.closest = k;
+      }
+      h.last = k;
+    }
+    const bool hazard_ends = in_hazard && (!(c < a) || k == grid.samples - 1);
+    if (!hazard_ends) continue;
+    in_hazard = false;
+    ++out.hazards;
+    Scalar ws = Scalar(0), wd = Scalar(0);
+    detail::window_for_hazard(grid, h, s, ws, wd);
+    // Merge with the previous window when they would overlap (hazards come in time order, so
+    // only the last window can overlap; a merge can grow it into the one before, so repeat).
+    int closest = h.closest;
+    Scalar closest_c = hazard_min;
+    while (out.count > 0 && ws <= out.start[out.count - 1] + out.duration[out.count - 1]) {
+      const int i = out.count - 1;
+      if (out.closest_clearance[i] < closest_c) {
+        closest_c = out.closest_clearance[i];
+        closest = out.closest[i];
+      }
+      const Scalar end = ws + wd > out.start[i] + out.duration[i] ? ws + wd
+                                                                    : out.start[i] + out.duration[i];
+      ws = ws < out.start[i] ? ws : out.start[i];
+      wd = end - ws;
+      --out.count;
+    }
+    if (out.count >= MaxWindows) {
+      if (out.status == Status::ok) out.status = Status::capacity_exceeded;
+      continue;
+    }
+    out.start[out.count] = ws;
+    out.duration[out.count] = wd;
+    out.closest[out.count] = closest;
+    out.closest_clearance[out.count] = closest_c;
+    ++out.count;
+  }
+  return out;
+}
+
+}  // namespace sidestep
