@@ -1,1 +1,14 @@
+# host_sim: the host-side driver for scenario files (SCENARIOS.md). Host only: the top level adds
+# this directory when not cross-compiling. The library never includes anything from here.
+find_package(nlohmann_json 3.2 REQUIRED)
+find_package(CLI11 REQUIRED)
 
+# Loader, sampling and report writing: a library of its own so the tests can link it.
+add_library(sidestep_host_sim_core STATIC scenario.cpp evaluate.cpp report.cpp)
+target_include_directories(sidestep_host_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sidestep_host_sim_core PUBLIC sidestep::sidestep nlohmann_json::nlohmann_json)
+target_compile_options(sidestep_host_sim_core PRIVATE ${SIDESTEP_WARNINGS})
+
+add_executable(host_sim main.cpp)
+target_link_libraries(host_sim PRIVATE sidestep_host_sim_core CLI11::CLI11)
+target_compile_options(host_sim PRIVATE ${SIDESTEP_WARNINGS})

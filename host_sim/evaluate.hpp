@@ -1,0 +1,36 @@
+// Sampling a trajectory on the scenario's grid t_k = k T / (N - 1) (ALGORITHM.md section 6):
+// joint states, tip positions, tip clearances, path length.
+#pragma once
+
+#include <vector>
+
+#include "scenario.hpp"
+
+namespace host_sim {
+
+struct SampledTrajectory {
+  int joints = 0;
+  std::vector<double> t;
+  std::vector<JointVec> q, qd, qdd;
+  std::vector<Vec3d> tip;
+  std::vector<double> clearance;  // of the tip; +inf without obstacles
+
+  std::size_t size() const { return t.size(); }
+};
+
+// Samples traj at N = samples points over [0, T].
+SampledTrajectory sample_trajectory(const RobotD& robot, const TrajectoryD& traj,
+                                    const ObstacleSetD& obstacles, int samples);
+
+// p = sum_{k>=1} |x_k - x_{k-1}|.
+double path_length(const std::vector<Vec3d>& tip);
+
+// Least entry of the clearance column (+inf when empty or without obstacles) and its index
+// (-1 when empty).
+struct LeastClearance {
+  double value;
+  long index;
+};
+LeastClearance least_clearance(const SampledTrajectory& s);
+
+}  // namespace host_sim

@@ -1,0 +1,144 @@
+#include "report.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <system_error>
+
+namespace host_sim {
+
+namespace {
+
+nlohmann::ordered_json figure(const std::optional<double>& v) {
+  if (!v || !std::isfinite(*v)) return nullptr;
+  return *v;
+}
+
+nlohmann::ordered_json figures(const Figures& f) {
+  nlohmann::ordered_json j;
+  j["predesigned"] = figure(f.predesigned);
+  j["uniform"] = figure(f.uniform);
+  j["optimised"] = figure(f.optimised);
+  return j;
+}
+
+void put(std::ostream& out, double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  out << buf;
+}
+
+}  // namespace
+
+nlohmann::ordered_json report_json(const RunResults& r) {
+  nlohmann::ordered_json j;
+  j["scenario"] = r.scenario;
+  j["status"] = r.status;
+  j["robot"] = {{"name", r.robot_name}, {"joints", r.joints}};
+  j["samples"] = r.samples;
+  j["path_length"] = figures(r.path_length);
+  j["min_clearance"] = figures(r.min_clearance);
+  if (r.has_reference) j["reference_gap"] = figure(r.reference_gap);
+  return j;
+}
+
+void write_trajectory_csv(std::ostream& out, const SampledTrajectory& executed,
+                          const SampledTrajectory& predesigned) {
+  const int n = executed.joints;
+  out << "t";
+  for (const char* prefix : {"q", "qd", "qdd"})
+    for (int j = 1; j <= n; ++j) out << ',' << prefix << j;
+  out << ",x,y,z,x0,y0,z0,clearance\n";
+  for (std::size_t k = 0; k < executed.size(); ++k) {
+    put(out, executed.t[k]);
+    for (const std::vector<JointVec>* col : {&executed.q, &executed.qd, &executed.qdd}) {
+      for (int j = 0; j < n; ++j) {
+        out << ',';
+        put(out, (*col)[k][j]);
+      }
+    }
+    for (const Vec3d* x : {&executed.tip[k], &predesigned.tip[k]}) {
+      for (int i = 0; i < 3; ++i) {
+        out << ',';
+        put(out, (*x)[i]);
+      }
+    }
+    out << ',';
+    put(out, executed.clearance[k]);
+    out << '\n';
+  }
+}
+
+AtomicOutput::AtomicOutput(std::filesystem::path dir) : dir_(std::move(dir)) {}
+
+AtomicOutput::~AtomicOutput() { discard(); }
+
+bool AtomicOutput::prepare() {
+  std::error_code ec;
+  if (std::filesystem::exists(dir_, ec) && !std::filesystem::is_directory(dir_, ec)) {
+    error_ = dir_.string() + ": exists and is not a directory";
+    return false;
+  }
+  std::filesystem::create_directories(dir_, ec);
+  if (ec) {
+    error_ = dir_.string() + ": cannot create directory: " + ec.message();
+    return false;
+  }
+  return true;
+}
+
+std::ofstream* AtomicOutput::open(const std::string& name) {
+  Pending p;
+  p.name = name;
+  p.temp = dir_ / ("." + name + ".tmp." + std::to_string(::getpid()));
+  p.stream.open(p.temp, std::ios::binary | std::ios::trunc);
+  if (!p.stream) {
+    error_ = p.temp.string() + ": cannot create: " + std::strerror(errno);
+    return nullptr;
+  }
+  pending_.push_back(std::move(p));
+  return &pending_.back().stream;
+}
+
+bool AtomicOutput::commit() {
+  for (Pending& p : pending_) {
+    p.stream.flush();
+    const bool good = p.stream.good();
+    p.stream.close();
+    if (!good || p.stream.fail()) {
+      error_ = (dir_ / p.name).string() + ": write failed";
+      discard();
+      return false;
+    }
+  }
+  // Everything is on disk under temporary names: rename in order (the caller puts the file that
+  // marks a complete run, report.json, last).
+  for (Pending& p : pending_) {
+    std::error_code ec;
+    std::filesystem::rename(p.temp, dir_ / p.name, ec);
+    if (ec) {
+      error_ = (dir_ / p.name).string() + ": cannot rename into place: " + ec.message();
+      discard();
+      return false;
+    }
+    p.temp.clear();
+  }
+  pending_.clear();
+  return true;
+}
+
+void AtomicOutput::discard() {
+  for (Pending& p : pending_) {
+    if (p.stream.is_open()) p.stream.close();
+    if (!p.temp.empty()) {
+      std::error_code ec;
+      std::filesystem::remove(p.temp, ec);
+    }
+  }
+  pending_.clear();
+}
+
+}  // namespace host_sim

@@ -1,0 +1,83 @@
+// What a run produced and how it is written: DIR/report.json and DIR/trajectory.csv
+// (SCENARIOS.md), both written atomically.
+//
+// RunResults is filled by the run and is the only input of the report writer. It grows with the
+// planner: windows, rho, the baseline (uniform), optimiser statistics, NLopt parity, timing,
+// peaks and checks are added as fields here and emitted by report_json().
+#pragma once
+
+#include <filesystem>
+#include <fstream>
+#include <list>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "evaluate.hpp"
+#include "scenario.hpp"
+
+namespace host_sim {
+
+// One figure for each of the three trajectories; empty is written as null.
+struct Figures {
+  std::optional<double> predesigned;
+  std::optional<double> uniform;    // the non-optimised baseline, where one is feasible
+  std::optional<double> optimised;
+};
+
+struct RunResults {
+  std::string scenario;  // scenario name
+  std::string status;    // "predesigned_only" until the planner exists; then "ok", ...
+  std::string robot_name;
+  int joints = 0;
+  int samples = 0;
+  Figures path_length;
+  Figures min_clearance;  // least tip clearance; empty when there is no obstacle
+  // Present when the scenario has a reference block: (optimised - reference.optimised) /
+  // reference.optimised; null until there is an optimised path.
+  bool has_reference = false;
+  std::optional<double> reference_gap;
+};
+
+// The results as the report.json document (keys in the order of SCENARIOS.md).
+nlohmann::ordered_json report_json(const RunResults& r);
+
+// trajectory.csv: t, q1..qn, qd1..qdn, qdd1..qddn, x, y, z, x0, y0, z0, clearance; one row per
+// sample of `executed`, with `predesigned` sampled on the same grid (%.17g everywhere).
+void write_trajectory_csv(std::ostream& out, const SampledTrajectory& executed,
+                          const SampledTrajectory& predesigned);
+
+// Writes files into one directory so that none is ever seen half-written: each is written to a
+// temporary file in the directory and renamed over its final name by commit(). Temporary files
+// left when commit() is not reached (an error, an exception) are removed by the destructor.
+class AtomicOutput {
+ public:
+  explicit AtomicOutput(std::filesystem::path dir);
+  ~AtomicOutput();
+  AtomicOutput(const AtomicOutput&) = delete;
+  AtomicOutput& operator=(const AtomicOutput&) = delete;
+
+  // Creates the directory (and parents) if needed. False with error() set on failure.
+  bool prepare();
+  // A stream for the file `name` (a plain file name); nullptr with error() set on failure.
+  std::ofstream* open(const std::string& name);
+  // Closes every stream, checks it was written, then renames all into place.
+  bool commit();
+  const std::string& error() const { return error_; }
+
+ private:
+  struct Pending {
+    std::string name;
+    std::filesystem::path temp;
+    std::ofstream stream;
+  };
+  void discard();
+
+  std::filesystem::path dir_;
+  std::list<Pending> pending_;  // a list: open() hands out stable stream pointers
+  std::string error_;
+};
+
+}  // namespace host_sim

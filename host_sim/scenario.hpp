@@ -1,0 +1,124 @@
+// Scenario files (/work/shared/spec/SCENARIOS.md): a strict loader producing a host-side,
+// double-precision description of one planning problem.
+//
+// Host code only: it allocates, throws internally and uses nlohmann::json. The library never
+// includes anything from host_sim.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "sidestep/sidestep.hpp"
+
+namespace host_sim {
+
+using sidestep::kMaxJoints;
+using sidestep::kMaxObstacles;
+using sidestep::kMaxWindows;
+using RobotD = sidestep::Robot<double, kMaxJoints>;
+using JointVec = sidestep::JointVector<double, kMaxJoints>;
+using Vec3d = sidestep::Vec3<double>;
+using ObstacleD = sidestep::Obstacle<double>;
+using ObstacleSetD = sidestep::ObstacleSet<double, kMaxObstacles>;
+using TrajectoryD = sidestep::Trajectory<double, kMaxJoints, kMaxWindows>;
+
+// Upper bound on avoidance.samples accepted by the loader (host memory, not a library limit).
+inline constexpr long long kMaxSamples = 1000000;
+
+// Robot preset names accepted for "robot": "...". The spec's two plus the library's published
+// UR5e and Panda tables.
+const std::vector<std::string>& robot_preset_names();
+
+// Values accepted for expect.status.
+const std::vector<std::string>& expect_status_names();
+
+// Per-joint data the DH table does not hold. Absent keys stay empty.
+struct JointExtras {
+  std::optional<double> radius;            // m, link capsule from this frame to the next
+  std::optional<double> max_velocity;      // rad/s
+  std::optional<double> max_acceleration;  // rad/s^2
+};
+
+struct RobotSpec {
+  std::string name;    // the preset name, or robot.name
+  std::string preset;  // empty when the robot was given as an object
+  RobotD robot;        // configured: robot.joints() joints
+  std::vector<JointExtras> joints;  // one per joint
+};
+
+struct Motion {
+  JointVec start;
+  JointVec goal;
+  double duration = 0.0;  // T (s)
+};
+
+enum class WindowPolicy { centred, on_entry };
+const char* to_string(WindowPolicy p);
+
+// Every key optional; defaults of SCENARIOS.md.
+struct Avoidance {
+  double clearance = 0.1;  // a (m)
+  double window = 4.0;     // T_w (s)
+  int samples = 1501;      // N
+  double rho_max = 2.0;
+  sidestep::Amplitude amplitude = sidestep::Amplitude::relative;
+  WindowPolicy window_policy = WindowPolicy::centred;
+  sidestep::EllipsoidModel ellipsoid_model = sidestep::EllipsoidModel::bounding_sphere;
+  double joint_motion_weight = 0.001;  // lambda (m/rad^2)
+  bool link_collisions = false;
+};
+
+// What the run must show (each key optional; absent means "not checked"). See README.md.
+struct Expect {
+  std::optional<std::string> status;          // the run's status, e.g. "ok"
+  std::optional<double> max_path_length;      // m: optimised path length <= this
+  std::optional<double> min_clearance;        // m: least clearance of the result >= this
+  std::optional<int> windows;                 // exact number of avoidance windows
+  std::optional<double> max_reference_gap;    // (optimised - reference.optimised) / ref <= this
+  std::optional<double> max_parity_gap;       // (optimised - nlopt) / nlopt <= this
+};
+
+struct Scenario {
+  std::string file;  // the path it was loaded from
+  std::string name;  // "name", or the file's stem when absent
+  std::string description;
+  RobotSpec robot;
+  Motion motion;
+  // Obstacles in file order; obstacle_rpy[i] is obstacle i's "rpy" (zero for spheres).
+  std::vector<ObstacleD> obstacles;
+  std::vector<Vec3d> obstacle_rpy;
+  Avoidance avoidance;
+  double rate_hz = 1000.0;   // control.rate_hz
+  double plan_us = 2000.0;   // budget.plan_us
+  Expect expect;
+  nlohmann::json reference;  // the free-form "reference" object; null when absent
+
+  int joints() const { return robot.robot.joints(); }
+  bool has_reference() const { return reference.is_object(); }
+};
+
+struct LoadResult {
+  bool ok = false;
+  Scenario scenario;  // valid only when ok
+  std::string error;  // when !ok: one line, "<file>: <key path>: <problem>"
+
+  explicit operator bool() const { return ok; }
+};
+
+// Reads and validates the scenario file at path.
+LoadResult load_scenario(const std::string& path);
+
+// Same, from text already in memory; `file` names it in messages.
+LoadResult parse_scenario(const std::string& text, const std::string& file);
+
+// The scenario's obstacles in a library ObstacleSet with the scenario's ellipsoid model.
+// Returns the library's status (unsupported when the model is not implemented in this build).
+sidestep::Status make_obstacle_set(const Scenario& s, ObstacleSetD& out);
+
+// The pre-designed trajectory (no windows) with the scenario's amplitude mode.
+sidestep::Status make_trajectory(const Scenario& s, TrajectoryD& out);
+
+}  // namespace host_sim
