@@ -15,3 +15,12 @@ sidestep_test(test_kinematics test_kinematics.cpp)
 sidestep_test(test_obstacles test_obstacles.cpp)
 # Replaces the global allocator: a binary of its own.
 sidestep_test(test_no_heap test_no_heap.cpp heap_guard.cpp)
+# host_sim: scenario loader and command line (needs the host_sim targets).
+if(TARGET sidestep_host_sim_core AND TARGET host_sim)
+  sidestep_test(test_host_sim_loader test_host_sim_loader.cpp)
+  target_link_libraries(test_host_sim_loader PRIVATE sidestep_host_sim_core)
+  target_compile_definitions(test_host_sim_loader PRIVATE
+    HOST_SIM_EXE="$<TARGET_FILE:host_sim>"
+    HOST_SIM_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/host_sim/scenarios")
+  add_dependencies(test_host_sim_loader host_sim)
+endif()

@@ -1,0 +1,505 @@
+// host_sim: the strict scenario loader and the `run` command line.
+//
+// Suite names start with host_sim so that `ctest -R host_sim` selects them.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "scenario.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// A fresh directory under the system temp dir, removed at the end of the test.
+class TempDir {
+ public:
+  TempDir() {
+    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = std::string("host_sim_test_") + std::to_string(::getpid()) + "_" +
+                       info->test_suite_name() + "_" + info->name();
+    for (char& c : name)
+      if (c == '/') c = '_';
+    path_ = fs::temp_directory_path() / name;
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+std::string write_file(const fs::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+  return path.string();
+}
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<fs::path> recorded_scenarios() {
+  std::vector<fs::path> files;
+  for (const fs::directory_entry& e : fs::directory_iterator(HOST_SIM_SCENARIO_DIR))
+    if (e.path().extension() == ".json") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// --- every recorded scenario loads ---------------------------------------------------------
+
+TEST(host_sim_loader, every_recorded_scenario_loads) {
+  const std::vector<fs::path> files = recorded_scenarios();
+  ASSERT_GE(files.size(), 5u);
+  for (const fs::path& f : files) {
+    SCOPED_TRACE(f.string());
+    const host_sim::LoadResult r = host_sim::load_scenario(f.string());
+    ASSERT_TRUE(r.ok) << r.error;
+    const host_sim::Scenario& s = r.scenario;
+    EXPECT_EQ(s.name, f.stem().string());
+    EXPECT_GE(s.joints(), 6);
+    EXPECT_EQ(s.motion.start.size(), s.joints());
+    EXPECT_EQ(s.motion.goal.size(), s.joints());
+    EXPECT_EQ(s.robot.joints.size(), static_cast<std::size_t>(s.joints()));
+    EXPECT_FALSE(s.obstacles.empty());
+    EXPECT_EQ(s.obstacles.size(), s.obstacle_rpy.size());
+    EXPECT_TRUE(s.has_reference());
+    EXPECT_TRUE(s.reference.contains("predesigned"));
+  }
+}
+
+TEST(host_sim_loader, paper_like_fields_and_defaults) {
+  const host_sim::LoadResult r =
+      host_sim::load_scenario(std::string(HOST_SIM_SCENARIO_DIR) + "/paper_like.json");
+  ASSERT_TRUE(r.ok) << r.error;
+  const host_sim::Scenario& s = r.scenario;
+  EXPECT_EQ(s.robot.name, "melfa_rv1a");
+  EXPECT_EQ(s.robot.preset, "melfa_rv1a");
+  EXPECT_EQ(s.joints(), 6);
+  EXPECT_DOUBLE_EQ(s.motion.start[0], 1.521);
+  EXPECT_DOUBLE_EQ(s.motion.goal[5], 1.3599);
+  EXPECT_DOUBLE_EQ(s.motion.duration, 15.0);
+  ASSERT_EQ(s.obstacles.size(), 1u);
+  EXPECT_EQ(s.obstacles[0].shape, sidestep::ObstacleShape::sphere);
+  EXPECT_DOUBLE_EQ(s.obstacles[0].bounding_radius(), 0.0561);
+  EXPECT_DOUBLE_EQ(s.obstacles[0].center[2], 0.5738);
+  EXPECT_DOUBLE_EQ(s.obstacles[0].detected_at, 0.0);
+  // Given in the file.
+  EXPECT_DOUBLE_EQ(s.avoidance.clearance, 0.1);
+  EXPECT_DOUBLE_EQ(s.avoidance.window, 4.0);
+  EXPECT_EQ(s.avoidance.samples, 1501);
+  // Defaults of SCENARIOS.md.
+  EXPECT_DOUBLE_EQ(s.avoidance.rho_max, 2.0);
+  EXPECT_EQ(s.avoidance.amplitude, sidestep::Amplitude::relative);
+  EXPECT_EQ(s.avoidance.window_policy, host_sim::WindowPolicy::centred);
+  EXPECT_EQ(s.avoidance.ellipsoid_model, sidestep::EllipsoidModel::bounding_sphere);
+  EXPECT_DOUBLE_EQ(s.avoidance.joint_motion_weight, 0.001);
+  EXPECT_FALSE(s.avoidance.link_collisions);
+  EXPECT_DOUBLE_EQ(s.rate_hz, 1000.0);
+  EXPECT_DOUBLE_EQ(s.plan_us, 2000.0);
+  EXPECT_FALSE(s.expect.status.has_value());
+  EXPECT_DOUBLE_EQ(s.reference.at("predesigned").get<double>(), 0.532605);
+}
+
+TEST(host_sim_loader, ellipsoid_and_object_robot) {
+  const host_sim::LoadResult r = host_sim::load_scenario(std::string(HOST_SIM_SCENARIO_DIR) +
+                                                         "/sample_ellipsoid_9004_0.json");
+  ASSERT_TRUE(r.ok) << r.error;
+  const host_sim::Scenario& s = r.scenario;
+  EXPECT_TRUE(s.robot.preset.empty());
+  EXPECT_EQ(s.robot.name, "melfa_rv1a");
+  EXPECT_EQ(s.robot.robot.convention(), sidestep::DhConvention::modified);
+  ASSERT_EQ(s.obstacles.size(), 1u);
+  EXPECT_EQ(s.obstacles[0].shape, sidestep::ObstacleShape::ellipsoid);
+  EXPECT_DOUBLE_EQ(s.obstacles[0].bounding_radius(), 0.0598);
+  EXPECT_DOUBLE_EQ(s.obstacle_rpy[0][2], 0.8);
+  // The same arm as the preset: same tip for the same q.
+  const host_sim::RobotD preset = sidestep::melfa_rv1a<double, host_sim::kMaxJoints>();
+  const host_sim::Vec3d a = sidestep::tip_position(s.robot.robot, s.motion.start);
+  const host_sim::Vec3d b = sidestep::tip_position(preset, s.motion.start);
+  EXPECT_LT((a - b).norm(), 1e-12);
+}
+
+// --- a valid scenario exercising every key, and its broken variants ------------------------
+
+json full_scenario() {
+  return json::parse(R"({
+    "name": "full",
+    "description": "every key",
+    "robot": "melfa_rv1a",
+    "motion": { "start": [1.521, 0.227, 2.3258, 1.6777, -0.2054, 1.0823],
+                "goal": [-0.4935, -0.2382, 1.9635, -1.6169, 0.3592, 1.3599],
+                "duration": 15.0 },
+    "obstacles": [
+      { "type": "sphere", "center": [0.1957, 0.1401, 0.5738], "radius": 0.0561 },
+      { "type": "ellipsoid", "center": [0.1, 0.2, 0.3], "semi_axes": [0.05, 0.03, 0.02],
+        "rpy": [0.0, 0.0, 0.5], "detected_at": 3.0 }
+    ],
+    "avoidance": { "clearance": 0.1, "window": 4.0, "samples": 1501, "rho_max": 2.0,
+                   "amplitude": "absolute", "window_policy": "on_entry",
+                   "ellipsoid_model": "bounding_sphere", "joint_motion_weight": 0.002,
+                   "link_collisions": false },
+    "control": { "rate_hz": 500 },
+    "budget": { "plan_us": 3000 },
+    "expect": { "status": "ok", "max_path_length": 0.80, "min_clearance": 0.1, "windows": 1,
+                "max_reference_gap": 0.01, "max_parity_gap": 0.02 },
+    "reference": { "anything": [1, "two"], "nested": { "free": "form", "free ": 1 } }
+  })");
+}
+
+// A custom 6-joint arm (the RV-1A table as an object) with every joint key.
+json custom_robot(int joints) {
+  json j = json::array();
+  for (int i = 0; i < joints; ++i)
+    j.push_back({{"alpha", 0.0}, {"a", 0.1}, {"d", 0.0}, {"offset", 0.0}, {"lower", -3.0},
+                 {"upper", 3.0}, {"max_velocity", 2.0}, {"max_acceleration", 5.0},
+                 {"radius", 0.04}});
+  return {{"name", "custom"}, {"convention", "standard"}, {"tool", {0.0, 0.0, 0.05}},
+          {"joints", j}};
+}
+
+TEST(host_sim_loader, full_scenario_loads_every_key) {
+  TempDir dir;
+  const std::string file = write_file(dir.path() / "full.json", full_scenario().dump(1));
+  const host_sim::LoadResult r = host_sim::load_scenario(file);
+  ASSERT_TRUE(r.ok) << r.error;
+  const host_sim::Scenario& s = r.scenario;
+  EXPECT_EQ(s.description, "every key");
+  EXPECT_EQ(s.avoidance.amplitude, sidestep::Amplitude::absolute);
+  EXPECT_EQ(s.avoidance.window_policy, host_sim::WindowPolicy::on_entry);
+  EXPECT_DOUBLE_EQ(s.avoidance.joint_motion_weight, 0.002);
+  EXPECT_DOUBLE_EQ(s.rate_hz, 500.0);
+  EXPECT_DOUBLE_EQ(s.plan_us, 3000.0);
+  EXPECT_EQ(s.expect.status.value_or(""), "ok");
+  EXPECT_DOUBLE_EQ(s.expect.max_path_length.value_or(0.0), 0.80);
+  EXPECT_DOUBLE_EQ(s.expect.min_clearance.value_or(0.0), 0.1);
+  EXPECT_EQ(s.expect.windows.value_or(-1), 1);
+  EXPECT_DOUBLE_EQ(s.expect.max_reference_gap.value_or(0.0), 0.01);
+  EXPECT_DOUBLE_EQ(s.expect.max_parity_gap.value_or(0.0), 0.02);
+  ASSERT_EQ(s.obstacles.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.obstacles[1].detected_at, 3.0);
+  EXPECT_TRUE(s.reference.contains("nested"));
+
+  json custom = full_scenario();
+  custom["robot"] = custom_robot(6);
+  custom["motion"]["start"] = {0, 0, 0, 0, 0, 0};
+  custom["motion"]["goal"] = {1, 1, 1, 1, 1, 1};
+  const host_sim::LoadResult c =
+      host_sim::load_scenario(write_file(dir.path() / "custom.json", custom.dump()));
+  ASSERT_TRUE(c.ok) << c.error;
+  EXPECT_EQ(c.scenario.robot.name, "custom");
+  EXPECT_EQ(c.scenario.robot.robot.convention(), sidestep::DhConvention::standard);
+  EXPECT_DOUBLE_EQ(c.scenario.robot.robot.tool()[2], 0.05);
+  ASSERT_EQ(c.scenario.robot.joints.size(), 6u);
+  EXPECT_DOUBLE_EQ(c.scenario.robot.joints[3].radius.value_or(0.0), 0.04);
+  EXPECT_DOUBLE_EQ(c.scenario.robot.joints[3].max_velocity.value_or(0.0), 2.0);
+  EXPECT_DOUBLE_EQ(c.scenario.robot.joints[3].max_acceleration.value_or(0.0), 5.0);
+}
+
+TEST(host_sim_loader, minimal_scenario_takes_name_from_file) {
+  TempDir dir;
+  json j = full_scenario();
+  for (const char* k : {"name", "description", "obstacles", "avoidance", "control", "budget",
+                        "expect", "reference"})
+    j.erase(k);
+  const host_sim::LoadResult r =
+      host_sim::load_scenario(write_file(dir.path() / "bare_minimum.json", j.dump()));
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.scenario.name, "bare_minimum");
+  EXPECT_TRUE(r.scenario.obstacles.empty());
+  EXPECT_FALSE(r.scenario.has_reference());
+  EXPECT_EQ(r.scenario.avoidance.samples, 1501);
+}
+
+struct BadCase {
+  const char* name;
+  std::function<void(json&)> edit;  // applied to full_scenario()
+  const char* path;                 // expected key path
+  const char* problem;              // expected part of the problem text
+  // Text replacements applied after dumping (JSON cannot hold 1e999 as a value).
+  std::vector<std::pair<std::string, std::string>> replace = {};
+};
+
+std::ostream& operator<<(std::ostream& os, const BadCase& c) { return os << c.name; }
+
+class host_sim_bad_scenario : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(host_sim_bad_scenario, fails_with_key_path) {
+  const BadCase& c = GetParam();
+  TempDir dir;
+  json j = full_scenario();
+  c.edit(j);
+  std::string text = j.dump(1);
+  for (const auto& [from, to] : c.replace) {
+    const std::size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  }
+  const std::string file = write_file(dir.path() / "bad.json", text);
+  const host_sim::LoadResult r = host_sim::load_scenario(file);
+  ASSERT_FALSE(r.ok) << text;
+  const std::string prefix = file + ": " + c.path + ": ";
+  EXPECT_EQ(r.error.rfind(prefix, 0), 0u) << r.error;
+  EXPECT_NE(r.error.find(c.problem), std::string::npos) << r.error;
+  EXPECT_EQ(r.error.find('\n'), std::string::npos) << r.error;
+}
+
+const BadCase kBadCases[] = {
+    {"unknown_top_level_key", [](json& j) { j["obstacle"] = json::array(); }, "obstacle",
+     "unknown key"},
+    {"misspelt_obstacle_key",
+     [](json& j) {
+       j["obstacles"][0].erase("radius");
+       j["obstacles"][0]["radus"] = 0.05;
+     },
+     "obstacles[0].radus", "did you mean \"radius\"?"},
+    {"unknown_avoidance_key", [](json& j) { j["avoidance"]["sample"] = 100; },
+     "avoidance.sample", "unknown key"},
+    {"sphere_with_semi_axes", [](json& j) { j["obstacles"][0]["semi_axes"] = {1, 1, 1}; },
+     "obstacles[0].semi_axes", "unknown key"},
+    {"unknown_joint_key",
+     [](json& j) {
+       j["robot"] = custom_robot(6);
+       j["motion"]["start"] = {0, 0, 0, 0, 0, 0};
+       j["robot"]["joints"][2]["theta"] = 0.0;
+     },
+     "robot.joints[2].theta", "unknown key"},
+    {"duration_is_a_string", [](json& j) { j["motion"]["duration"] = "15"; }, "motion.duration",
+     "expected a number, got a string"},
+    {"link_collisions_is_a_number", [](json& j) { j["avoidance"]["link_collisions"] = 1; },
+     "avoidance.link_collisions", "expected true or false"},
+    {"center_is_an_object", [](json& j) { j["obstacles"][1]["center"] = json::object(); },
+     "obstacles[1].center", "expected an array"},
+    {"center_has_two_numbers", [](json& j) { j["obstacles"][1]["center"] = {1, 2}; },
+     "obstacles[1].center", "expected 3 numbers"},
+    {"alpha_is_null",
+     [](json& j) {
+       j["robot"] = custom_robot(6);
+       j["motion"]["start"] = {0, 0, 0, 0, 0, 0};
+       j["robot"]["joints"][1]["alpha"] = nullptr;
+     },
+     "robot.joints[1].alpha", "expected a number, got null"},
+    {"robot_is_a_number", [](json& j) { j["robot"] = 6; }, "robot",
+     "expected a preset name or an object"},
+    {"samples_not_integer", [](json& j) { j["avoidance"]["samples"] = 1500.5; },
+     "avoidance.samples", "expected an integer"},
+    {"radius_overflows_to_inf", [](json& j) { j["obstacles"][0]["radius"] = 12345.678; },
+     "obstacles[0].radius", "not a finite number", {{"12345.678", "1e999"}}},
+    {"start_overflows_to_minus_inf", [](json& j) { j["motion"]["start"][2] = 12345.678; },
+     "motion.start[2]", "not a finite number", {{"12345.678", "-1e999"}}},
+    {"clearance_overflows", [](json& j) { j["avoidance"]["clearance"] = 12345.678; },
+     "avoidance.clearance", "not a finite number", {{"12345.678", "1e999"}}},
+    {"goal_has_five_joints", [](json& j) { j["motion"]["goal"].erase(5); }, "motion.goal",
+     "has 5 entries but the robot has 6 joints"},
+    {"start_has_seven_joints", [](json& j) { j["motion"]["start"].push_back(0.0); },
+     "motion.start", "has 7 entries but the robot has 6 joints"},
+    {"start_below_lower_limit", [](json& j) { j["motion"]["start"][2] = 0.5; },
+     "motion.start[2]", "outside joint 3's limits"},
+    {"goal_above_upper_limit", [](json& j) { j["motion"]["goal"][0] = 2.7; }, "motion.goal[0]",
+     "outside joint 1's limits"},
+    {"negative_radius", [](json& j) { j["obstacles"][0]["radius"] = -0.01; },
+     "obstacles[0].radius", "must be >= 0"},
+    {"negative_semi_axis", [](json& j) { j["obstacles"][1]["semi_axes"][2] = -0.02; },
+     "obstacles[1].semi_axes[2]", "must be >= 0"},
+    {"negative_link_radius",
+     [](json& j) {
+       j["robot"] = custom_robot(6);
+       j["motion"]["start"] = {0, 0, 0, 0, 0, 0};
+       j["robot"]["joints"][4]["radius"] = -0.1;
+     },
+     "robot.joints[4].radius", "must be >= 0"},
+    {"negative_duration", [](json& j) { j["motion"]["duration"] = -15.0; }, "motion.duration",
+     "must be > 0"},
+    {"zero_duration", [](json& j) { j["motion"]["duration"] = 0; }, "motion.duration",
+     "must be > 0"},
+    {"negative_detected_at", [](json& j) { j["obstacles"][1]["detected_at"] = -1.0; },
+     "obstacles[1].detected_at", "must be >= 0"},
+    {"one_sample", [](json& j) { j["avoidance"]["samples"] = 1; }, "avoidance.samples",
+     "must be >= 2"},
+    {"zero_rate", [](json& j) { j["control"]["rate_hz"] = 0; }, "control.rate_hz",
+     "must be > 0"},
+    {"unknown_robot_preset", [](json& j) { j["robot"] = "melfa_rv2a"; }, "robot",
+     "unknown robot preset \"melfa_rv2a\""},
+    {"unknown_amplitude", [](json& j) { j["avoidance"]["amplitude"] = "relativ"; },
+     "avoidance.amplitude", "unknown value \"relativ\""},
+    {"unknown_window_policy", [](json& j) { j["avoidance"]["window_policy"] = "centered"; },
+     "avoidance.window_policy", "unknown value"},
+    {"unknown_ellipsoid_model", [](json& j) { j["avoidance"]["ellipsoid_model"] = "sphere"; },
+     "avoidance.ellipsoid_model", "unknown value"},
+    {"unknown_obstacle_type", [](json& j) { j["obstacles"][1]["type"] = "box"; },
+     "obstacles[1].type", "unknown value"},
+    {"unknown_expect_status", [](json& j) { j["expect"]["status"] = "fine"; }, "expect.status",
+     "unknown value"},
+    {"unknown_convention",
+     [](json& j) {
+       j["robot"] = custom_robot(6);
+       j["motion"]["start"] = {0, 0, 0, 0, 0, 0};
+       j["robot"]["convention"] = "craig";
+     },
+     "robot.convention", "unknown value"},
+    {"too_many_joints",
+     [](json& j) {
+       j["robot"] = custom_robot(host_sim::kMaxJoints + 1);
+     },
+     "robot.joints", "this build holds at most"},
+    {"no_joints", [](json& j) { j["robot"] = custom_robot(0); }, "robot.joints",
+     "at least one joint"},
+    {"too_many_obstacles",
+     [](json& j) {
+       for (int i = 0; i < host_sim::kMaxObstacles; ++i)
+         j["obstacles"].push_back(j["obstacles"][0]);
+     },
+     "obstacles", "this build holds at most"},
+    {"lower_above_upper",
+     [](json& j) {
+       j["robot"] = custom_robot(6);
+       j["motion"]["start"] = {0, 0, 0, 0, 0, 0};
+       j["robot"]["joints"][0]["lower"] = 3.5;
+     },
+     "robot.joints[0].lower", "above upper limit"},
+    {"missing_motion", [](json& j) { j.erase("motion"); }, "motion", "missing required key"},
+    {"missing_radius", [](json& j) { j["obstacles"][0].erase("radius"); },
+     "obstacles[0].radius", "missing required key"},
+    {"reference_not_an_object", [](json& j) { j["reference"] = 0.5; }, "reference",
+     "expected an object"},
+    {"duplicate_key", [](json& j) { j["budget"]["plan_us"] = 12345.678; }, "budget.plan_us",
+     "duplicate key", {{"12345.678", "1000, \"plan_us\": 2000"}}},
+    {"syntax_error", [](json& j) { j["control"]["rate_hz"] = 12345.678; }, "control.rate_hz",
+     "invalid JSON at line", {{"12345.678", "]"}}},
+};
+
+std::string bad_case_name(const ::testing::TestParamInfo<BadCase>& param) {
+  return param.param.name;
+}
+
+INSTANTIATE_TEST_SUITE_P(cases, host_sim_bad_scenario, ::testing::ValuesIn(kBadCases),
+                         bad_case_name);
+
+TEST(host_sim_loader, missing_file_and_directory_name_the_file) {
+  TempDir dir;
+  const std::string missing = (dir.path() / "nope.json").string();
+  const host_sim::LoadResult r = host_sim::load_scenario(missing);
+  ASSERT_FALSE(r.ok);
+  EXPECT_EQ(r.error.rfind(missing + ": ", 0), 0u) << r.error;
+  const host_sim::LoadResult d = host_sim::load_scenario(dir.path().string());
+  ASSERT_FALSE(d.ok);
+  EXPECT_EQ(d.error.rfind(dir.path().string() + ": ", 0), 0u) << d.error;
+  const host_sim::LoadResult e = host_sim::load_scenario(write_file(dir.path() / "e.json", ""));
+  ASSERT_FALSE(e.ok);
+  EXPECT_NE(e.error.find("invalid JSON"), std::string::npos) << e.error;
+}
+
+// --- the command line ----------------------------------------------------------------------
+
+// Runs host_sim with args; returns its exit status, stderr in *err.
+int host_sim_cli(const std::string& args, const fs::path& err_file, std::string* err = nullptr) {
+  const std::string cmd = std::string("'") + HOST_SIM_EXE + "' " + args + " >'" +
+                          (err_file.string() + ".out") + "' 2>'" + err_file.string() + "'";
+  const int status = std::system(cmd.c_str());
+  if (err != nullptr) *err = read_file(err_file);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(host_sim_cli, run_paper_like_writes_report_and_trajectory) {
+  TempDir dir;
+  const std::string scenario = std::string(HOST_SIM_SCENARIO_DIR) + "/paper_like.json";
+  const fs::path out = dir.path() / "out";
+  std::string err;
+  ASSERT_EQ(host_sim_cli("run '" + scenario + "' --out '" + out.string() + "'",
+                         dir.path() / "err", &err),
+            0)
+      << err;
+  const json reference = json::parse(read_file(scenario)).at("reference");
+  const json report = json::parse(read_file(out / "report.json"));
+  EXPECT_EQ(report.at("scenario"), "paper_like");
+  EXPECT_EQ(report.at("status"), "predesigned_only");
+  EXPECT_EQ(report.at("robot").at("name"), "melfa_rv1a");
+  EXPECT_EQ(report.at("robot").at("joints"), 6);
+  EXPECT_EQ(report.at("samples"), 1501);
+  EXPECT_NEAR(report.at("path_length").at("predesigned").get<double>(),
+              reference.at("predesigned").get<double>(), 1e-4);
+  EXPECT_TRUE(report.at("path_length").at("uniform").is_null());
+  EXPECT_TRUE(report.at("path_length").at("optimised").is_null());
+  EXPECT_NEAR(report.at("min_clearance").at("predesigned").get<double>(),
+              reference.at("predesigned_min_clearance").get<double>(), 1e-4);
+
+  // trajectory.csv: the header of SCENARIOS.md and one row per sample.
+  std::istringstream csv(read_file(out / "trajectory.csv"));
+  std::string line;
+  ASSERT_TRUE(std::getline(csv, line));
+  EXPECT_EQ(line,
+            "t,q1,q2,q3,q4,q5,q6,qd1,qd2,qd3,qd4,qd5,qd6,qdd1,qdd2,qdd3,qdd4,qdd5,qdd6,"
+            "x,y,z,x0,y0,z0,clearance");
+  int rows = 0;
+  std::string last;
+  while (std::getline(csv, line)) {
+    ++rows;
+    last = line;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 25) << line;
+  }
+  EXPECT_EQ(rows, 1501);
+  EXPECT_EQ(last.rfind("15,", 0), 0u) << last;  // the last sample is t = T exactly
+
+  // Nothing but the two files: no temporary left behind.
+  int entries = 0;
+  for (const fs::directory_entry& e : fs::directory_iterator(out)) {
+    (void)e;
+    ++entries;
+  }
+  EXPECT_EQ(entries, 2);
+}
+
+TEST(host_sim_cli, bad_scenario_exits_2_and_writes_nothing) {
+  TempDir dir;
+  json j = full_scenario();
+  j["obstacles"][0]["radius"] = -1.0;
+  const std::string file = write_file(dir.path() / "bad.json", j.dump());
+  const fs::path out = dir.path() / "out";
+  std::string err;
+  EXPECT_EQ(host_sim_cli("run '" + file + "' --out '" + out.string() + "'", dir.path() / "err",
+                         &err),
+            2);
+  EXPECT_EQ(err.rfind(file + ": obstacles[0].radius: ", 0), 0u) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_FALSE(fs::exists(out / "report.json"));
+  EXPECT_FALSE(fs::exists(out / "trajectory.csv"));
+}
+
+TEST(host_sim_cli, usage_errors_exit_2_and_help_exits_0) {
+  TempDir dir;
+  const fs::path err = dir.path() / "err";
+  EXPECT_EQ(host_sim_cli("", err), 2);
+  EXPECT_EQ(host_sim_cli("run", err), 2);
+  EXPECT_EQ(host_sim_cli("run x.json", err), 2);  // --out missing
+  EXPECT_EQ(host_sim_cli("run x.json --out d --repeat 0", err), 2);
+  EXPECT_EQ(host_sim_cli("run '" + (dir.path() / "missing.json").string() + "' --out '" +
+                             (dir.path() / "out").string() + "'",
+                         err),
+            2);
+  EXPECT_FALSE(fs::exists(dir.path() / "out"));
+  for (const char* help : {"--help", "run --help", "batch --help", "header --help"})
+    EXPECT_EQ(host_sim_cli(help, err), 0) << help;
+}
+
+}  // namespace
