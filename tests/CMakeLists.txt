@@ -13,6 +13,7 @@ sidestep_test(test_shapes test_shapes.cpp)
 sidestep_test(test_trajectory test_trajectory.cpp)
 sidestep_test(test_kinematics test_kinematics.cpp)
 sidestep_test(test_obstacles test_obstacles.cpp)
+sidestep_test(test_planner test_planner.cpp)
 # Replaces the global allocator: a binary of its own.
 sidestep_test(test_no_heap test_no_heap.cpp heap_guard.cpp)
 # host_sim: scenario loader and command line (needs the host_sim targets).

@@ -56,6 +56,32 @@ TEST(NoHeap, SamplingKinematicsAndClearance) {
   EXPECT_TRUE(std::isfinite(sink));
 }
 
+TEST(NoHeap, PlanningAndTheBaseline) {
+  // paper_like: one window, the whole optimiser, the full-grid checks and the baseline.
+  Vec start(6), goal(6);
+  start << 1.521, 0.227, 2.3258, 1.6777, -0.2054, 1.0823;
+  goal << -0.4935, -0.2382, 1.9635, -1.6169, 0.3592, 1.3599;
+  Planner<double> planner;
+  planner.configure(melfa_rv1a<double, J>(), PlannerSettings<double>{});
+  planner.obstacles().add(Obstacle<double>::sphere({0.1957, 0.1401, 0.5738}, 0.0561));
+  HeapCounter::start();
+  const Status st = planner.plan(start, goal, 15.0);
+  Planner<double>::Problem p;
+  planner.window_problem(0, p);
+  const auto base = uniform_baseline(p, 2.0);
+  const std::size_t allocations = HeapCounter::stop();
+  EXPECT_EQ(st, Status::ok);
+  EXPECT_TRUE(base.feasible);
+  EXPECT_EQ(allocations, 0u);
+
+  Planner<float> pf;
+  pf.configure(melfa_rv1a<float, J>(), PlannerSettings<float>{});
+  pf.obstacles().add(Obstacle<float>::sphere({0.1957f, 0.1401f, 0.5738f}, 0.0561f));
+  HeapCounter::start();
+  pf.plan(start.cast<float>(), goal.cast<float>(), 15.0f);
+  EXPECT_EQ(HeapCounter::stop(), 0u);
+}
+
 TEST(NoHeap, FloatVariant) {
   const Robot<float, J> robot = melfa_rv1a<float, J>();
   JointVector<float, J> start = JointVector<float, J>::Zero(6), goal = JointVector<float, J>::Ones(6);

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <random>
 
+#include <Eigen/Eigenvalues>  // definiteness in checks
 #include <Eigen/LU>  // determinants in checks
 
 #include "sidestep/sidestep.hpp"

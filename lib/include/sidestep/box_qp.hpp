@@ -75,6 +75,9 @@ struct BoxQp {
           r = Eigen::LDLT<Matrix>(M).solve(N.transpose() * hp);
           z = hp - HN * r;
         }
+        // n independent active constraints span the space: no primal move is left, only a
+        // change of active set (rounding could otherwise leave a tiny z and overflow the set).
+        if (k >= n) z.setZero();
         // Partial step: the first active multiplier to reach zero.
         Scalar t1 = std::numeric_limits<Scalar>::infinity();
         int drop = -1;

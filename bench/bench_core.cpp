@@ -1,0 +1,77 @@
+// Host benchmarks of the hot paths, side by side in one run: one servo-tick sample(t), one FK,
+// one FK + Jacobian, one clearance query, and one whole plan of paper_like.
+#include <benchmark/benchmark.h>
+
+#include "sidestep/sidestep.hpp"
+
+namespace {
+
+using namespace sidestep;
+using Vec = JointVector<double, kMaxJoints>;
+
+Vec v6(double a, double b, double c, double d, double e, double f) {
+  Vec q(6);
+  q << a, b, c, d, e, f;
+  return q;
+}
+const Vec kStart = v6(1.521, 0.227, 2.3258, 1.6777, -0.2054, 1.0823);
+const Vec kGoal = v6(-0.4935, -0.2382, 1.9635, -1.6169, 0.3592, 1.3599);
+
+template <typename S>
+void BM_Sample(benchmark::State& state) {
+  Trajectory<S, kMaxJoints, kMaxWindows> traj;
+  traj.configure(kStart.cast<S>(), kGoal.cast<S>(), S(15));
+  traj.add_window(S(4.926), S(5.148), Vec::Constant(6, 0.1).cast<S>());
+  S t = S(4.0);
+  typename Trajectory<S, kMaxJoints, kMaxWindows>::State out;
+  for (auto _ : state) {
+    traj.sample(t, out);
+    benchmark::DoNotOptimize(out);
+    t += S(0.001);
+    if (t > S(10)) t = S(4.0);
+  }
+}
+BENCHMARK(BM_Sample<double>);
+BENCHMARK(BM_Sample<float>);
+
+template <typename S>
+void BM_TipPosition(benchmark::State& state) {
+  const Robot<S, kMaxJoints> robot = melfa_rv1a<S, kMaxJoints>();
+  JointVector<S, kMaxJoints> q = kStart.cast<S>();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(tip_position(robot, q));
+    q[0] += S(1e-4);
+  }
+}
+BENCHMARK(BM_TipPosition<double>);
+BENCHMARK(BM_TipPosition<float>);
+
+template <typename S>
+void BM_TipJacobian(benchmark::State& state) {
+  const Robot<S, kMaxJoints> robot = melfa_rv1a<S, kMaxJoints>();
+  JointVector<S, kMaxJoints> q = kStart.cast<S>();
+  Vec3<S> tip;
+  PositionJacobian<S, kMaxJoints> J;
+  for (auto _ : state) {
+    tip_jacobian(robot, q, tip, J);
+    benchmark::DoNotOptimize(J);
+    q[0] += S(1e-4);
+  }
+}
+BENCHMARK(BM_TipJacobian<double>);
+BENCHMARK(BM_TipJacobian<float>);
+
+void BM_PlanPaperLike(benchmark::State& state) {
+  Planner<double> planner;
+  planner.configure(melfa_rv1a<double, kMaxJoints>(), PlannerSettings<double>{});
+  planner.obstacles().add(Obstacle<double>::sphere({0.1957, 0.1401, 0.5738}, 0.0561));
+  for (auto _ : state) benchmark::DoNotOptimize(planner.plan(kStart, kGoal, 15.0));
+  state.counters["evaluations"] = planner.statistics().evaluations;
+  state.counters["length_mm"] = 1e3 * planner.statistics().optimised_length;
+  state.counters["sizeof_planner"] = sizeof(Planner<double>);
+}
+BENCHMARK(BM_PlanPaperLike)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

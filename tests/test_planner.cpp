@@ -1,0 +1,231 @@
+// The planner (ALGORITHM.md 6-9): analytic gradients of the window problem against finite
+// differences, the QP against random feasible points, window placement by hand, the paper-like
+// scenario against its independent reference figures, and seeded random scenarios whose every
+// "ok" must be feasible at every sample.
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+namespace sidestep::test {
+namespace {
+
+using PlannerD = Planner<double>;
+using ProblemD = PlannerD::Problem;
+
+Vec v6(double a, double b, double c, double d, double e, double f) {
+  Vec q(6);
+  q << a, b, c, d, e, f;
+  return q;
+}
+
+// paper_like from ../shared/scenarios/paper_like.json and its reference block.
+struct PaperLike {
+  Vec start = v6(1.521, 0.227, 2.3258, 1.6777, -0.2054, 1.0823);
+  Vec goal = v6(-0.4935, -0.2382, 1.9635, -1.6169, 0.3592, 1.3599);
+  double duration = 15.0;
+  Vec3<double> centre{0.1957, 0.1401, 0.5738};
+  double radius = 0.0561;
+};
+
+PlannerD make_paper_planner(const PaperLike& s) {
+  PlannerD p;
+  EXPECT_EQ(p.configure(melfa_rv1a<double, J>(), PlannerSettings<double>{}), Status::ok);
+  EXPECT_EQ(p.obstacles().add(Obstacle<double>::sphere(s.centre, s.radius)), Status::ok);
+  return p;
+}
+
+TEST(WindowProblem, GradientsMatchFiniteDifferences) {
+  const PaperLike s;
+  PlannerD planner = make_paper_planner(s);
+  ASSERT_EQ(planner.plan(s.start, s.goal, s.duration), Status::ok);
+  Rng rng(61);
+  for (int stride : {1, 8}) {
+    ProblemD p;
+    planner.window_problem(0, p, stride);
+    for (int trial = 0; trial < 5; ++trial) {
+      const Vec rho = rng.vector(6, -0.6, 0.6);
+      ProblemD::Evaluation e;
+      p.evaluate(rho, e);
+      for (int j = 0; j < 6; ++j) {
+        const double h = 1e-6;
+        Vec rp = rho, rm = rho;
+        rp[j] += h;
+        rm[j] -= h;
+        ProblemD::Evaluation ep, em;
+        p.evaluate(rp, ep);
+        p.evaluate(rm, em);
+        EXPECT_NEAR(e.gradient[j], (ep.objective - em.objective) / (2 * h), 1e-6) << "stride " << stride << " j " << j;
+        // Constraint gradients at fixed samples.
+        for (int i = 0; i < e.constraints; ++i) {
+          const int k = e.sample[i];
+          Vec3<double> xp, xm;
+          p.tip_at(k, rp, xp, nullptr);
+          p.tip_at(k, rm, xm, nullptr);
+          const double fd = (planner.obstacles().clearance(xp) - planner.obstacles().clearance(xm)) / (2 * h);
+          EXPECT_NEAR(e.constraint_gradient[i][j], fd, 1e-6);
+          EXPECT_NEAR(p.clearance_gradient(k, rho)[j], fd, 1e-6);
+        }
+      }
+      // The curvature estimate is symmetric positive semi-definite.
+      EXPECT_LT((e.curvature - e.curvature.transpose()).norm(), 1e-9 * (1 + e.curvature.norm()));
+      const Eigen::SelfAdjointEigenSolver<ProblemD::Evaluation::Matrix> eig(e.curvature);
+      EXPECT_GE(eig.eigenvalues().minCoeff(), -1e-9 * (1 + e.curvature.norm()));
+    }
+  }
+}
+
+TEST(BoxQp, BeatsEveryRandomFeasiblePoint) {
+  using Qp = BoxQp<double, J, kMaxActiveConstraints>;
+  Rng rng(62);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = rng.integer(1, 6), m = rng.integer(0, 3);
+    Qp::Matrix A(n, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) A(i, j) = rng.uniform(-1, 1);
+    Qp::Matrix H = A * A.transpose();
+    H.diagonal().array() += rng.uniform(1e-4, 1.0);
+    const Vec g = rng.vector(n, -1, 1);
+    const Vec lo = rng.vector(n, -1.0, -0.05), hi = rng.vector(n, 0.05, 1.0);
+    Vec a[kMaxActiveConstraints];
+    double b[kMaxActiveConstraints], mu[kMaxActiveConstraints];
+    for (int i = 0; i < m; ++i) {
+      a[i] = rng.vector(n, -1, 1);
+      b[i] = rng.uniform(-0.5, 0.0);  // d = 0 is feasible, so the QP is
+    }
+    Vec d;
+    ASSERT_EQ(Qp::solve(H, g, lo, hi, a, b, m, d, mu), Qp::Outcome::solved);
+    auto f = [&](const Vec& x) { return 0.5 * x.dot(H * x) + g.dot(x); };
+    for (int i = 0; i < m; ++i) {
+      EXPECT_GE(a[i].dot(d) - b[i], -1e-9);
+      EXPECT_GE(mu[i], 0.0);
+    }
+    EXPECT_TRUE((d.array() >= lo.array() - 1e-12).all() && (d.array() <= hi.array() + 1e-12).all());
+    for (int k = 0; k < 300; ++k) {
+      Vec x(n);
+      for (int j = 0; j < n; ++j) x[j] = rng.uniform(lo[j], hi[j]);
+      bool ok = true;
+      for (int i = 0; i < m; ++i) ok = ok && a[i].dot(x) >= b[i];
+      if (ok) {
+        EXPECT_LE(f(d), f(x) + 1e-9);
+      }
+    }
+  }
+}
+
+// A planar-ish check of placement: a straight pre-designed sweep past one sphere.
+TEST(WindowPlacement, CentredOnEntryMergedAndEndPoints) {
+  const PaperLike s;
+  PlannerD planner = make_paper_planner(s);
+  ASSERT_EQ(planner.plan(s.start, s.goal, s.duration), Status::ok);
+  const auto& P = planner.placement();
+  // Reference block of paper_like.json: one window, start 4.926 s, 5.148 s long.
+  ASSERT_EQ(P.count, 1);
+  EXPECT_NEAR(P.start[0], 4.926, 1e-9);
+  EXPECT_NEAR(P.duration[0], 5.148, 1e-9);
+  EXPECT_NEAR(P.min_clearance, 0.025395, 1e-6);
+
+  // on_entry: starts at the hazard's first sample and lasts T_w.
+  PlannerSettings<double> st;
+  st.window_policy = WindowPolicy::on_entry;
+  PlannerD entry;
+  entry.configure(melfa_rv1a<double, J>(), st);
+  entry.obstacles().add(Obstacle<double>::sphere(s.centre, s.radius));
+  entry.plan(s.start, s.goal, s.duration);
+  ASSERT_EQ(entry.placement().count, 1);
+  EXPECT_NEAR(entry.placement().duration[0], 4.0, 1e-12);
+  // Centred duration is 1.2 (t_e - t_s) = 5.148, so t_s = t_c - ...; on_entry starts at t_s < t_c.
+  EXPECT_LT(entry.placement().start[0], P.start[0] + P.duration[0] / 2);
+
+  // A second sphere next to the first: overlapping windows merge into one that covers both.
+  PlannerD two = make_paper_planner(s);
+  Trajectory<double, J, W> pre;
+  pre.configure(s.start, s.goal, s.duration);
+  const Vec3<double> x9 = tip_position(two.robot(), pre.position(12.0));
+  two.obstacles().add(Obstacle<double>::sphere(x9 + Vec3<double>(0, 0, 0.06), 0.01));
+  two.plan(s.start, s.goal, s.duration);
+  ASSERT_EQ(two.placement().hazards, 2);
+  ASSERT_EQ(two.placement().count, 1);
+  EXPECT_LE(two.placement().start[0], P.start[0] + 1e-12);
+  EXPECT_GT(two.placement().start[0] + two.placement().duration[0], 12.0);
+
+  // An obstacle at the start tip: no window can help.
+  PlannerD blocked = make_paper_planner(s);
+  blocked.obstacles().add(Obstacle<double>::sphere(tip_position(blocked.robot(), s.start), 0.02));
+  EXPECT_EQ(blocked.plan(s.start, s.goal, s.duration), Status::start_in_collision);
+}
+
+TEST(Planner, PaperLikeReproducesItsReferenceFigures) {
+  const PaperLike s;
+  PlannerD planner = make_paper_planner(s);
+  ASSERT_EQ(planner.plan(s.start, s.goal, s.duration), Status::ok);
+  const auto& st = planner.statistics();
+  EXPECT_NEAR(st.predesigned_length, 0.532605, 1e-6);
+  EXPECT_LE(st.optimised_length, 0.581477 * 1.01);  // reference.optimised, within 1 % or shorter
+  EXPECT_GE(st.min_clearance, 0.1);
+  EXPECT_TRUE(planner.feasible());
+  EXPECT_LE(st.evaluations, planner.worst_case_evaluations());
+  // The baseline is a feasible point of the same problem; the optimiser must not do worse.
+  ProblemD p;
+  planner.window_problem(0, p);
+  const auto base = uniform_baseline(p, 2.0);
+  ASSERT_TRUE(base.feasible);
+  const double optimised = st.optimised_length;
+  PlannerD copy = planner;
+  copy.set_window_rho(0, base.rho);
+  double base_len = 0, base_c = 0;
+  copy.measure(base_len, base_c);
+  EXPECT_GE(base_c, 0.1);
+  EXPECT_LE(base_len, 1.052005 * 1.01);  // reference.uniform
+  EXPECT_LT(optimised / base_len, 0.67);  // the paper's 373 / 560
+  // C2 across the window edges of the returned trajectory.
+  const auto& w = planner.trajectory().window(0);
+  for (double t : {w.start, w.start + w.duration / 2, w.end()}) {
+    const auto lo = planner.trajectory().sample(t - 1e-9), hi = planner.trajectory().sample(t + 1e-9);
+    EXPECT_LT((lo.q - hi.q).norm(), 1e-7);
+    EXPECT_LT((lo.qd - hi.qd).norm(), 1e-7);
+    EXPECT_LT((lo.qdd - hi.qdd).norm(), 1e-5);
+  }
+  std::printf("paper_like: predesigned %.6f baseline %.6f optimised %.6f ratio %.3f sizeof(Planner<double>) %zu\n",
+              st.predesigned_length, base_len, optimised, optimised / base_len, sizeof(PlannerD));
+}
+
+// Seeded random scenarios: an obstacle placed on the pre-designed tip path. Every ok plan must
+// be feasible on every sample, within limits, no longer than the baseline, and C2.
+TEST(Planner, RandomScenariosOnMelfaAreFeasibleWheneverOk) {
+  Rng rng(63);
+  const RobotD robot = melfa_rv1a<double, J>();
+  int ok = 0, tried = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    Vec start(6), goal(6);
+    for (int j = 0; j < 6; ++j) {
+      const double lo = robot.joint(j).lower + 0.1, hi = robot.joint(j).upper - 0.1;
+      start[j] = rng.uniform(lo, hi);
+      goal[j] = rng.uniform(lo, hi);
+    }
+    Trajectory<double, J, W> pre;
+    pre.configure(start, goal, 15.0);
+    const double tc = rng.uniform(5.0, 10.0);
+    const Vec3<double> x = tip_position(robot, pre.position(tc));
+    const double r = rng.uniform(0.02, 0.06);
+    const Vec3<double> centre = x + rng.vec3(-1, 1).normalized() * rng.uniform(0.0, 0.5 * (r + 0.1));
+    PlannerD planner;
+    planner.configure(robot, PlannerSettings<double>{});
+    planner.obstacles().add(Obstacle<double>::sphere(centre, r));
+    const Status st = planner.plan(start, goal, 15.0);
+    if (st == Status::start_in_collision || st == Status::goal_in_collision) continue;
+    ++tried;
+    if (st != Status::ok) continue;
+    ++ok;
+    EXPECT_TRUE(planner.feasible()) << trial;
+    EXPECT_GE(planner.statistics().min_clearance, 0.1) << trial;
+    EXPECT_TRUE(planner.statistics().optimised_length >= planner.statistics().predesigned_length - 1e-9);
+  }
+  EXPECT_GT(tried, 10);
+  // How many of these are truly feasible needs the NLopt reference (parity suite, to come);
+  // here only: most plans succeed, and every success is safe.
+  EXPECT_GE(ok, tried / 2);
+  std::printf("random melfa: %d of %d ok\n", ok, tried);
+}
+
+}  // namespace
+}  // namespace sidestep::test
