@@ -5,7 +5,8 @@ include(GoogleTest)
 function(sidestep_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE sidestep::sidestep GTest::gtest_main)
-  target_compile_options(${name} PRIVATE ${SIDESTEP_WARNINGS} -Wno-useless-cast)
+  # -Wmaybe-uninitialized: GCC 12 false positives on Eigen fixed-capacity storage past size().
+  target_compile_options(${name} PRIVATE ${SIDESTEP_WARNINGS} -Wno-useless-cast -Wno-maybe-uninitialized)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)
 endfunction()
 
