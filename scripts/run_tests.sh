@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Every test: the host build (unit, planner, host_sim tests under ctest), then the firmware
+# images for both Cortex-M targets under QEMU when the cross toolchain is present.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+start=$(date +%s)
+cmake -S . -B build/host -DCMAKE_BUILD_TYPE=Release > /dev/null
+cmake --build build/host -j2
+ctest --test-dir build/host --output-on-failure -j2
+if [ -f CMakePresets.json ] && [ -d firmware ] && command -v arm-none-eabi-gcc > /dev/null; then
+  for preset in cortex-m7 cortex-m4f; do
+    echo "== firmware: $preset"
+    cmake --workflow --preset "$preset"
+  done
+fi
+echo "all tests passed in $(( $(date +%s) - start )) s"
