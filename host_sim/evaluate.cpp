@@ -1,5 +1,6 @@
 #include "evaluate.hpp"
 
+#include <cmath>
 #include <limits>
 
 namespace host_sim {
@@ -13,6 +14,7 @@ SampledTrajectory sample_trajectory(const RobotD& robot, const TrajectoryD& traj
   out.q.reserve(n);
   out.qd.reserve(n);
   out.qdd.reserve(n);
+  out.qddd.reserve(n);
   out.tip.reserve(n);
   out.clearance.reserve(n);
   const double T = traj.duration();
@@ -27,6 +29,7 @@ SampledTrajectory sample_trajectory(const RobotD& robot, const TrajectoryD& traj
     out.q.push_back(state.q);
     out.qd.push_back(state.qd);
     out.qdd.push_back(state.qdd);
+    out.qddd.push_back(state.qddd);
     out.tip.push_back(x);
     out.clearance.push_back(obstacles.clearance(x));
   }
@@ -45,6 +48,21 @@ LeastClearance least_clearance(const SampledTrajectory& s) {
     if (out.index < 0 || s.clearance[k] < out.value) {
       out.value = s.clearance[k];
       out.index = static_cast<long>(k);
+    }
+  }
+  return out;
+}
+
+Peaks peaks(const SampledTrajectory& s) {
+  const std::size_t n = s.joints > 0 ? static_cast<std::size_t>(s.joints) : 0;
+  Peaks out{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0),
+            std::vector<double>(n, 0.0)};
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    for (std::size_t j = 0; j < n; ++j) {
+      const int i = static_cast<int>(j);
+      out.velocity[j] = std::fmax(out.velocity[j], std::fabs(s.qd[k][i]));
+      out.acceleration[j] = std::fmax(out.acceleration[j], std::fabs(s.qdd[k][i]));
+      out.jerk[j] = std::fmax(out.jerk[j], std::fabs(s.qddd[k][i]));
     }
   }
   return out;

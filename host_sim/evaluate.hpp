@@ -11,7 +11,7 @@ namespace host_sim {
 struct SampledTrajectory {
   int joints = 0;
   std::vector<double> t;
-  std::vector<JointVec> q, qd, qdd;
+  std::vector<JointVec> q, qd, qdd, qddd;
   std::vector<Vec3d> tip;
   std::vector<double> clearance;  // of the tip; +inf without obstacles
 
@@ -32,5 +32,11 @@ struct LeastClearance {
   long index;
 };
 LeastClearance least_clearance(const SampledTrajectory& s);
+
+// Per-joint max |q'|, |q''|, |q'''| over the samples.
+struct Peaks {
+  std::vector<double> velocity, acceleration, jerk;
+};
+Peaks peaks(const SampledTrajectory& s);
 
 }  // namespace host_sim

@@ -6,22 +6,30 @@
 //
 // Exit status: 0 success (every expect and budget held), 1 a check failed, 2 bad input or usage
 // (one line on stderr naming the file, the key path and the problem).
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "evaluate.hpp"
 #include "report.hpp"
 #include "scenario.hpp"
+#include "sidestep/baseline.hpp"
+#include "sidestep/planner.hpp"
 
 namespace {
 
 constexpr int kExitOk = 0;
+constexpr int kExitCheckFailed = 1;
 constexpr int kExitBadInput = 2;
 
 struct RunOptions {
@@ -46,6 +54,106 @@ bool reference_number(const host_sim::Scenario& s, const char* key, double& out)
   return std::isfinite(out);
 }
 
+using PlannerD = sidestep::Planner<double>;
+
+sidestep::PlannerSettings<double> planner_settings(const host_sim::Scenario& s,
+                                                   sidestep::EllipsoidModel model) {
+  sidestep::PlannerSettings<double> p;
+  const host_sim::Avoidance& a = s.avoidance;
+  p.clearance = a.clearance;
+  p.window = a.window;
+  p.samples = a.samples;
+  p.rho_max = a.rho_max;
+  p.amplitude = a.amplitude;
+  p.window_policy = a.window_policy == host_sim::WindowPolicy::centred
+                        ? sidestep::WindowPolicy::centred
+                        : sidestep::WindowPolicy::on_entry;
+  p.ellipsoid_model = model;
+  p.joint_motion_weight = a.joint_motion_weight;
+  return p;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 == 1 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+std::vector<double> row(const host_sim::JointVec& v) {
+  std::vector<double> r(static_cast<std::size_t>(v.size()));
+  for (int j = 0; j < v.size(); ++j) r[static_cast<std::size_t>(j)] = v[j];
+  return r;
+}
+
+nlohmann::ordered_json optional_number(const std::optional<double>& v) {
+  if (!v || !std::isfinite(*v)) return nullptr;
+  return *v;
+}
+
+// The checks of SCENARIOS.md: every expect key, plus the plan-time budget.
+void add_checks(const host_sim::Scenario& s, host_sim::RunResults& r) {
+  const host_sim::Expect& e = s.expect;
+  const std::string want = e.status ? *e.status : "ok";
+  r.checks.push_back({"expect.status", false, r.status == want, r.status, want, ""});
+  if (e.max_path_length) {
+    const std::optional<double>& v = r.path_length.optimised;
+    r.checks.push_back({"expect.max_path_length", false, v && *v <= *e.max_path_length,
+                        optional_number(v), *e.max_path_length, ""});
+  }
+  if (e.min_clearance) {
+    const std::optional<double>& v = r.min_clearance.optimised;
+    r.checks.push_back({"expect.min_clearance", false, v && *v >= *e.min_clearance,
+                        optional_number(v), *e.min_clearance, ""});
+  }
+  if (e.windows) {
+    const int n = static_cast<int>(r.windows.size());
+    r.checks.push_back({"expect.windows", false, n == *e.windows, n, *e.windows, ""});
+  }
+  if (e.max_reference_gap) {
+    const std::optional<double>& v = r.reference_gap;
+    r.checks.push_back({"expect.max_reference_gap", false, v && *v <= *e.max_reference_gap,
+                        optional_number(v), *e.max_reference_gap,
+                        r.has_reference ? "" : "the scenario has no reference"});
+  }
+  if (e.max_parity_gap) {
+    r.checks.push_back({"expect.max_parity_gap", true, false, nullptr, *e.max_parity_gap,
+                        "not checked: no NLopt reference in this build"});
+  }
+  r.checks.push_back({"budget.plan_us", false, r.timing.within_budget, r.timing.plan_us,
+                      r.timing.budget_us, ""});
+}
+
+bool all_checks_pass(const host_sim::RunResults& r) {
+  for (const host_sim::Check& c : r.checks)
+    if (!c.skipped && !c.ok) return false;
+  return true;
+}
+
+std::string json_text(const nlohmann::ordered_json& v) {
+  if (v.is_null()) return "null";
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_number_float()) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.6g", v.get<double>());
+    return buf;
+  }
+  return v.dump();
+}
+
+void print_length(const char* label, const std::optional<double>& length,
+                  const std::optional<double>& clearance) {
+  std::printf("  %-13s", label);
+  if (length && std::isfinite(*length)) {
+    std::printf("path length %.6f m", *length);
+    if (clearance && std::isfinite(*clearance))
+      std::printf(", least tip clearance %.6f m", *clearance);
+    std::printf("\n");
+  } else {
+    std::printf("none\n");
+  }
+}
+
 void print_summary(const host_sim::Scenario& s, const host_sim::RunResults& r,
                    const host_sim::SampledTrajectory& pre, const host_sim::LeastClearance& least,
                    const RunOptions& opt) {
@@ -60,21 +168,39 @@ void print_summary(const host_sim::Scenario& s, const host_sim::RunResults& r,
   } else {
     std::printf(", no obstacles\n");
   }
-  double ref_length = 0.0;
-  double ref_clearance = 0.0;
-  const bool has_length = reference_number(s, "predesigned", ref_length);
-  const bool has_clearance = reference_number(s, "predesigned_min_clearance", ref_clearance);
-  if (has_length || has_clearance) {
-    std::printf("  reference:   ");
-    if (has_length) std::printf(" path length %.6f m", ref_length);
-    if (has_clearance) std::printf("%s least tip clearance %.6f m", has_length ? "," : "",
-                                   ref_clearance);
-    std::printf("\n");
+  std::printf("  status: %s; %zu window%s", r.status.c_str(), r.windows.size(),
+              r.windows.size() == 1 ? "" : "s");
+  for (const host_sim::WindowSpan& w : r.windows)
+    std::printf(" [%.3f s, +%.3f s]", w.start, w.duration);
+  std::printf("\n");
+  print_length("baseline:", r.path_length.uniform, r.min_clearance.uniform);
+  print_length("optimised:", r.path_length.optimised, r.min_clearance.optimised);
+  if (r.path_length.uniform && r.path_length.optimised && *r.path_length.uniform > 0.0)
+    std::printf("  optimised / baseline = %.4f\n",
+                *r.path_length.optimised / *r.path_length.uniform);
+  double ref = 0.0;
+  if (reference_number(s, "optimised", ref)) {
+    std::printf("  reference optimised %.6f m; gap ", ref);
+    if (r.reference_gap)
+      std::printf("%+.4f%%\n", 100.0 * *r.reference_gap);
+    else
+      std::printf("n/a\n");
   }
-  std::printf("  status: %s (no planner in this build yet: nothing optimised, no checks run)\n",
-              r.status.c_str());
+  std::printf("  plan time %.1f us (median of %d) vs budget %.0f us: %s\n", r.timing.plan_us,
+              r.timing.repeats, r.timing.budget_us,
+              r.timing.within_budget ? "within" : "OVER");
+  std::printf("  optimiser %s: %d iterations, %d evaluations (worst case %d), %d starts, "
+              "%d verifications\n",
+              r.optimiser.status.c_str(), r.optimiser.iterations, r.optimiser.evaluations,
+              r.optimiser.worst_case_evaluations, r.optimiser.starts, r.optimiser.verifications);
+  for (const std::string& n : r.notes) std::printf("  note: %s\n", n.c_str());
+  std::printf("  checks:\n");
+  for (const host_sim::Check& c : r.checks) {
+    std::printf("    %-4s %s: %s (limit %s)%s%s\n", c.skipped ? "SKIP" : c.ok ? "PASS" : "FAIL",
+                c.name.c_str(), json_text(c.value).c_str(), json_text(c.limit).c_str(),
+                c.note.empty() ? "" : "; ", c.note.c_str());
+  }
   if (opt.plots) std::printf("  --plots: not implemented yet, no plots written\n");
-  if (opt.repeat > 1) std::printf("  --repeat %d: nothing to time yet\n", opt.repeat);
 }
 
 int run_command(const RunOptions& opt) {
@@ -93,11 +219,12 @@ int run_command(const RunOptions& opt) {
     return kExitBadInput;
   }
   host_sim::ObstacleSetD obstacles;
+  sidestep::EllipsoidModel model = s.avoidance.ellipsoid_model;
   st = host_sim::make_obstacle_set(s, obstacles);
   if (st == sidestep::Status::unsupported && !has_ellipsoid(s)) {
     // Spheres are modelled exactly either way: the bounding-sphere set gives the same distances.
     host_sim::Scenario spheres = s;
-    spheres.avoidance.ellipsoid_model = sidestep::EllipsoidModel::bounding_sphere;
+    model = spheres.avoidance.ellipsoid_model = sidestep::EllipsoidModel::bounding_sphere;
     st = host_sim::make_obstacle_set(spheres, obstacles);
   }
   if (st == sidestep::Status::unsupported) {
@@ -112,19 +239,104 @@ int run_command(const RunOptions& opt) {
     return kExitBadInput;
   }
 
+  // The planner (large: on the heap). Every obstacle is known at t = 0 for now.
+  auto planner = std::make_unique<PlannerD>();
+  st = planner->configure(s.robot.robot, planner_settings(s, model));
+  if (st != sidestep::Status::ok) {
+    std::cerr << s.file << ": avoidance: rejected by the planner: " << sidestep::to_string(st)
+              << '\n';
+    return kExitBadInput;
+  }
+  for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
+    st = planner->obstacles().add(s.obstacles[i]);
+    if (st != sidestep::Status::ok) {
+      std::cerr << s.file << ": obstacles[" << i << "]: rejected by the planner: "
+                << sidestep::to_string(st) << '\n';
+      return kExitBadInput;
+    }
+  }
+  std::vector<double> times;
+  times.reserve(static_cast<std::size_t>(opt.repeat));
+  sidestep::Status plan_status = sidestep::Status::ok;
+  for (int i = 0; i < opt.repeat; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    plan_status = planner->plan(s.motion.start, s.motion.goal, s.motion.duration);
+    const auto t1 = std::chrono::steady_clock::now();
+    times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+  }
+  const bool planned = plan_status == sidestep::Status::ok;
+  const PlannerD::Statistics& stats = planner->statistics();
+  const PlannerD::TrajectoryType& executed_traj = planner->trajectory();
+
   const host_sim::SampledTrajectory pre =
       host_sim::sample_trajectory(s.robot.robot, traj, obstacles, s.avoidance.samples);
   const host_sim::LeastClearance least = host_sim::least_clearance(pre);
+  const host_sim::SampledTrajectory executed =
+      host_sim::sample_trajectory(s.robot.robot, executed_traj, obstacles, s.avoidance.samples);
 
   host_sim::RunResults r;
   r.scenario = s.name;
-  r.status = "predesigned_only";
+  r.status = sidestep::to_string(plan_status);
   r.robot_name = s.robot.name;
   r.joints = s.joints();
   r.samples = s.avoidance.samples;
   r.path_length.predesigned = host_sim::path_length(pre.tip);
   if (!s.obstacles.empty()) r.min_clearance.predesigned = least.value;
   r.has_reference = s.has_reference();
+  for (int w = 0; w < executed_traj.window_count(); ++w) {
+    r.windows.push_back({executed_traj.window(w).start, executed_traj.window(w).duration});
+    r.rho.push_back(row(executed_traj.window(w).rho));
+  }
+  if (planned) {
+    r.path_length.optimised = stats.optimised_length;
+    if (!s.obstacles.empty()) r.min_clearance.optimised = stats.min_clearance;
+    double ref = 0.0;
+    if (reference_number(s, "optimised", ref) && ref > 0.0)
+      r.reference_gap = (stats.optimised_length - ref) / ref;
+  }
+
+  // The uniform baseline, on a copy of the planner, where the windows were placed.
+  if (planned || plan_status == sidestep::Status::no_feasible_solution) {
+    auto baseline = std::make_unique<PlannerD>(*planner);
+    host_sim::RhoTable uniform_rho;
+    bool feasible = true;
+    for (int w = 0; w < baseline->trajectory().window_count() && feasible; ++w) {
+      auto problem = std::make_unique<PlannerD::Problem>();
+      baseline->window_problem(w, *problem);
+      const auto b = sidestep::uniform_baseline(*problem, s.avoidance.rho_max);
+      feasible = b.feasible;
+      if (feasible) {
+        baseline->set_window_rho(w, b.rho);
+        uniform_rho.push_back(row(b.rho));
+      }
+    }
+    if (feasible && baseline->feasible()) {
+      double length = 0.0, clearance = 0.0;
+      baseline->measure(length, clearance);
+      r.path_length.uniform = length;
+      if (!s.obstacles.empty()) r.min_clearance.uniform = clearance;
+      r.uniform_rho = uniform_rho;
+    }
+  }
+
+  r.optimiser.status = sidestep::to_string(stats.optimiser);
+  r.optimiser.iterations = stats.iterations;
+  r.optimiser.evaluations = stats.evaluations;
+  r.optimiser.starts = stats.starts;
+  r.optimiser.verifications = stats.verifications;
+  r.optimiser.worst_case_evaluations = planner->worst_case_evaluations();
+  r.timing.plan_us = median(times);
+  r.timing.repeats = opt.repeat;
+  r.timing.budget_us = s.plan_us;
+  r.timing.within_budget = r.timing.plan_us <= s.plan_us;
+  r.peaks = host_sim::peaks(executed);
+  int late = 0;
+  for (const host_sim::ObstacleD& o : s.obstacles)
+    if (o.detected_at > 0.0) ++late;
+  if (late > 0)
+    r.notes.push_back(std::to_string(late) + " obstacle" + (late == 1 ? "" : "s") +
+                      " with detected_at > 0 treated as known at t = 0 (replay not implemented)");
+  add_checks(s, r);
 
   host_sim::AtomicOutput out(opt.out);
   if (!out.prepare()) {
@@ -136,8 +348,7 @@ int run_command(const RunOptions& opt) {
     std::cerr << out.error() << '\n';
     return kExitBadInput;
   }
-  // Until the planner exists the executed trajectory is the pre-designed one.
-  host_sim::write_trajectory_csv(*csv, pre, pre);
+  host_sim::write_trajectory_csv(*csv, executed, pre);
   std::ofstream* report = out.open("report.json");  // renamed last: marks a complete run
   if (report == nullptr) {
     std::cerr << out.error() << '\n';
@@ -153,7 +364,7 @@ int run_command(const RunOptions& opt) {
   const std::filesystem::path dir(opt.out);
   std::printf("  wrote %s, %s\n", (dir / "report.json").string().c_str(),
               (dir / "trajectory.csv").string().c_str());
-  return kExitOk;
+  return all_checks_pass(r) ? kExitOk : kExitCheckFailed;
 }
 
 int not_implemented(const char* command) {

@@ -25,6 +25,22 @@ nlohmann::ordered_json figures(const Figures& f) {
   return j;
 }
 
+nlohmann::ordered_json rho_table(const RhoTable& t) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::array();
+  for (const std::vector<double>& row : t) {
+    nlohmann::ordered_json r = nlohmann::ordered_json::array();
+    for (double v : row) r.push_back(figure(v));
+    j.push_back(r);
+  }
+  return j;
+}
+
+nlohmann::ordered_json numbers(const std::vector<double>& v) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::array();
+  for (double x : v) j.push_back(figure(x));
+  return j;
+}
+
 void put(std::ostream& out, double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", v);
@@ -39,9 +55,43 @@ nlohmann::ordered_json report_json(const RunResults& r) {
   j["status"] = r.status;
   j["robot"] = {{"name", r.robot_name}, {"joints", r.joints}};
   j["samples"] = r.samples;
+  nlohmann::ordered_json windows = nlohmann::ordered_json::array();
+  for (const WindowSpan& w : r.windows)
+    windows.push_back({{"start", figure(w.start)}, {"duration", figure(w.duration)}});
+  j["windows"] = windows;
   j["path_length"] = figures(r.path_length);
   j["min_clearance"] = figures(r.min_clearance);
+  j["rho"] = rho_table(r.rho);
+  j["uniform_rho"] = r.uniform_rho ? rho_table(*r.uniform_rho) : nlohmann::ordered_json();
+  j["optimiser"] = {{"status", r.optimiser.status},
+                    {"iterations", r.optimiser.iterations},
+                    {"evaluations", r.optimiser.evaluations},
+                    {"starts", r.optimiser.starts},
+                    {"verifications", r.optimiser.verifications},
+                    {"worst_case_evaluations", r.optimiser.worst_case_evaluations}};
+  j["nlopt"] = nullptr;   // no NLopt reference in this build
+  j["parity"] = nullptr;
+  j["timing"] = {{"plan_us", figure(r.timing.plan_us)},
+                 {"repeats", r.timing.repeats},
+                 {"budget_us", figure(r.timing.budget_us)},
+                 {"within_budget", r.timing.within_budget}};
+  j["peaks"] = {{"velocity", numbers(r.peaks.velocity)},
+                {"acceleration", numbers(r.peaks.acceleration)},
+                {"jerk", numbers(r.peaks.jerk)}};
   if (r.has_reference) j["reference_gap"] = figure(r.reference_gap);
+  nlohmann::ordered_json checks = nlohmann::ordered_json::array();
+  for (const Check& c : r.checks) {
+    nlohmann::ordered_json e;
+    e["name"] = c.name;
+    e["ok"] = c.skipped ? nlohmann::ordered_json() : nlohmann::ordered_json(c.ok);
+    e["value"] = c.value;
+    e["limit"] = c.limit;
+    if (c.skipped) e["skipped"] = true;
+    if (!c.note.empty()) e["note"] = c.note;
+    checks.push_back(e);
+  }
+  j["checks"] = checks;
+  if (!r.notes.empty()) j["notes"] = r.notes;
   return j;
 }
 

@@ -27,18 +27,60 @@ struct Figures {
   std::optional<double> optimised;
 };
 
+struct WindowSpan {
+  double start = 0.0;     // s
+  double duration = 0.0;  // s
+};
+
+struct OptimiserStats {
+  std::string status;  // sidestep::OptimiserStatus as a string
+  int iterations = 0;
+  int evaluations = 0;
+  int starts = 0;
+  int verifications = 0;
+  int worst_case_evaluations = 0;
+};
+
+struct Timing {
+  double plan_us = 0.0;  // median over the repeats
+  int repeats = 1;
+  double budget_us = 0.0;
+  bool within_budget = false;
+};
+
+// One entry of "checks". A skipped check (nothing to compare with) has ok = null and does not
+// affect the exit status.
+struct Check {
+  std::string name;
+  bool skipped = false;
+  bool ok = false;
+  nlohmann::ordered_json value;  // number, string or null
+  nlohmann::ordered_json limit;
+  std::string note;  // optional, e.g. why it was skipped
+};
+
+using RhoTable = std::vector<std::vector<double>>;  // one row per window, one entry per joint
+
 struct RunResults {
   std::string scenario;  // scenario name
-  std::string status;    // "predesigned_only" until the planner exists; then "ok", ...
+  std::string status;    // the plan's sidestep::Status as a string: "ok", ...
   std::string robot_name;
   int joints = 0;
   int samples = 0;
+  std::vector<WindowSpan> windows;
   Figures path_length;
   Figures min_clearance;  // least tip clearance; empty when there is no obstacle
   // Present when the scenario has a reference block: (optimised - reference.optimised) /
   // reference.optimised; null until there is an optimised path.
   bool has_reference = false;
   std::optional<double> reference_gap;
+  RhoTable rho;
+  std::optional<RhoTable> uniform_rho;  // null when no baseline is feasible
+  OptimiserStats optimiser;
+  Timing timing;
+  Peaks peaks;  // of the executed trajectory
+  std::vector<Check> checks;
+  std::vector<std::string> notes;  // free-text remarks (e.g. detected_at ignored)
 };
 
 // The results as the report.json document (keys in the order of SCENARIOS.md).
