@@ -186,7 +186,7 @@ void print_summary(const host_sim::Scenario& s, const host_sim::RunResults& r,
     else
       std::printf("n/a\n");
   }
-  std::printf("  plan time %.1f us (median of %d) vs budget %.0f us: %s\n", r.timing.plan_us,
+  std::printf("  plan time %.1f us (median of %d, after one untimed plan) vs budget %.0f us: %s\n", r.timing.plan_us,
               r.timing.repeats, r.timing.budget_us,
               r.timing.within_budget ? "within" : "OVER");
   std::printf("  optimiser %s: %d iterations, %d evaluations (worst case %d), %d starts, "
@@ -257,7 +257,9 @@ int run_command(const RunOptions& opt) {
   }
   std::vector<double> times;
   times.reserve(static_cast<std::size_t>(opt.repeat));
-  sidestep::Status plan_status = sidestep::Status::ok;
+  // One untimed plan first: the first touch of the planner's memory (page faults, cold caches)
+  // is a cost of the host, not of the plan.
+  sidestep::Status plan_status = planner->plan(s.motion.start, s.motion.goal, s.motion.duration);
   for (int i = 0; i < opt.repeat; ++i) {
     const auto t0 = std::chrono::steady_clock::now();
     plan_status = planner->plan(s.motion.start, s.motion.goal, s.motion.duration);

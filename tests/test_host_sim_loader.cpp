@@ -84,8 +84,12 @@ TEST(host_sim_loader, every_recorded_scenario_loads) {
     EXPECT_EQ(s.robot.joints.size(), static_cast<std::size_t>(s.joints()));
     EXPECT_FALSE(s.obstacles.empty());
     EXPECT_EQ(s.obstacles.size(), s.obstacle_rpy.size());
-    EXPECT_TRUE(s.has_reference());
-    EXPECT_TRUE(s.reference.contains("predesigned"));
+    // Every solvable recorded scenario carries an independent reference; an infeasible one
+    // (expect.status other than "ok") has nothing to refer to.
+    if (s.expect.status.value_or("ok") == "ok") {
+      EXPECT_TRUE(s.has_reference());
+      EXPECT_TRUE(s.reference.contains("predesigned"));
+    }
   }
 }
 
@@ -417,7 +421,7 @@ int host_sim_cli(const std::string& args, const fs::path& err_file, std::string*
   const std::string cmd = std::string("'") + HOST_SIM_EXE + "' " + args + " >'" +
                           (err_file.string() + ".out") + "' 2>'" + err_file.string() + "'";
   const int status = std::system(cmd.c_str());
-  if (err != nullptr) *err = read_file(err_file);
+  if (err != nullptr) *err = read_file(err_file) + read_file(err_file.string() + ".out");
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -426,23 +430,50 @@ TEST(host_sim_cli, run_paper_like_writes_report_and_trajectory) {
   const std::string scenario = std::string(HOST_SIM_SCENARIO_DIR) + "/paper_like.json";
   const fs::path out = dir.path() / "out";
   std::string err;
-  ASSERT_EQ(host_sim_cli("run '" + scenario + "' --out '" + out.string() + "'",
-                         dir.path() / "err", &err),
-            0)
-      << err;
+  const int code = host_sim_cli("run '" + scenario + "' --out '" + out.string() + "'",
+                                dir.path() / "err", &err);
+  ASSERT_TRUE(code == 0 || code == 1) << err;
+  // Exit 0 needs every check; the plan-time budget depends on the machine, so the exit status
+  // is checked against what the report says about it (every other check must pass).
   const json reference = json::parse(read_file(scenario)).at("reference");
   const json report = json::parse(read_file(out / "report.json"));
   EXPECT_EQ(report.at("scenario"), "paper_like");
-  EXPECT_EQ(report.at("status"), "predesigned_only");
+  EXPECT_EQ(report.at("status"), "ok");
   EXPECT_EQ(report.at("robot").at("name"), "melfa_rv1a");
   EXPECT_EQ(report.at("robot").at("joints"), 6);
   EXPECT_EQ(report.at("samples"), 1501);
   EXPECT_NEAR(report.at("path_length").at("predesigned").get<double>(),
               reference.at("predesigned").get<double>(), 1e-4);
-  EXPECT_TRUE(report.at("path_length").at("uniform").is_null());
-  EXPECT_TRUE(report.at("path_length").at("optimised").is_null());
   EXPECT_NEAR(report.at("min_clearance").at("predesigned").get<double>(),
               reference.at("predesigned_min_clearance").get<double>(), 1e-4);
+  const double optimised = report.at("path_length").at("optimised").get<double>();
+  EXPECT_LE(optimised, reference.at("optimised").get<double>() * 1.01);
+  EXPECT_GE(report.at("min_clearance").at("optimised").get<double>(), 0.1);
+  ASSERT_TRUE(report.at("path_length").at("uniform").is_number());
+  EXPECT_GE(report.at("path_length").at("uniform").get<double>(), optimised);
+  EXPECT_GE(report.at("min_clearance").at("uniform").get<double>(), 0.1);
+  EXPECT_TRUE(report.at("nlopt").is_null());
+  EXPECT_TRUE(report.at("parity").is_null());
+  EXPECT_TRUE(report.at("reference_gap").is_number());
+  EXPECT_GE(report.at("windows").size(), 1u);
+  EXPECT_EQ(report.at("rho").size(), report.at("windows").size());
+  EXPECT_EQ(report.at("uniform_rho").size(), report.at("windows").size());
+  EXPECT_EQ(report.at("peaks").at("jerk").size(), 6u);
+  EXPECT_EQ(report.at("timing").at("repeats"), 1);
+  bool others_pass = true;
+  bool budget_seen = false;
+  for (const json& c : report.at("checks")) {
+    if (c.at("name") == "budget.plan_us") {
+      budget_seen = true;
+      EXPECT_EQ(c.at("ok"), report.at("timing").at("within_budget"));
+    } else if (!c.at("ok").is_null()) {
+      others_pass = others_pass && c.at("ok").get<bool>();
+      EXPECT_TRUE(c.at("ok").get<bool>()) << c.dump();
+    }
+  }
+  EXPECT_TRUE(budget_seen);
+  EXPECT_TRUE(others_pass);
+  EXPECT_EQ(code, report.at("timing").at("within_budget").get<bool>() ? 0 : 1) << err;
 
   // trajectory.csv: the header of SCENARIOS.md and one row per sample.
   std::istringstream csv(read_file(out / "trajectory.csv"));
@@ -468,6 +499,58 @@ TEST(host_sim_cli, run_paper_like_writes_report_and_trajectory) {
     ++entries;
   }
   EXPECT_EQ(entries, 2);
+}
+
+// A sphere on the start tip: the planner reports start_in_collision; expect.status decides the
+// exit status.
+json start_in_collision_scenario() {
+  json j = json::parse(read_file(std::string(HOST_SIM_SCENARIO_DIR) + "/paper_like.json"));
+  j.erase("reference");
+  j["name"] = "start_tip_sphere";
+  j["obstacles"] = json::array(
+      {{{"type", "sphere"}, {"center", {0.0274, 0.2568, 0.4010}}, {"radius", 0.03}}});
+  j["budget"] = {{"plan_us", 1e9}};  // not what this test is about
+  return j;
+}
+
+TEST(host_sim_cli, start_in_collision_follows_expect_status) {
+  TempDir dir;
+  json j = start_in_collision_scenario();
+  j["expect"] = {{"status", "start_in_collision"}};
+  const std::string file = write_file(dir.path() / "s.json", j.dump());
+  std::string err;
+  EXPECT_EQ(host_sim_cli("run '" + file + "' --out '" + (dir.path() / "a").string() + "'",
+                         dir.path() / "err", &err),
+            0)
+      << err;
+  const json report = json::parse(read_file(dir.path() / "a" / "report.json"));
+  EXPECT_EQ(report.at("status"), "start_in_collision");
+  EXPECT_TRUE(report.at("path_length").at("optimised").is_null());
+  EXPECT_TRUE(report.at("path_length").at("uniform").is_null());
+  EXPECT_EQ(report.at("windows").size(), 0u);
+
+  // The same plan without the expect block: status must be "ok", so a check fails: exit 1.
+  j.erase("expect");
+  write_file(dir.path() / "s.json", j.dump());
+  EXPECT_EQ(host_sim_cli("run '" + file + "' --out '" + (dir.path() / "b").string() + "'",
+                         dir.path() / "err", &err),
+            1)
+      << err;
+  const json failed = json::parse(read_file(dir.path() / "b" / "report.json"));
+  ASSERT_FALSE(failed.at("checks").empty());
+  EXPECT_EQ(failed.at("checks")[0].at("name"), "expect.status");
+  EXPECT_EQ(failed.at("checks")[0].at("ok"), false);
+
+  // The recorded scenario says the same (its default budget is machine-dependent: the exit
+  // status must agree with the report's budget check).
+  const int code = host_sim_cli("run '" + std::string(HOST_SIM_SCENARIO_DIR) +
+                                    "/infeasible_start.json' --out '" +
+                                    (dir.path() / "c").string() + "'",
+                                dir.path() / "err", &err);
+  const json recorded = json::parse(read_file(dir.path() / "c" / "report.json"));
+  EXPECT_EQ(recorded.at("status"), "start_in_collision");
+  EXPECT_EQ(recorded.at("checks")[0].at("ok"), true);
+  EXPECT_EQ(code, recorded.at("timing").at("within_budget").get<bool>() ? 0 : 1) << err;
 }
 
 TEST(host_sim_cli, bad_scenario_exits_2_and_writes_nothing) {
