@@ -174,7 +174,9 @@ class WindowProblem {
     accumulate_segment(after_ - prev_x, -prev_g, length, e);
     e.objective = length - base_length_;
     const Vector amp = scale_.cwiseProduct(rho);
-    e.objective += lambda_ * amp.squaredNorm();
+    // Not amp.squaredNorm(): arm-none-eabi-g++ 12 -O2 flags that as maybe-uninitialized (a false
+    // positive on Eigen's fixed-capacity storage); the product is recomputed instead.
+    e.objective += lambda_ * scale_.cwiseProduct(rho).squaredNorm();
     e.gradient += Scalar(2) * lambda_ * scale_.cwiseProduct(amp);
     e.curvature.diagonal() += Scalar(2) * lambda_ * scale_.cwiseProduct(scale_);
     // Refine every candidate minimum on the full grid, then add the pinned samples.
