@@ -1,0 +1,294 @@
+// Parity with the NLopt reference (reference/nlopt_reference.hpp): the reference's gradients
+// against finite differences, the reference on paper_like, and seeded random scenarios on three
+// arms where the library's plan is compared with LD_SLSQP on exactly the same discretised
+// problem. The targets: library length / NLopt length <= 1.005 on >= 95 % of the
+// scenarios and never > 1.05; every library "ok" feasible on every sample.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "nlopt_reference.hpp"
+#include "test_support.hpp"
+
+namespace sidestep::test {
+namespace {
+
+using PlannerD = Planner<double>;
+using reference::NloptPlanResult;
+using reference::NloptResult;
+using reference::WindowNlp;
+
+// Scenarios per robot (three robots). Each costs one library plan and up to two NLopt solves per
+// window; 20 per robot keep the whole test well under a minute.
+// SIDESTEP_PARITY_SCENARIOS=N in the environment runs N per robot instead (a longer survey).
+constexpr int kScenariosPerRobot = 20;
+int scenarios_per_robot() {
+  const char* env = std::getenv("SIDESTEP_PARITY_SCENARIOS");
+  const int n = env != nullptr ? std::atoi(env) : 0;
+  return n > 0 ? n : kScenariosPerRobot;
+}
+constexpr double kParityRatio = 1.005;   // "at parity"
+constexpr double kParityFraction = 0.95; // share of scenarios that must be at parity
+constexpr double kWorstRatio = 1.05;     // never worse than this
+// Share of scenarios where NLopt finds a feasible path and the library does not.
+constexpr double kMaxLibraryOnlyFailures = 0.05;
+
+Vec v6(double a, double b, double c, double d, double e, double f) {
+  Vec q(6);
+  q << a, b, c, d, e, f;
+  return q;
+}
+
+// host_sim/scenarios/paper_like.json
+std::unique_ptr<PlannerD> paper_like_planner() {
+  auto p = std::make_unique<PlannerD>();
+  EXPECT_EQ(p->configure(melfa_rv1a<double, J>(), PlannerSettings<double>{}), Status::ok);
+  EXPECT_EQ(p->obstacles().add(Obstacle<double>::sphere({0.1957, 0.1401, 0.5738}, 0.0561)),
+            Status::ok);
+  EXPECT_EQ(p->plan(v6(1.521, 0.227, 2.3258, 1.6777, -0.2054, 1.0823),
+                    v6(-0.4935, -0.2382, 1.9635, -1.6169, 0.3592, 1.3599), 15.0),
+            Status::ok);
+  return p;
+}
+
+TEST(NloptReference, GradientsMatchFiniteDifferences) {
+  const auto planner = paper_like_planner();
+  ASSERT_GE(planner->placement().count, 1);
+  WindowNlp nlp(*planner, 0);
+  const int n = nlp.variables(), m = nlp.constraints();
+  ASSERT_EQ(n, 6);
+  ASSERT_EQ(m, nlp.last_sample() - nlp.first_sample() + 1);
+  Rng rng(71);
+  for (int trial = 0; trial < 4; ++trial) {
+    const Vec rho = nlp.problem().clamp(rng.vector(6, -0.5, 0.5));
+    std::vector<double> x = nlp.restrict(rho);
+    std::vector<double> g(static_cast<std::size_t>(n));
+    std::vector<double> c(static_cast<std::size_t>(m)), cg(static_cast<std::size_t>(m * n));
+    const double f = nlp.objective(x.data(), g.data());
+    nlp.constraint_values(c.data(), x.data(), cg.data());
+    // The objective's length part is the full-grid window length verify() reports.
+    const WindowCheck<double> check = nlp.problem().verify(rho);
+    const Vec amp = nlp.problem().scale().cwiseProduct(rho);
+    EXPECT_NEAR(f, check.length + planner->settings().joint_motion_weight * amp.squaredNorm(),
+                1e-12);
+    for (int j = 0; j < n; ++j) {
+      const double h = 1e-6;
+      std::vector<double> xp = x, xm = x;
+      xp[static_cast<std::size_t>(j)] += h;
+      xm[static_cast<std::size_t>(j)] -= h;
+      const double fd = (nlp.objective(xp.data(), nullptr) - nlp.objective(xm.data(), nullptr)) /
+                        (2 * h);
+      EXPECT_NEAR(g[static_cast<std::size_t>(j)], fd, 1e-6) << "trial " << trial << " j " << j;
+      std::vector<double> cp(static_cast<std::size_t>(m)), cm(static_cast<std::size_t>(m));
+      nlp.constraint_values(cp.data(), xp.data(), nullptr);
+      nlp.constraint_values(cm.data(), xm.data(), nullptr);
+      for (int i = 0; i < m; i += 37) {
+        const std::size_t ii = static_cast<std::size_t>(i);
+        EXPECT_NEAR(cg[ii * static_cast<std::size_t>(n) + static_cast<std::size_t>(j)],
+                    (cp[ii] - cm[ii]) / (2 * h), 1e-6)
+            << "trial " << trial << " sample " << i << " j " << j;
+      }
+    }
+  }
+}
+
+TEST(NloptReference, PaperLikeFromThePredesignedPoint) {
+  const auto planner = paper_like_planner();
+  const NloptResult r = reference::solve_window_nlopt(*planner, 0, Vec::Zero(6));
+  EXPECT_TRUE(r.feasible) << r.result << " " << r.message;
+  EXPECT_GE(r.min_clearance, 0.1);
+  EXPECT_GT(r.evaluations, 0);
+  const NloptPlanResult plan = reference::solve_plan_nlopt(*planner);
+  ASSERT_EQ(plan.windows.size(), 1u);
+  EXPECT_TRUE(plan.feasible);
+  // No shorter than the best optimum known (reference.optimised), and a local minimum near it.
+  EXPECT_GE(plan.path_length, 0.581477 - 1e-5);
+  EXPECT_LE(plan.path_length, 0.60);
+  std::printf("paper_like NLopt LD_SLSQP from rho = 0: %s, length %.6f, clearance %.6f, "
+              "%d evaluations, %.0f us; library %.6f\n",
+              plan.result.c_str(), plan.path_length, plan.min_clearance, plan.evaluations,
+              plan.time_us, planner->statistics().optimised_length);
+}
+
+// Nearest-rank quantiles and shares of a set of ratios.
+struct Ratios {
+  std::vector<double> values;
+  double quantile(double q) const {
+    if (values.empty()) return 0.0;
+    std::vector<double> r = values;
+    std::sort(r.begin(), r.end());
+    std::size_t i = static_cast<std::size_t>(std::ceil(q * static_cast<double>(r.size())));
+    i = i == 0 ? 0 : i - 1;
+    return r[std::min(i, r.size() - 1)];
+  }
+  double max() const { return values.empty() ? 0.0 : *std::max_element(values.begin(), values.end()); }
+  double within(double limit) const {
+    if (values.empty()) return 1.0;
+    const auto c = std::count_if(values.begin(), values.end(), [&](double r) { return r <= limit; });
+    return static_cast<double>(c) / static_cast<double>(values.size());
+  }
+  void add(const Ratios& o) { values.insert(values.end(), o.values.begin(), o.values.end()); }
+  void print(const char* label) const {
+    std::printf("      %-34s n %3zu  median %.5f  p95 %.5f  max %.5f  within %.3f: %5.1f %%\n",
+                label, values.size(), quantile(0.5), quantile(0.95), max(), kParityRatio,
+                100.0 * within(kParityRatio));
+  }
+};
+
+struct Distribution {
+  std::string name;
+  int scenarios = 0, library_ok = 0, nlopt_feasible = 0, library_only_failures = 0,
+      both_failed = 0;
+  Ratios parity;     // NLopt: best of rho = 0 and the library's rho (asserted)
+  Ratios from_zero;  // NLopt from rho = 0 alone: an independent yardstick (printed)
+  Ratios strong;     // NLopt: best of rho = 0, the library's rho and kRandomStarts (printed)
+  void add(const Distribution& d) {
+    scenarios += d.scenarios;
+    library_ok += d.library_ok;
+    nlopt_feasible += d.nlopt_feasible;
+    library_only_failures += d.library_only_failures;
+    both_failed += d.both_failed;
+    parity.add(d.parity);
+    from_zero.add(d.from_zero);
+    strong.add(d.strong);
+  }
+  double library_only_failure_fraction() const {
+    return scenarios == 0 ? 0.0 : static_cast<double>(library_only_failures) / scenarios;
+  }
+  void print() const {
+    std::printf("  %-10s scenarios %d, library ok %d, NLopt feasible %d; library infeasible but "
+                "NLopt feasible %d (%.1f %%), both infeasible %d\n",
+                name.c_str(), scenarios, library_ok, nlopt_feasible, library_only_failures,
+                100.0 * library_only_failure_fraction(), both_failed);
+    parity.print("ratio (NLopt from 0 / library rho)");
+    from_zero.print("ratio (NLopt from 0 only)");
+    strong.print("ratio (NLopt + random starts)");
+  }
+};
+
+// Random starts per window for the stronger reference and for deciding whether a scenario the
+// library failed is feasible at all.
+constexpr int kRandomStarts = 8;
+
+// Seeded scenarios on one robot: random start and goal inside the limits (0.1 rad margin),
+// T = 15 s, one sphere near the pre-designed tip path at a random time in [5, 10] s.
+Distribution run_robot(const char* name, const RobotD& robot, std::uint32_t seed) {
+  Distribution d;
+  d.name = name;
+  Rng rng(seed);
+  const int n = robot.joints();
+  const PlannerSettings<double> settings{};
+  const double a = settings.clearance;
+  double library_us = 0.0, nlopt_us = 0.0;
+  int nlopt_evaluations = 0, attempts = 0, planned = 0;
+  reference::NloptOptions random_options;
+  random_options.random_starts = kRandomStarts;
+  random_options.seed = seed;
+  const int wanted = scenarios_per_robot();
+  while (d.scenarios < wanted && attempts < 20 * wanted) {
+    ++attempts;
+    Vec start(n), goal(n);
+    for (int j = 0; j < n; ++j) {
+      const double lo = robot.joint(j).lower + 0.1, hi = robot.joint(j).upper - 0.1;
+      start[j] = rng.uniform(lo, hi);
+      goal[j] = rng.uniform(lo, hi);
+    }
+    TrajD pre;
+    pre.configure(start, goal, 15.0);
+    const double tc = rng.uniform(5.0, 10.0);
+    const Vec3<double> x = tip_position(robot, pre.position(tc));
+    const double r = rng.uniform(0.02, 0.06);
+    const Vec3<double> centre = x + rng.vec3(-1, 1).normalized() * rng.uniform(0.0, 0.5 * a);
+    auto planner = std::make_unique<PlannerD>();
+    EXPECT_EQ(planner->configure(robot, settings), Status::ok);
+    EXPECT_EQ(planner->obstacles().add(Obstacle<double>::sphere(centre, r)), Status::ok);
+    const auto t0 = std::chrono::steady_clock::now();
+    const Status st = planner->plan(start, goal, 15.0);
+    library_us += std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    ++planned;
+    if (st == Status::start_in_collision || st == Status::goal_in_collision) continue;
+    ++d.scenarios;
+    const std::string id = std::string(name) + " attempt " + std::to_string(attempts) + " (" +
+                           to_string(st) + ")";
+    const bool library_ok = st == Status::ok;
+    const double library_length = planner->statistics().optimised_length;
+    if (library_ok) {
+      ++d.library_ok;
+      EXPECT_TRUE(planner->feasible()) << id;
+      EXPECT_GE(planner->statistics().min_clearance, a) << id;
+    }
+    std::vector<Vec> library_rho;
+    for (int w = 0; w < planner->trajectory().window_count(); ++w)
+      library_rho.push_back(planner->trajectory().window(w).rho);
+    const NloptPlanResult zero = reference::solve_plan_nlopt(*planner);
+    nlopt_us += zero.time_us;
+    nlopt_evaluations += zero.evaluations;
+    if (library_ok) {
+      const NloptPlanResult best = reference::solve_plan_nlopt(*planner, 2000, &library_rho);
+      const NloptPlanResult strong =
+          reference::solve_plan_nlopt(*planner, random_options, &library_rho);
+      if (best.feasible) {
+        ++d.nlopt_feasible;
+        const double ratio = library_length / best.path_length;
+        d.parity.values.push_back(ratio);
+        if (ratio > kParityRatio)
+          std::printf("    %s: library %.6f, NLopt %.6f (%s), ratio %.5f\n", id.c_str(),
+                      library_length, best.path_length, best.result.c_str(), ratio);
+      } else {
+        std::printf("    %s: NLopt infeasible from 0 and from the library's rho (%s)\n",
+                    id.c_str(), best.result.c_str());
+      }
+      if (zero.feasible) d.from_zero.values.push_back(library_length / zero.path_length);
+      if (strong.feasible) d.strong.values.push_back(library_length / strong.path_length);
+    } else {
+      // Is it feasible at all? NLopt from 0 and from random starts.
+      const NloptPlanResult any =
+          zero.feasible ? zero : reference::solve_plan_nlopt(*planner, random_options);
+      if (any.feasible) {
+        ++d.nlopt_feasible;
+        ++d.library_only_failures;
+        std::printf("    %s: library failed, NLopt feasible (%s, %.6f)\n", id.c_str(),
+                    any.result.c_str(), any.path_length);
+      } else {
+        ++d.both_failed;
+      }
+    }
+  }
+  EXPECT_EQ(d.scenarios, wanted) << name << ": too many scenarios in collision";
+  std::printf("  %-10s library %.0f us per plan; NLopt from rho = 0 %.0f us and %.0f "
+              "evaluations per scenario\n",
+              name, library_us / std::max(1, planned), nlopt_us / std::max(1, d.scenarios),
+              static_cast<double>(nlopt_evaluations) / std::max(1, d.scenarios));
+  return d;
+}
+
+TEST(Parity, RandomScenariosMatchNlopt) {
+  std::printf("parity: library length / NLopt LD_SLSQP length (best of rho = 0 and the library's "
+              "rho), %d scenarios per robot\n", scenarios_per_robot());
+  std::vector<Distribution> per_robot;
+  per_robot.push_back(run_robot("melfa_rv1a", melfa_rv1a<double, J>(), 8101));
+  per_robot.push_back(run_robot("panda", panda<double, J>(), 8102));
+  per_robot.push_back(run_robot("ur5e", ur5e<double, J>(), 8103));
+  Distribution all;
+  all.name = "overall";
+  for (const Distribution& d : per_robot) {
+    d.print();
+    all.add(d);
+  }
+  all.print();
+  ASSERT_FALSE(all.parity.values.empty());
+  EXPECT_GE(all.parity.within(kParityRatio), kParityFraction)
+      << "fewer than " << 100 * kParityFraction << " % of the scenarios within " << kParityRatio;
+  EXPECT_LE(all.parity.max(), kWorstRatio);
+  EXPECT_LE(all.library_only_failure_fraction(), kMaxLibraryOnlyFailures)
+      << all.library_only_failures << " scenarios where NLopt is feasible and the library is not";
+}
+
+}  // namespace
+}  // namespace sidestep::test
