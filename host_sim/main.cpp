@@ -25,6 +25,9 @@
 #include "scenario.hpp"
 #include "sidestep/baseline.hpp"
 #include "sidestep/planner.hpp"
+#ifdef HOST_SIM_WITH_NLOPT
+#include "nlopt_reference.hpp"
+#endif
 
 namespace {
 
@@ -117,8 +120,15 @@ void add_checks(const host_sim::Scenario& s, host_sim::RunResults& r) {
                         r.has_reference ? "" : "the scenario has no reference"});
   }
   if (e.max_parity_gap) {
+#ifdef HOST_SIM_WITH_NLOPT
+    const std::optional<double>& v = r.parity_gap;
+    r.checks.push_back({"expect.max_parity_gap", false, v && *v <= *e.max_parity_gap,
+                        optional_number(v), *e.max_parity_gap,
+                        v ? "" : "no gap: the plan or NLopt found no feasible path"});
+#else
     r.checks.push_back({"expect.max_parity_gap", true, false, nullptr, *e.max_parity_gap,
                         "not checked: no NLopt reference in this build"});
+#endif
   }
   r.checks.push_back({"budget.plan_us", false, r.timing.within_budget, r.timing.plan_us,
                       r.timing.budget_us, ""});
@@ -178,6 +188,17 @@ void print_summary(const host_sim::Scenario& s, const host_sim::RunResults& r,
   if (r.path_length.uniform && r.path_length.optimised && *r.path_length.uniform > 0.0)
     std::printf("  optimised / baseline = %.4f\n",
                 *r.path_length.optimised / *r.path_length.uniform);
+  if (r.nlopt) {
+    const host_sim::NloptFigures& n = *r.nlopt;
+    print_length("NLopt:", n.path_length, n.min_clearance);
+    std::printf("  NLopt %s from rho = 0: %s%s, %d evaluations, %.0f us; parity gap ",
+                n.algorithm.c_str(), n.result.c_str(), n.feasible ? "" : " (INFEASIBLE)",
+                n.evaluations, n.time_us);
+    if (r.parity_gap)
+      std::printf("%+.4f%%\n", 100.0 * *r.parity_gap);
+    else
+      std::printf("n/a\n");
+  }
   double ref = 0.0;
   if (reference_number(s, "optimised", ref)) {
     std::printf("  reference optimised %.6f m; gap ", ref);
@@ -320,6 +341,24 @@ int run_command(const RunOptions& opt) {
       r.uniform_rho = uniform_rho;
     }
   }
+
+#ifdef HOST_SIM_WITH_NLOPT
+  // The NLopt reference on the same windows, each from rho = 0 (the pre-designed point).
+  if (planned || plan_status == sidestep::Status::no_feasible_solution) {
+    const sidestep::reference::NloptPlanResult ref = sidestep::reference::solve_plan_nlopt(*planner);
+    host_sim::NloptFigures n;
+    n.result = ref.result;
+    n.feasible = ref.feasible;
+    n.path_length = ref.path_length;
+    if (!s.obstacles.empty()) n.min_clearance = ref.min_clearance;
+    for (const sidestep::reference::NloptResult& w : ref.windows) n.rho.push_back(row(w.rho));
+    n.evaluations = ref.evaluations;
+    n.time_us = ref.time_us;
+    r.nlopt = n;
+    if (planned && ref.feasible && ref.path_length > 0.0)
+      r.parity_gap = (stats.optimised_length - ref.path_length) / ref.path_length;
+  }
+#endif
 
   r.optimiser.status = sidestep::to_string(stats.optimiser);
   r.optimiser.iterations = stats.iterations;

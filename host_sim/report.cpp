@@ -69,8 +69,21 @@ nlohmann::ordered_json report_json(const RunResults& r) {
                     {"starts", r.optimiser.starts},
                     {"verifications", r.optimiser.verifications},
                     {"worst_case_evaluations", r.optimiser.worst_case_evaluations}};
-  j["nlopt"] = nullptr;   // no NLopt reference in this build
-  j["parity"] = nullptr;
+  if (r.nlopt) {
+    const NloptFigures& n = *r.nlopt;
+    j["nlopt"] = {{"algorithm", n.algorithm},
+                  {"result", n.result},
+                  {"feasible", n.feasible},
+                  {"path_length", figure(n.path_length)},
+                  {"min_clearance", figure(n.min_clearance)},
+                  {"rho", rho_table(n.rho)},
+                  {"evaluations", n.evaluations},
+                  {"time_us", figure(n.time_us)}};
+    j["parity"] = {{"relative_gap", figure(r.parity_gap)}};
+  } else {
+    j["nlopt"] = nullptr;  // no NLopt reference in this build, or nothing it could run on
+    j["parity"] = nullptr;
+  }
   j["timing"] = {{"plan_us", figure(r.timing.plan_us)},
                  {"repeats", r.timing.repeats},
                  {"budget_us", figure(r.timing.budget_us)},

@@ -61,6 +61,18 @@ struct Check {
 
 using RhoTable = std::vector<std::vector<double>>;  // one row per window, one entry per joint
 
+// The NLopt reference on the same discretised problem (builds with SIDESTEP_WITH_NLOPT).
+struct NloptFigures {
+  std::string algorithm = "LD_SLSQP";
+  std::string result;                  // NLopt's result code ("XTOL_REACHED", ...; "NOT_RUN")
+  bool feasible = false;               // re-checked on every sample, whatever NLopt reported
+  std::optional<double> path_length;   // whole trajectory, full grid
+  std::optional<double> min_clearance; // empty when there is no obstacle
+  RhoTable rho;
+  int evaluations = 0;
+  double time_us = 0.0;
+};
+
 struct RunResults {
   std::string scenario;  // scenario name
   std::string status;    // the plan's sidestep::Status as a string: "ok", ...
@@ -77,6 +89,9 @@ struct RunResults {
   RhoTable rho;
   std::optional<RhoTable> uniform_rho;  // null when no baseline is feasible
   OptimiserStats optimiser;
+  std::optional<NloptFigures> nlopt;  // null in builds without NLopt or when it was not run
+  // (optimised - nlopt) / nlopt when both are feasible; written only when nlopt is present.
+  std::optional<double> parity_gap;
   Timing timing;
   Peaks peaks;  // of the executed trajectory
   std::vector<Check> checks;

@@ -452,8 +452,21 @@ TEST(host_sim_cli, run_paper_like_writes_report_and_trajectory) {
   ASSERT_TRUE(report.at("path_length").at("uniform").is_number());
   EXPECT_GE(report.at("path_length").at("uniform").get<double>(), optimised);
   EXPECT_GE(report.at("min_clearance").at("uniform").get<double>(), 0.1);
-  EXPECT_TRUE(report.at("nlopt").is_null());
-  EXPECT_TRUE(report.at("parity").is_null());
+  // nlopt and parity are null in builds without the NLopt reference.
+  if (report.at("nlopt").is_null()) {
+    EXPECT_TRUE(report.at("parity").is_null());
+  } else {
+    const json& n = report.at("nlopt");
+    EXPECT_EQ(n.at("algorithm"), "LD_SLSQP");
+    EXPECT_TRUE(n.at("feasible").get<bool>()) << n.dump();
+    EXPECT_GE(n.at("path_length").get<double>(), reference.at("optimised").get<double>() - 1e-5);
+    EXPECT_GE(n.at("min_clearance").get<double>(), 0.1);
+    EXPECT_EQ(n.at("rho").size(), report.at("windows").size());
+    EXPECT_GT(n.at("evaluations").get<int>(), 0);
+    const double gap = report.at("parity").at("relative_gap").get<double>();
+    EXPECT_NEAR(gap, (optimised - n.at("path_length").get<double>()) / n.at("path_length").get<double>(),
+                1e-12);
+  }
   EXPECT_TRUE(report.at("reference_gap").is_number());
   EXPECT_GE(report.at("windows").size(), 1u);
   EXPECT_EQ(report.at("rho").size(), report.at("windows").size());
