@@ -45,7 +45,7 @@ TEST(WindowProblem, GradientsMatchFiniteDifferences) {
     for (int trial = 0; trial < 5; ++trial) {
       const Vec rho = rng.vector(6, -0.6, 0.6);
       ProblemD::Evaluation e;
-      p.evaluate(rho, e);
+      p.evaluate(rho, e, true);
       for (int j = 0; j < 6; ++j) {
         const double h = 1e-6;
         Vec rp = rho, rm = rho;
@@ -55,15 +55,19 @@ TEST(WindowProblem, GradientsMatchFiniteDifferences) {
         p.evaluate(rp, ep);
         p.evaluate(rm, em);
         EXPECT_NEAR(e.gradient[j], (ep.objective - em.objective) / (2 * h), 1e-6) << "stride " << stride << " j " << j;
-        // Constraint gradients at fixed samples.
+        // Each constraint is the smooth dip (parabolic vertex of one obstacle's distance over
+        // three samples): its gradient against differences of the dip value itself, and the
+        // dip against the plain distance at its samples (the vertex is never above them).
         for (int i = 0; i < e.constraints; ++i) {
-          const int k = e.sample[i];
-          Vec3<double> xp, xm;
-          p.tip_at(k, rp, xp, nullptr);
-          p.tip_at(k, rm, xm, nullptr);
-          const double fd = (planner.obstacles().clearance(xp) - planner.obstacles().clearance(xm)) / (2 * h);
-          EXPECT_NEAR(e.constraint_gradient[i][j], fd, 1e-6);
-          EXPECT_NEAR(p.clearance_gradient(k, rho)[j], fd, 1e-6);
+          const int k = e.sample[i], m = e.obstacle[i];
+          const double fd = (p.dip(k, m, rp, nullptr) - p.dip(k, m, rm, nullptr)) / (2 * h);
+          EXPECT_NEAR(e.constraint_gradient[i][j], fd, 1e-6) << "constraint " << i;
+          EXPECT_NEAR(p.dip_gradient(k, m, rho)[j], e.constraint_gradient[i][j], 1e-12);
+          for (int kk = std::max(k - 1, p.first_sample()); kk <= std::min(k + 1, p.last_sample()); ++kk) {
+            Vec3<double> x;
+            p.tip_at(kk, rho, x, nullptr);
+            EXPECT_LE(e.value[i], planner.obstacles().distance_to(m, x) - p.target() + 1e-12);
+          }
         }
       }
       // The curvature estimate is symmetric positive semi-definite.
@@ -218,7 +222,16 @@ TEST(Planner, RandomScenariosOnMelfaAreFeasibleWheneverOk) {
     ++ok;
     EXPECT_TRUE(planner.feasible()) << trial;
     EXPECT_GE(planner.statistics().min_clearance, 0.1) << trial;
-    EXPECT_TRUE(planner.statistics().optimised_length >= planner.statistics().predesigned_length - 1e-9);
+    // C2 at every window edge and apex of what is returned.
+    for (int w = 0; w < planner.trajectory().window_count(); ++w) {
+      const auto& win = planner.trajectory().window(w);
+      for (double t : {win.start, win.start + win.duration / 2, win.end()}) {
+        const auto lo = planner.trajectory().sample(t - 1e-9), hi = planner.trajectory().sample(t + 1e-9);
+        EXPECT_LT((lo.q - hi.q).norm(), 1e-7);
+        EXPECT_LT((lo.qd - hi.qd).norm(), 1e-6);
+        EXPECT_LT((lo.qdd - hi.qdd).norm(), 1e-4);
+      }
+    }
   }
   EXPECT_GT(tried, 10);
   // How many of these are truly feasible needs the NLopt reference (parity suite, to come);

@@ -101,6 +101,15 @@ class ObstacleSet {
     return (x - o.center).norm() - o.bounding_radius();
   }
 
+  // Signed distance to obstacle i and its gradient (the outward normal; +z at the centre).
+  ClearanceValue<Scalar> distance_gradient(int i, const Vec3<Scalar>& x) const {
+    const Obstacle<Scalar>& o = obstacles_[i];
+    const Vec3<Scalar> r = x - o.center;
+    const Scalar len = r.norm();
+    return {len - o.bounding_radius(),
+            len > Scalar(0) ? Vec3<Scalar>(r / len) : Vec3<Scalar>::UnitZ(), i};
+  }
+
   // Least signed distance to any obstacle (+infinity for an empty set).
   Scalar clearance(const Vec3<Scalar>& x) const {
     Scalar best = std::numeric_limits<Scalar>::infinity();

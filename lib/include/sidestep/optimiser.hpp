@@ -49,44 +49,60 @@ class WindowOptimiser {
 
   // Optimises window w of problem p (already set up). hazard_sample: the pre-designed path's
   // least-clearance sample in this window, used to aim the starting points.
+  //
+  // Budgeted multi-start: every start is first probed for a few iterations; only the most
+  // promising ones (lowest objective plus violation) are then run to convergence. Local minima
+  // differ by up to ~10 % here, and which basin a start is in shows after a handful of steps.
   static Result run(Problem& p, const ObstacleSet<Scalar, MaxObstacles>& obstacles,
                     int hazard_sample, const PlannerSettings<Scalar>& s, Budget& budget) {
     Result best;
     const int n = p.joints();
     best.rho = Vector::Zero(n);
-    Vector starts[kMaxStarts];
-    const int count = starting_points(p, obstacles, hazard_sample, s, starts);
+    Vector rho[kMaxStarts];
+    Scalar score[kMaxStarts];
+    bool finished[kMaxStarts] = {};
+    const int count = starting_points(p, obstacles, hazard_sample, s, rho);
     for (int i = 0; i < count; ++i) {
+      if (budget.evaluations_left <= 0) {
+        best.hit_evaluation_limit = true;
+        return best;
+      }
+      ++budget.starts;
+      p.clear_pins();
+      const Descent d = descend(p, s, budget, rho[i], best, s.probe_iterations);
+      score[i] = d.objective + Scalar(100) * d.violation;
+      if (d.converged) {  // already at its minimum: check it now (anytime-feasible)
+        finish(p, s, budget, rho[i], best);
+        finished[i] = true;
+      }
+    }
+    for (int f = 0; f < s.finalists; ++f) {
+      int pick = -1;
+      for (int i = 0; i < count; ++i)
+        if (!finished[i] && (pick < 0 || score[i] < score[pick])) pick = i;
+      if (pick < 0) break;
+      finished[pick] = true;
       if (budget.evaluations_left <= 0) {
         best.hit_evaluation_limit = true;
         break;
       }
-      ++budget.starts;
-      const bool feasible_before = best.feasible;
       p.clear_pins();
-      Vector rho = starts[i];
-      for (int repair = 0; repair <= s.max_repairs; ++repair) {
-        descend(p, s, budget, rho, best);
-        const WindowCheck<Scalar> check = p.verify(rho);
-        ++budget.verifications;
-        if (check.feasible) {
-          consider(p, s, rho, check, best);
-          break;
-        }
-        // The coarse grid missed a violation: pin the worst full-grid sample and descend again.
-        if (!p.pin(check.worst_sample)) break;
-      }
-      if (best.feasible && !feasible_before) ++budget.feasible_starts;
+      descend(p, s, budget, rho[pick], best, s.max_iterations);
+      finish(p, s, budget, rho[pick], best);
     }
     return best;
   }
 
   // Worst-case coarse evaluations of one window: known before plan() runs.
   static int worst_case_evaluations(const PlannerSettings<Scalar>& s) {
-    return s.max_starts * (1 + s.max_repairs) * (1 + s.max_iterations * kLineSearch);
+    // Each descent: one evaluation, then per iteration the line search plus one correction.
+    const int descent = 1 + s.max_iterations * (kLineSearch + 1);
+    const int probe = 1 + s.probe_iterations * (kLineSearch + 1);
+    return s.max_starts * (probe + s.max_repairs * descent) +
+           s.finalists * (1 + s.max_repairs) * descent;
   }
 
-  static constexpr int kMaxStarts = 8;
+  static constexpr int kMaxStarts = 16;
 
  private:
   static void consider(const Problem& p, const PlannerSettings<Scalar>& s, const Vector& rho,
@@ -101,6 +117,30 @@ class WindowOptimiser {
     best.min_clearance = check.min_clearance;
   }
 
+  // Full-grid check of a converged point; a violation the coarse grid missed is pinned as a
+  // permanent constraint and the descent repeated, at most max_repairs times.
+  static void finish(Problem& p, const PlannerSettings<Scalar>& s, Budget& budget, Vector& rho,
+                     Result& best) {
+    const bool feasible_before = best.feasible;
+    for (int repair = 0;; ++repair) {
+      const WindowCheck<Scalar> check = p.verify(rho);
+      ++budget.verifications;
+      if (check.feasible) {
+        consider(p, s, rho, check, best);
+        break;
+      }
+      if (repair >= s.max_repairs || !p.pin(check.worst_sample, check.worst_obstacle)) break;
+      descend(p, s, budget, rho, best, s.max_iterations);
+    }
+    if (best.feasible && !feasible_before) ++budget.feasible_starts;
+  }
+
+  struct Descent {
+    Scalar objective = Scalar(0);
+    Scalar violation = Scalar(0);
+    bool converged = false;
+  };
+
   static Scalar merit(const Evaluation& e, Scalar nu) { return e.objective + nu * e.violation(); }
 
   // SQP descent from rho (updated in place). The metric starts as the Gauss-Newton curvature of
@@ -108,14 +148,15 @@ class WindowOptimiser {
   // (Powell's damping keeps it positive definite), which brings in the curvature of the
   // clearance constraints that bends the path around the obstacle. Stops on the step tolerance,
   // the iteration cap or the evaluation budget.
-  static void descend(const Problem& p, const PlannerSettings<Scalar>& s, Budget& budget,
-                      Vector& rho, Result& best) {
+  static Descent descend(const Problem& p, const PlannerSettings<Scalar>& s, Budget& budget,
+                         Vector& rho, Result& best, int max_iterations) {
     using Matrix = typename Qp::Matrix;
     const int n = p.joints();
     Evaluation e, trial;
     rho = p.clamp(rho);
-    if (!spend(budget)) return;
-    p.evaluate(rho, e);
+    Descent out;
+    if (!spend(budget)) return out;
+    p.evaluate(rho, e, true);
     Matrix H = e.curvature;
     const Scalar reg = Scalar(1e-6) * (H.trace() / Scalar(n)) + Scalar(1e-12);
     H.diagonal().array() += reg;
@@ -123,7 +164,10 @@ class WindowOptimiser {
     Scalar radius = s.rho_max / Scalar(4);  // trust region on the step, rho units
     Scalar mu[kMaxActiveConstraints];
     Scalar b[kMaxActiveConstraints];
-    for (int it = 0; it < s.max_iterations; ++it) {
+    int flat = 0;
+    // A violation of the internal target below a tenth of its margin above a is still safe.
+    const Scalar slack = Scalar(0.1) * (p.target() - s.clearance);
+    for (int it = 0; it < max_iterations; ++it) {
       ++budget.iterations;
       const Vector lo = (p.lower() - rho).cwiseMax(Vector::Constant(n, -radius));
       const Vector hi = (p.upper() - rho).cwiseMin(Vector::Constant(n, radius));
@@ -134,7 +178,7 @@ class WindowOptimiser {
       for (int i = 0; i < e.constraints; ++i) mu_max = std::max(mu_max, mu[i]);
       if (Scalar(2) * mu_max > nu) nu = Scalar(2) * mu_max;
       const Scalar step = d.cwiseAbs().maxCoeff();
-      if (step <= s.step_tolerance && e.violation() <= Scalar(0)) return;
+      if (step <= s.step_tolerance && e.violation() <= slack) return done(e, true);
       const Scalar slope = e.gradient.dot(d) - nu * e.violation();
       const Scalar m0 = merit(e, nu);
       Scalar alpha = Scalar(1);
@@ -143,25 +187,41 @@ class WindowOptimiser {
       for (int ls = 0; ls < kLineSearch; ++ls) {
         if (!spend(budget)) {
           best.hit_evaluation_limit = true;
-          return;
+          return done(e, false);
         }
         candidate = p.clamp(rho + alpha * d);
         p.evaluate(candidate, trial);
-        // Armijo on the l1 merit, or a filter-style acceptance that lets the iterate slide along
-        // the curved clearance boundary (the Maratos effect otherwise halves every step):
-        // objective down while the violation stays tiny.
-        const Scalar small = Scalar(1e-6) * p.target();
-        const bool filter_ok = trial.objective < e.objective &&
-                               trial.violation() <= std::max(small, e.violation());
-        if (filter_ok || merit(trial, nu) <= m0 + Scalar(1e-4) * alpha * std::min(slope, Scalar(0))) {
+        if (acceptable(p, e, trial, nu, m0, alpha, slope)) {
           accepted = true;
           break;
+        }
+        if (ls == 0 && e.constraints > 0) {
+          // Second-order correction (against the Maratos effect): the full step was refused
+          // because the curved clearance moved away from its linearisation. Re-solve with each
+          // constraint's value at the trial point, i.e. c(x + d) + grad c . (d' - d) >= 0.
+          for (int i = 0; i < e.constraints; ++i)
+            b[i] = -p.dip(e.sample[i], e.obstacle[i], candidate, nullptr) +
+                   e.constraint_gradient[i].dot(d);
+          Vector dc;
+          Scalar mu_c[kMaxActiveConstraints];
+          Qp::solve(H, e.gradient, lo, hi, e.constraint_gradient, b, e.constraints, dc, mu_c);
+          if (!spend(budget)) {
+            best.hit_evaluation_limit = true;
+            return done(e, false);
+          }
+          const Vector corrected = p.clamp(rho + dc);
+          p.evaluate(corrected, trial);
+          if (acceptable(p, e, trial, nu, m0, Scalar(1), slope)) {
+            candidate = corrected;
+            accepted = true;
+            break;
+          }
         }
         alpha *= Scalar(0.5);
       }
       if (!accepted) {
         radius = step * Scalar(0.25);
-        if (radius <= s.step_tolerance) return;
+        if (radius <= s.step_tolerance) return done(e, true);
         continue;
       }
       // Lagrangian gradient change over the step, with the old constraints' multipliers.
@@ -169,15 +229,49 @@ class WindowOptimiser {
       Vector yk = trial.gradient - e.gradient;
       for (int i = 0; i < e.constraints; ++i)
         if (mu[i] > Scalar(0))
-          yk -= mu[i] * (p.clearance_gradient(e.sample[i], candidate) - e.constraint_gradient[i]);
+          yk -= mu[i] * (p.dip_gradient(e.sample[i], e.obstacle[i], candidate) -
+                         e.constraint_gradient[i]);
       bfgs_update(H, sk, yk);
       rho = candidate;
+      const Scalar decrease = m0 - merit(trial, nu);
       e = trial;
-      if (alpha == Scalar(1) && step >= radius * Scalar(0.99)) radius *= Scalar(2);
+      // Converged when a feasible iterate stops paying: the objective moves by less than the
+      // tolerance (metres of path) twice running.
+      if (e.violation() <= slack && decrease < s.objective_tolerance) {
+        if (++flat >= 2) return done(e, true);
+      } else {
+        flat = 0;
+      }
+      // Trust region: a shortened step says the model is trusted only that far; a full step at
+      // the boundary says it may be trusted further.
+      if (alpha < Scalar(1)) {
+        radius = alpha * step;
+      } else if (step >= radius * Scalar(0.99)) {
+        radius *= Scalar(2);
+      }
       if (radius > s.rho_max) radius = s.rho_max;
-      if (alpha * step <= s.step_tolerance && e.violation() <= Scalar(0)) return;
+      if (alpha * step <= s.step_tolerance && e.violation() <= slack) return done(e, true);
     }
-    best.hit_iteration_limit = true;
+    if (max_iterations >= s.max_iterations) best.hit_iteration_limit = true;
+    return done(e, false);
+  }
+
+  static Descent done(const Evaluation& e, bool converged) {
+    Descent d;
+    d.objective = e.objective;
+    d.violation = e.violation();
+    d.converged = converged;
+    return d;
+  }
+
+  // Armijo on the l1 merit, or a filter-style acceptance that lets the iterate slide along the
+  // curved clearance boundary: objective down while the violation stays tiny.
+  static bool acceptable(const Problem& p, const Evaluation& e, const Evaluation& trial, Scalar nu,
+                         Scalar m0, Scalar alpha, Scalar slope) {
+    const Scalar small = Scalar(1e-6) * p.target();
+    if (trial.objective < e.objective && trial.violation() <= std::max(small, e.violation()))
+      return true;
+    return merit(trial, nu) <= m0 + Scalar(1e-4) * alpha * std::min(slope, Scalar(0));
   }
 
   // Damped BFGS (Powell): y is blended towards H s so that s^T y >= 0.2 s^T H s.
@@ -204,8 +298,9 @@ class WindowOptimiser {
   }
 
   // Starting points aimed to pass the obstacle on different sides: at the hazard's least-clearance
-  // sample, the tip is asked to sit at the clearance shell in a direction e perpendicular to the
-  // path, and rho is the regularised least-squares answer to that linearised request.
+  // sample, the tip is asked to move in a direction e perpendicular to the path until it is clear
+  // of every obstacle's clearance shell, and rho is the regularised least-squares answer to that
+  // linearised request. Then the pre-designed point, then seeded random points.
   static int starting_points(const Problem& p, const ObstacleSet<Scalar, MaxObstacles>& obstacles,
                              int hazard_sample, const PlannerSettings<Scalar>& s,
                              Vector* starts) {
@@ -225,14 +320,12 @@ class WindowOptimiser {
       starts[0] = zero;
       return 1;
     }
-    const Obstacle<Scalar>& o = obstacles[c.obstacle];
     Vec3<Scalar> tangent = xn - x;
     if (tangent.norm() > Scalar(0)) tangent.normalize();
     Vec3<Scalar> normal = c.gradient - tangent * tangent.dot(c.gradient);
     if (!(normal.norm() > Scalar(1e-6))) normal = tangent.unitOrthogonal();
     normal.normalize();
     const Vec3<Scalar> binormal = tangent.cross(normal);
-    const Scalar r = o.bounding_radius() + p.target();
     const Scalar h = Scalar(0.7071067811865476);
     const Vec3<Scalar> dirs[6] = {normal, binormal, -binormal, h * (normal + binormal),
                                   h * (normal - binormal), -normal};
@@ -244,11 +337,33 @@ class WindowOptimiser {
     const Eigen::LLT<decltype(N)> llt(N);
     int count = 0;
     for (int i = 0; i < 6 && count < max - 1; ++i) {
-      const Vec3<Scalar> delta = o.center + r * dirs[i] - x;
+      // Move along the direction until clear of every obstacle's shell (the union of shells
+      // matters when obstacles sit close together).
+      Scalar reach = Scalar(0);
+      for (int m = 0; m < obstacles.size(); ++m) {
+        const Vec3<Scalar> rel = x - obstacles[m].center;
+        const Scalar R = obstacles[m].bounding_radius() + p.target();
+        const Scalar bq = rel.dot(dirs[i]), cq = rel.squaredNorm() - R * R;
+        const Scalar disc = bq * bq - cq;
+        if (disc > Scalar(0)) reach = std::max(reach, -bq + std::sqrt(disc));
+      }
+      const Vec3<Scalar> delta = reach * dirs[i];
       Vector rho = llt.solve(G.transpose() * delta);
       starts[count++] = p.clamp(rho);
     }
     starts[count++] = zero;  // the pre-designed path itself: the SQP pushes it out
+    // The rest: seeded pseudo-random points in the inner half of the box. Aimed starts cover the
+    // obvious sides; with obstacles close together the best basin is often none of those.
+    std::uint32_t state = 12345u;  // fixed seed: plan() is deterministic
+    while (count < max) {
+      Vector r(n);
+      for (int j = 0; j < n; ++j) {
+        state = state * 1664525u + 1013904223u;
+        const Scalar u = Scalar(state >> 8) / Scalar(1u << 24);
+        r[j] = Scalar(0.5) * (p.lower()[j] + u * (p.upper()[j] - p.lower()[j]));
+      }
+      starts[count++] = r;
+    }
     return count;
   }
 };

@@ -38,7 +38,9 @@ class Planner {
         !(s.window > Scalar(0)) || !std::isfinite(s.rho_max) || !(s.rho_max > Scalar(0)) ||
         !std::isfinite(s.joint_motion_weight) || s.joint_motion_weight < Scalar(0) ||
         s.samples < 2 || s.coarse_stride < 1 || s.max_starts < 1 || s.max_iterations < 0 ||
-        s.max_evaluations < 0 || s.max_repairs < 0 || !(s.step_tolerance > Scalar(0)))
+        s.probe_iterations < 0 || s.finalists < 0 ||
+        s.max_evaluations < 0 || s.max_repairs < 0 || !(s.step_tolerance > Scalar(0)) ||
+        !(s.objective_tolerance >= Scalar(0)))
       return Status::invalid_value;
     const Status m = obstacles_.set_model(s.ellipsoid_model);
     if (m != Status::ok) return m;
@@ -108,7 +110,7 @@ class Planner {
   // check; it is far below any length the user can see.
   static Scalar margin() {
     const Scalar m = Scalar(64) * std::numeric_limits<Scalar>::epsilon();
-    return m > Scalar(1e-9) ? m : Scalar(1e-9);
+    return m > Scalar(1e-7) ? m : Scalar(1e-7);
   }
 
  private:

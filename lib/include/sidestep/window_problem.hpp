@@ -43,6 +43,7 @@ struct WindowEvaluation {
   int constraints = 0;
   Scalar value[kMaxActiveConstraints] = {};           // clearance - target (>= 0 is feasible)
   int sample[kMaxActiveConstraints] = {};             // full-grid index of each constraint
+  int obstacle[kMaxActiveConstraints] = {};           // the obstacle it keeps away from
   Vector constraint_gradient[kMaxActiveConstraints];  // d value / d rho
   Scalar violation() const {  // sum of constraint violations (the merit's penalty term)
     Scalar v = Scalar(0);
@@ -58,6 +59,7 @@ struct WindowCheck {
   Scalar length = Scalar(0);         // path length over the window's segments, full grid
   Scalar min_clearance = Scalar(0);  // least clearance over the window's samples
   int worst_sample = -1;             // least-clearance sample
+  int worst_obstacle = -1;           // and the obstacle closest there
 };
 
 template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
@@ -107,11 +109,13 @@ class WindowProblem {
   Scalar target() const { return target_; }
 
   // Pins a full-grid sample as a permanent constraint (after a failed check). False when full.
-  bool pin(int k) {
+  bool pin(int k, int m) {
     for (int i = 0; i < pinned_; ++i)
-      if (pinned_sample_[i] == k) return true;
+      if (pinned_sample_[i] == k && pinned_obstacle_[i] == m) return true;
     if (pinned_ >= kMaxPinned) return false;
-    pinned_sample_[pinned_++] = k;
+    pinned_sample_[pinned_] = k;
+    pinned_obstacle_[pinned_] = m;
+    ++pinned_;
     return true;
   }
   void clear_pins() { pinned_ = 0; }
@@ -133,16 +137,60 @@ class WindowProblem {
     for (int j = 0; j < q.size(); ++j) G->col(j) *= scale_[j] * b;
   }
 
-  // d clearance / d rho at full-grid sample k (for the Lagrangian's gradient at a new point).
-  Vector clearance_gradient(int k, const Vector& rho) const {
-    Vec3<Scalar> x;
-    PositionJacobian<Scalar, MaxJoints> g(3, joints());
-    tip_at(k, rho, x, &g);
-    return g.transpose() * obstacles_->clearance_gradient(x).gradient;
+  // The clearance constraint of the dip around full-grid sample k, as a smooth function of rho:
+  // the vertex of the parabola through samples k-1, k, k+1 (the continuous-time minimum between
+  // samples), with its exact gradient. The lowest sample of a dip jumps from sample to sample as
+  // rho changes, so constraining one sample is only piecewise smooth and stalls an SQP; the
+  // vertex moves smoothly, and it is never above the lowest of the three samples, so keeping it
+  // at the target keeps every sample there too.
+  Scalar dip(int k, int m, const Vector& rho, Vector* gradient) const {
+    const int n = joints();
+    Scalar c[3];
+    Vector g[3];
+    int count = 0;
+    for (int o = -1; o <= 1; ++o) {
+      const int kk = k + o;
+      if (kk < first_ || kk > last_) continue;
+      Vec3<Scalar> x;
+      PositionJacobian<Scalar, MaxJoints> G(3, n);
+      tip_at(kk, rho, x, gradient ? &G : nullptr);
+      const ClearanceValue<Scalar> cv = obstacles_->distance_gradient(m, x);
+      c[count] = cv.distance - target_;
+      if (gradient) g[count] = G.transpose() * cv.gradient;
+      ++count;
+    }
+    if (count == 3) {
+      const Scalar den = c[0] - Scalar(2) * c[1] + c[2];
+      const Scalar num = c[2] - c[0];
+      // Only a convex dip whose vertex lies between the outer samples is interpolated.
+      if (den > Scalar(0) && std::abs(num) < Scalar(2) * den) {
+        const Scalar v = c[1] - num * num / (Scalar(8) * den);
+        if (gradient) {
+          const Vector dnum = g[2] - g[0];
+          const Vector dden = g[0] - Scalar(2) * g[1] + g[2];
+          *gradient = g[1] - (Scalar(2) * num * den * dnum - num * num * dden) /
+                                 (Scalar(8) * den * den);
+        }
+        return v;
+      }
+    }
+    int best = 0;  // otherwise the lowest sample itself
+    for (int i = 1; i < count; ++i)
+      if (c[i] < c[best]) best = i;
+    if (gradient) *gradient = g[best];
+    return c[best];
+  }
+
+  Vector dip_gradient(int k, int m, const Vector& rho) const {
+    Vector g;
+    dip(k, m, rho, &g);
+    return g;
   }
 
   // Objective, gradient, curvature and linearised constraints on the coarse grid.
-  void evaluate(const Vector& rho, Evaluation& e) const {
+  // with_curvature: also the Gauss-Newton curvature (as costly as the gradient; the optimiser
+  // needs it once per descent, BFGS refines it from there).
+  void evaluate(const Vector& rho, Evaluation& e, bool with_curvature = false) const {
     const int n = joints();
     e.gradient.setZero(n);
     e.curvature.setZero(n, n);
@@ -152,26 +200,35 @@ class WindowProblem {
     PositionJacobian<Scalar, MaxJoints> prev_g = PositionJacobian<Scalar, MaxJoints>::Zero(3, n);
     PositionJacobian<Scalar, MaxJoints> g(3, n);
     Vec3<Scalar> x;
-    // Coarse clearance history for local-minimum detection: (c[k-2], c[k-1]) and their samples.
-    Scalar c_prev2 = std::numeric_limits<Scalar>::infinity(), c_prev = c_prev2;
+    // Coarse distance history per obstacle for local-minimum detection: c[k-2], c[k-1]. Each
+    // obstacle has its own dips: where two obstacles' distances cross, the least of them has a
+    // kink that no smooth model follows, while each distance alone is smooth.
+    const int m_count = obstacles_->size();
+    Scalar c_prev2[static_cast<std::size_t>(MaxObstacles)], c_prev[static_cast<std::size_t>(MaxObstacles)];
+    for (int m = 0; m < m_count; ++m) c_prev2[m] = c_prev[m] = std::numeric_limits<Scalar>::infinity();
     int k_prev = -1;
     Candidates cand;
     for (int k = first_;; k += stride_) {
       if (k > last_) k = last_;
       tip_at(k, rho, x, &g);
-      accumulate_segment(x - prev_x, g - prev_g, length, e);
+      accumulate_segment(x - prev_x, g - prev_g, length, e, with_curvature);
       prev_x = x;
       prev_g = g;
-      const Scalar c = obstacles_->clearance(x) - target_;
-      if (k_prev >= 0 && c_prev <= c && c_prev <= c_prev2) cand.add(k_prev, c_prev, c_prev2, c);
-      c_prev2 = c_prev;
-      c_prev = c;
+      for (int m = 0; m < m_count; ++m) {
+        const Scalar c = obstacles_->distance_to(m, x) - target_;
+        if (k_prev >= 0 && c_prev[m] <= c && c_prev[m] <= c_prev2[m])
+          cand.add(k_prev, m, c_prev[m], c_prev2[m], c);
+        c_prev2[m] = c_prev[m];
+        c_prev[m] = c;
+      }
       k_prev = k;
       if (k == last_) break;
     }
     // The last coarse sample is a candidate when clearance still falls towards the window end.
-    if (c_prev <= c_prev2) cand.add(k_prev, c_prev, c_prev2, std::numeric_limits<Scalar>::infinity());
-    accumulate_segment(after_ - prev_x, -prev_g, length, e);
+    for (int m = 0; m < m_count; ++m)
+      if (c_prev[m] <= c_prev2[m])
+        cand.add(k_prev, m, c_prev[m], c_prev2[m], std::numeric_limits<Scalar>::infinity());
+    accumulate_segment(after_ - prev_x, -prev_g, length, e, with_curvature);
     e.objective = length - base_length_;
     const Vector amp = scale_.cwiseProduct(rho);
     // Not amp.squaredNorm(): arm-none-eabi-g++ 12 -O2 flags that as maybe-uninitialized (a false
@@ -180,8 +237,9 @@ class WindowProblem {
     e.gradient += Scalar(2) * lambda_ * scale_.cwiseProduct(amp);
     e.curvature.diagonal() += Scalar(2) * lambda_ * scale_.cwiseProduct(scale_);
     // Refine every candidate minimum on the full grid, then add the pinned samples.
-    for (int i = 0; i < cand.count; ++i) add_constraint(refine(cand, i, rho), rho, e);
-    for (int i = 0; i < pinned_; ++i) add_constraint(pinned_sample_[i], rho, e);
+    for (int i = 0; i < cand.count; ++i)
+      add_constraint(refine(cand, i, rho), cand.obstacle[i], rho, e);
+    for (int i = 0; i < pinned_; ++i) add_constraint(pinned_sample_[i], pinned_obstacle_[i], rho, e);
   }
 
   // Full-grid check of window w at rho: clearance >= a at every sample (joint limits hold by the
@@ -194,10 +252,11 @@ class WindowProblem {
       tip_at(k, rho, x, nullptr);
       out.length += (x - prev).norm();
       prev = x;
-      const Scalar c = obstacles_->clearance(x);
-      if (c < out.min_clearance) {
-        out.min_clearance = c;
+      const ClearanceValue<Scalar> c = obstacles_->clearance_gradient(x);
+      if (c.distance < out.min_clearance) {
+        out.min_clearance = c.distance;
         out.worst_sample = k;
+        out.worst_obstacle = c.obstacle;
       }
     }
     out.length += (after_ - prev).norm();
@@ -218,10 +277,11 @@ class WindowProblem {
   struct Candidates {
     int count = 0;
     int sample[kMaxActiveConstraints] = {};
+    int obstacle[kMaxActiveConstraints] = {};
     Scalar c[kMaxActiveConstraints] = {};
     Scalar left[kMaxActiveConstraints] = {};
     Scalar right[kMaxActiveConstraints] = {};
-    void add(int k, Scalar ck, Scalar cl, Scalar cr) {
+    void add(int k, int m, Scalar ck, Scalar cl, Scalar cr) {
       int slot = count;
       if (count == kMaxActiveConstraints - kMaxPinned) {  // full: replace the shallowest
         slot = 0;
@@ -232,6 +292,7 @@ class WindowProblem {
         ++count;
       }
       sample[slot] = k;
+      obstacle[slot] = m;
       c[slot] = ck;
       left[slot] = cl;
       right[slot] = cr;
@@ -239,12 +300,13 @@ class WindowProblem {
   };
 
   void accumulate_segment(const Vec3<Scalar>& d, const PositionJacobian<Scalar, MaxJoints>& dd,
-                          Scalar& length, Evaluation& e) const {
+                          Scalar& length, Evaluation& e, bool with_curvature) const {
     const Scalar len = d.norm();
     length += len;
     if (!(len > Scalar(0))) return;
     const Vec3<Scalar> u = d / len;
     e.gradient.noalias() += dd.transpose() * u;
+    if (!with_curvature) return;
     // Hessian of |d| is (I - u u^T) / |d|: the segment resists sideways change only.
     const PositionJacobian<Scalar, MaxJoints> side = dd - u * (u.transpose() * dd);
     e.curvature.noalias() += side.transpose() * side / len;
@@ -272,7 +334,7 @@ class WindowProblem {
     for (int kk = centre - 1; kk <= centre + 1; ++kk) {
       const int s = kk < first_ ? first_ : (kk > last_ ? last_ : kk);
       tip_at(s, rho, x, nullptr);
-      const Scalar cc = obstacles_->clearance(x);
+      const Scalar cc = obstacles_->distance_to(cand.obstacle[i], x);
       if (cc < best_c) {
         best_c = cc;
         best = s;
@@ -281,18 +343,14 @@ class WindowProblem {
     return best;
   }
 
-  void add_constraint(int k, const Vector& rho, Evaluation& e) const {
+  void add_constraint(int k, int m, const Vector& rho, Evaluation& e) const {
     for (int i = 0; i < e.constraints; ++i)
-      if (e.sample[i] == k) return;
+      if (e.sample[i] == k && e.obstacle[i] == m) return;
     if (e.constraints >= kMaxActiveConstraints) return;
-    Vec3<Scalar> x;
-    PositionJacobian<Scalar, MaxJoints> g(3, joints());
-    tip_at(k, rho, x, &g);
-    const ClearanceValue<Scalar> c = obstacles_->clearance_gradient(x);
     const int i = e.constraints++;
-    e.value[i] = c.distance - target_;
     e.sample[i] = k;
-    e.constraint_gradient[i] = g.transpose() * c.gradient;
+    e.obstacle[i] = m;
+    e.value[i] = dip(k, m, rho, &e.constraint_gradient[i]);
   }
 
   Scalar coarse_length(const Vector& rho) const {
@@ -350,6 +408,7 @@ class WindowProblem {
   Vec3<Scalar> before_ = Vec3<Scalar>::Zero(), after_ = Vec3<Scalar>::Zero();
   int pinned_ = 0;
   int pinned_sample_[kMaxPinned] = {};
+  int pinned_obstacle_[kMaxPinned] = {};
 };
 
 }  // namespace sidestep
