@@ -80,30 +80,38 @@ class Planner {
   // Installs amplitudes for window w (e.g. the baseline's) and re-checks the whole trajectory.
   void set_window_rho(int w, const Vector& rho) { trajectory_.set_rho(w, rho); }
 
-  // Length and least clearance of the current trajectory on the full grid.
-  void measure(Scalar& length, Scalar& min_clearance) const {
+  // Length, least clearance and joint-limit check of the current trajectory on the full grid.
+  struct Measurement {
+    Scalar length = Scalar(0);
+    Scalar min_clearance = Scalar(0);
+    bool within_limits = true;
+  };
+  Measurement measure() const {
     const SampleGrid<Scalar> grid{settings_.samples, trajectory_.duration()};
-    length = Scalar(0);
-    min_clearance = std::numeric_limits<Scalar>::infinity();
+    Measurement m;
+    m.min_clearance = std::numeric_limits<Scalar>::infinity();
     Vec3<Scalar> prev = Vec3<Scalar>::Zero();
     for (int k = 0; k < grid.samples; ++k) {
-      const Vec3<Scalar> x = tip_position(robot_, trajectory_.position(grid.time(k)));
-      if (k > 0) length += (x - prev).norm();
+      const Vector q = trajectory_.position(grid.time(k));
+      m.within_limits = m.within_limits && robot_.within_limits(q);
+      const Vec3<Scalar> x = tip_position(robot_, q);
+      if (k > 0) m.length += (x - prev).norm();
       prev = x;
       const Scalar c = obstacles_.clearance(x);
-      if (c < min_clearance) min_clearance = c;
+      if (c < m.min_clearance) m.min_clearance = c;
     }
+    return m;
+  }
+  void measure(Scalar& length, Scalar& min_clearance) const {
+    const Measurement m = measure();
+    length = m.length;
+    min_clearance = m.min_clearance;
   }
 
   // True when every sample keeps the clearance and the joint limits.
   bool feasible() const {
-    const SampleGrid<Scalar> grid{settings_.samples, trajectory_.duration()};
-    for (int k = 0; k < grid.samples; ++k) {
-      const Vector q = trajectory_.position(grid.time(k));
-      if (!robot_.within_limits(q)) return false;
-      if (obstacles_.clearance(tip_position(robot_, q)) < settings_.clearance) return false;
-    }
-    return true;
+    const Measurement m = measure();
+    return m.within_limits && m.min_clearance >= settings_.clearance;
   }
 
   // The internal clearance target sits this far above a, so rounding cannot fail the final
@@ -161,10 +169,12 @@ class Planner {
     stats_.optimiser = evaluation_limit  ? OptimiserStatus::evaluation_limit
                        : iteration_limit ? OptimiserStatus::iteration_limit
                                          : OptimiserStatus::converged;
-    measure(stats_.optimised_length, stats_.min_clearance);
-    if (!all_feasible) return Status::no_feasible_solution;
     // The last word: the whole trajectory, every sample, the user's clearance and the limits.
-    if (!(stats_.min_clearance >= settings_.clearance) || !feasible())
+    const Measurement m = measure();
+    stats_.optimised_length = m.length;
+    stats_.min_clearance = m.min_clearance;
+    if (!all_feasible) return Status::no_feasible_solution;
+    if (!m.within_limits || !(m.min_clearance >= settings_.clearance))
       return Status::no_feasible_solution;
     return Status::ok;
   }

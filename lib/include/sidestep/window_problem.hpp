@@ -238,7 +238,7 @@ class WindowProblem {
     e.curvature.diagonal() += Scalar(2) * lambda_ * scale_.cwiseProduct(scale_);
     // Refine every candidate minimum on the full grid, then add the pinned samples.
     for (int i = 0; i < cand.count; ++i)
-      add_constraint(refine(cand, i, rho), cand.obstacle[i], rho, e);
+      add_constraint(refine(cand, i), cand.obstacle[i], rho, e);
     for (int i = 0; i < pinned_; ++i) add_constraint(pinned_sample_[i], pinned_obstacle_[i], rho, e);
   }
 
@@ -312,9 +312,9 @@ class WindowProblem {
     e.curvature.noalias() += side.transpose() * side / len;
   }
 
-  // Full-grid sample of least clearance near coarse candidate i: the vertex of the parabola
-  // through the candidate and its coarse neighbours, then its full-grid neighbours.
-  int refine(const Candidates& cand, int i, const Vector& rho) const {
+  // Full-grid sample nearest the least distance around coarse candidate i: the vertex of the
+  // parabola through the candidate and its coarse neighbours.
+  int refine(const Candidates& cand, int i) const {
     const int k = cand.sample[i];
     if (stride_ == 1) return k;
     Scalar shift = Scalar(0);
@@ -327,20 +327,10 @@ class WindowProblem {
     } else if (std::isfinite(l)) {
       shift = Scalar(0.5);
     }
-    int centre = k + static_cast<int>(std::lround(shift * Scalar(stride_)));
-    int best = -1;
-    Scalar best_c = std::numeric_limits<Scalar>::infinity();
-    Vec3<Scalar> x;
-    for (int kk = centre - 1; kk <= centre + 1; ++kk) {
-      const int s = kk < first_ ? first_ : (kk > last_ ? last_ : kk);
-      tip_at(s, rho, x, nullptr);
-      const Scalar cc = obstacles_->distance_to(cand.obstacle[i], x);
-      if (cc < best_c) {
-        best_c = cc;
-        best = s;
-      }
-    }
-    return best;
+    // The dip model then looks at this sample and its two neighbours; the full-grid check
+    // after convergence catches a dip that slipped between coarse samples.
+    const int centre = k + static_cast<int>(std::lround(shift * Scalar(stride_)));
+    return centre < first_ ? first_ : (centre > last_ ? last_ : centre);
   }
 
   void add_constraint(int k, int m, const Vector& rho, Evaluation& e) const {
