@@ -9,7 +9,7 @@ target_include_directories(sidestep_host_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_link_libraries(sidestep_host_sim_core PUBLIC sidestep::sidestep nlohmann_json::nlohmann_json)
 target_compile_options(sidestep_host_sim_core PRIVATE ${SIDESTEP_WARNINGS})
 
-add_executable(host_sim main.cpp)
+add_executable(host_sim main.cpp header.cpp)
 target_link_libraries(host_sim PRIVATE sidestep_host_sim_core CLI11::CLI11)
 target_compile_options(host_sim PRIVATE ${SIDESTEP_WARNINGS})
 # The NLopt reference ("nlopt" and "parity" in report.json), when the build has it.

@@ -29,6 +29,10 @@
 #include "nlopt_reference.hpp"
 #endif
 
+namespace host_sim {
+int header_command(const std::string& path, const std::string& ns);  // header.cpp
+}  // namespace host_sim
+
 namespace {
 
 constexpr int kExitOk = 0;
@@ -452,6 +456,10 @@ int main(int argc, char** argv) {
   header->add_option("scenario", header_scenario, "Scenario file (JSON)")
       ->required()
       ->type_name("SCENARIO.json");
+  std::string header_namespace = "sidestep_scenario";
+  header->add_option("--namespace", header_namespace, "C++ namespace of the header's data")
+      ->capture_default_str()
+      ->type_name("NAME");
 
   try {
     app.parse(argc, argv);
@@ -464,7 +472,7 @@ int main(int argc, char** argv) {
   try {
     if (run->parsed()) return run_command(run_opt);
     if (batch->parsed()) return not_implemented("batch");
-    if (header->parsed()) return not_implemented("header");
+    if (header->parsed()) return host_sim::header_command(header_scenario, header_namespace);
   } catch (const std::exception& e) {
     std::cerr << "host_sim: " << e.what() << '\n';
     return kExitBadInput;

@@ -1,0 +1,362 @@
+// host_sim header SCENARIO.json: prints the scenario as a C++ header of constexpr data for the
+// firmware image, with the host's reference results (sidestep::Planner<double>, and <float> for
+// information) so that the target can compare its own plan against them.
+//
+// The header holds plain doubles, enums of the library and three small row structs; it includes
+// only library headers that do not allocate. Everything is in one namespace (default
+// sidestep_scenario). Numbers are printed with the fewest digits that read back to the same
+// double, so the target converts exactly what the host used (static_cast<float> for float).
+// The output is deterministic: the same scenario and library give the same bytes, so a
+// committed header can be checked by regenerating it and comparing.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <type_traits>
+
+#include "scenario.hpp"
+#include "sidestep/planner.hpp"
+
+namespace host_sim {
+namespace {
+
+// static_cast that is no cast at all when the types agree (-Wuseless-cast).
+template <typename To, typename From>
+To to(From v) {
+  if constexpr (std::is_same_v<To, From>) {
+    return v;
+  } else {
+    return static_cast<To>(v);
+  }
+}
+
+// Shortest decimal that reads back as v (%.17g at most); "kInf" / "-kInf" for infinities.
+std::string num(double v) {
+  if (std::isinf(v)) return v > 0 ? "kInf" : "-kInf";
+  char buf[40];
+  // Whole numbers as such ("1000.0", not "1e+03").
+  if (std::abs(v) < 1e15 && std::floor(v) == v) {
+    std::snprintf(buf, sizeof buf, "%.1f", v);
+    return buf;
+  }
+  for (int precision = 1; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  std::string s = buf;
+  // Keep it a floating-point literal: "2" -> "2.0" (exponents stay as they are).
+  if (s.find_first_of(".en") == std::string::npos) s += ".0";
+  return s;
+}
+
+std::string list(const double* v, int n) {
+  std::string s = "{";
+  for (int i = 0; i < n; ++i) s += (i ? ", " : "") + num(v[i]);
+  return s + "}";
+}
+
+std::string vec3(const Vec3d& v) {
+  const double a[3] = {v[0], v[1], v[2]};
+  return list(a, 3);
+}
+
+std::string joints(const JointVec& v) {
+  std::string s = "{";
+  for (int i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v[i]);
+  return s + "}";
+}
+
+// A C++ string literal (escapes quotes, backslashes and control characters).
+std::string literal(const std::string& text) {
+  std::string s = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      s += '\\';
+      s += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x\"\"", static_cast<unsigned>(c));
+      s += buf;
+    } else {
+      s += c;
+    }
+  }
+  return s + "\"";
+}
+
+// The description as comment lines of at most about 96 characters.
+std::string comment_block(const std::string& text, const std::string& prefix) {
+  std::string out, line;
+  std::istringstream words(text);
+  std::string w;
+  while (words >> w) {
+    if (!line.empty() && line.size() + 1 + w.size() > 96) {
+      out += prefix + line + "\n";
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + w;
+  }
+  if (!line.empty()) out += prefix + line + "\n";
+  return out;
+}
+
+sidestep::PlannerSettings<double> settings_of(const Scenario& s, sidestep::EllipsoidModel model) {
+  sidestep::PlannerSettings<double> p;
+  const Avoidance& a = s.avoidance;
+  p.clearance = a.clearance;
+  p.window = a.window;
+  p.samples = a.samples;
+  p.rho_max = a.rho_max;
+  p.amplitude = a.amplitude;
+  p.window_policy = a.window_policy == WindowPolicy::centred ? sidestep::WindowPolicy::centred
+                                                             : sidestep::WindowPolicy::on_entry;
+  p.ellipsoid_model = model;
+  p.joint_motion_weight = a.joint_motion_weight;
+  return p;
+}
+
+template <typename Scalar>
+sidestep::PlannerSettings<Scalar> cast_settings(const sidestep::PlannerSettings<double>& d) {
+  sidestep::PlannerSettings<Scalar> p;
+  p.clearance = to<Scalar>(d.clearance);
+  p.window = to<Scalar>(d.window);
+  p.samples = d.samples;
+  p.rho_max = to<Scalar>(d.rho_max);
+  p.amplitude = d.amplitude;
+  p.window_policy = d.window_policy;
+  p.ellipsoid_model = d.ellipsoid_model;
+  p.joint_motion_weight = to<Scalar>(d.joint_motion_weight);
+  return p;
+}
+
+// One plan of the scenario in Scalar, everything converted from the loaded doubles the way the
+// firmware converts the header's (static_cast).
+template <typename Scalar>
+struct Outcome {
+  sidestep::Status status = sidestep::Status::ok;  // of configure/add/plan, whichever failed
+  const char* stage = "plan";
+  std::unique_ptr<sidestep::Planner<Scalar>> planner;
+};
+
+template <typename Scalar>
+Outcome<Scalar> plan_in(const Scenario& s, sidestep::EllipsoidModel model) {
+  using P = sidestep::Planner<Scalar>;
+  Outcome<Scalar> out;
+  out.planner = std::make_unique<P>();
+  const RobotD& rd = s.robot.robot;
+  sidestep::DhJoint<Scalar> rows[kMaxJoints];
+  for (int i = 0; i < rd.joints(); ++i) {
+    const sidestep::DhJoint<double>& j = rd.joint(i);
+    rows[i] = {to<Scalar>(j.alpha), to<Scalar>(j.a),
+               to<Scalar>(j.d),     to<Scalar>(j.offset),
+               to<Scalar>(j.lower), to<Scalar>(j.upper)};
+  }
+  typename P::RobotType robot;
+  out.status = robot.configure(rd.convention(), rows, rd.joints(), rd.tool().cast<Scalar>());
+  out.stage = "robot";
+  if (out.status != sidestep::Status::ok) return out;
+  out.status = out.planner->configure(robot, cast_settings<Scalar>(settings_of(s, model)));
+  out.stage = "avoidance";
+  if (out.status != sidestep::Status::ok) return out;
+  out.stage = "obstacles";
+  for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
+    const ObstacleD& o = s.obstacles[i];
+    const sidestep::Vec3<Scalar> c = o.center.cast<Scalar>();
+    sidestep::Obstacle<Scalar> ob =
+        o.shape == sidestep::ObstacleShape::sphere
+            ? sidestep::Obstacle<Scalar>::sphere(c, to<Scalar>(o.semi_axes[0]))
+            : sidestep::Obstacle<Scalar>::ellipsoid(c, o.semi_axes.cast<Scalar>(),
+                                                    s.obstacle_rpy[i].cast<Scalar>());
+    ob.detected_at = to<Scalar>(o.detected_at);
+    out.status = out.planner->obstacles().add(ob);
+    if (out.status != sidestep::Status::ok) return out;
+  }
+  const typename P::Vector start = s.motion.start.cast<Scalar>();
+  const typename P::Vector goal = s.motion.goal.cast<Scalar>();
+  out.stage = "plan";
+  out.status = out.planner->plan(start, goal, to<Scalar>(s.motion.duration));
+  return out;
+}
+
+bool has_ellipsoid(const Scenario& s) {
+  for (const ObstacleD& o : s.obstacles)
+    if (o.shape == sidestep::ObstacleShape::ellipsoid) return true;
+  return false;
+}
+
+std::string status_name(sidestep::Status st) {
+  return std::string("sidestep::Status::") + sidestep::to_string(st);
+}
+
+template <typename Scalar>
+void print_results(std::ostream& h, const char* suffix, const Outcome<Scalar>& r) {
+  const auto& st = r.planner->statistics();
+  h << "inline constexpr sidestep::Status kStatus" << suffix << " = " << status_name(r.status)
+    << ";\n";
+  h << "inline constexpr double kPredesignedLength" << suffix << " = "
+    << num(to<double>(st.predesigned_length)) << ";  // m\n";
+  h << "inline constexpr double kPredesignedMinClearance" << suffix << " = "
+    << num(to<double>(st.predesigned_min_clearance)) << ";  // m\n";
+  h << "inline constexpr double kOptimisedLength" << suffix << " = "
+    << num(to<double>(st.optimised_length)) << ";  // m\n";
+  h << "inline constexpr double kMinClearance" << suffix << " = "
+    << num(to<double>(st.min_clearance)) << ";  // m\n";
+  h << "inline constexpr int kWindowCount" << suffix << " = "
+    << r.planner->trajectory().window_count() << ";\n";
+  h << "inline constexpr int kEvaluations" << suffix << " = " << st.evaluations << ";\n";
+  h << "inline constexpr int kIterations" << suffix << " = " << st.iterations << ";\n";
+  h << "inline constexpr int kStarts" << suffix << " = " << st.starts << ";\n";
+  h << "inline constexpr int kVerifications" << suffix << " = " << st.verifications << ";\n";
+}
+
+}  // namespace
+
+// Returns the exit status: 0 written, 2 bad input (one line on stderr).
+int header_command(const std::string& path, const std::string& ns) {
+  const LoadResult loaded = load_scenario(path);
+  if (!loaded) {
+    std::cerr << loaded.error << '\n';
+    return 2;
+  }
+  const Scenario& s = loaded.scenario;
+
+  // The same model rule as `run`: spheres are exact under either model.
+  sidestep::EllipsoidModel model = s.avoidance.ellipsoid_model;
+  if (model == sidestep::EllipsoidModel::exact && !has_ellipsoid(s))
+    model = sidestep::EllipsoidModel::bounding_sphere;
+
+  const Outcome<double> d = plan_in<double>(s, model);
+  if (d.status == sidestep::Status::unsupported && std::string(d.stage) == "avoidance") {
+    std::cerr << s.file << ": avoidance.ellipsoid_model: \"" << sidestep::to_string(model)
+              << "\" is not supported by this build of the library\n";
+    return 2;
+  }
+  if (d.status != sidestep::Status::ok && std::string(d.stage) != "plan") {
+    std::cerr << s.file << ": " << d.stage << ": rejected by the library: "
+              << sidestep::to_string(d.status) << '\n';
+    return 2;
+  }
+  const Outcome<float> f = plan_in<float>(s, model);
+
+  const RobotD& robot = s.robot.robot;
+  const int n = robot.joints();
+  std::ostringstream h;
+  h << "// Generated by `host_sim header` from " << s.file << ". Do not edit: regenerate.\n";
+  h << "//\n";
+  h << "// Scenario \"" << s.name << "\"";
+  if (!s.description.empty()) h << ":\n" << comment_block(s.description, "//   ");
+  else h << "\n";
+  h << "// Host reference: sidestep::Planner<double> (and <float>, for information) with the\n"
+       "// library's default capacities and budget settings, compiled by "
+#if defined(__clang__)
+       "clang "
+#elif defined(__GNUC__)
+       "g++ "
+#endif
+    << __VERSION__ << ".\n";
+  h << "#pragma once\n\n";
+  h << "#include <limits>\n\n";
+  h << "#include \"sidestep/obstacles.hpp\"\n";
+  h << "#include \"sidestep/robot.hpp\"\n";
+  h << "#include \"sidestep/settings.hpp\"\n";
+  h << "#include \"sidestep/status.hpp\"\n";
+  h << "#include \"sidestep/trajectory.hpp\"\n\n";
+  h << "namespace " << ns << " {\n\n";
+  h << "inline constexpr double kInf = std::numeric_limits<double>::infinity();\n\n";
+  h << "struct DhRow {\n  double alpha, a, d, offset, lower, upper;  // rad, m, m, rad, rad, rad\n};\n";
+  h << "struct ObstacleRow {\n"
+       "  sidestep::ObstacleShape shape;\n"
+       "  double center[3];     // m\n"
+       "  double semi_axes[3];  // m (a sphere: the radius three times)\n"
+       "  double rpy[3];        // rad, rotation = Rz(yaw) Ry(pitch) Rx(roll); zero for spheres\n"
+       "  double detected_at;   // s\n"
+       "};\n\n";
+
+  h << "inline constexpr const char* kName = " << literal(s.name) << ";\n\n";
+
+  h << "// Robot\n";
+  h << "inline constexpr const char* kRobotName = " << literal(s.robot.name) << ";\n";
+  h << "inline constexpr int kJoints = " << n << ";\n";
+  h << "inline constexpr sidestep::DhConvention kConvention = sidestep::DhConvention::"
+    << sidestep::to_string(robot.convention()) << ";\n";
+  h << "inline constexpr DhRow kDh[kJoints] = {\n";
+  for (int i = 0; i < n; ++i) {
+    const sidestep::DhJoint<double>& j = robot.joint(i);
+    const double row[6] = {j.alpha, j.a, j.d, j.offset, j.lower, j.upper};
+    h << "    " << list(row, 6) << ",\n";
+  }
+  h << "};\n";
+  h << "inline constexpr double kTool[3] = " << vec3(robot.tool()) << ";  // m, in the last frame\n\n";
+
+  h << "// Motion\n";
+  h << "inline constexpr double kStart[kJoints] = " << joints(s.motion.start) << ";  // rad\n";
+  h << "inline constexpr double kGoal[kJoints] = " << joints(s.motion.goal) << ";  // rad\n";
+  h << "inline constexpr double kDuration = " << num(s.motion.duration) << ";  // s\n";
+  h << "inline constexpr double kRateHz = " << num(s.rate_hz) << ";  // control.rate_hz\n\n";
+
+  h << "// Obstacles (kObstacles has one unused row when there are none)\n";
+  const int count = static_cast<int>(s.obstacles.size());
+  h << "inline constexpr int kObstacleCount = " << count << ";\n";
+  h << "inline constexpr ObstacleRow kObstacles[kObstacleCount > 0 ? kObstacleCount : 1] = {\n";
+  for (int i = 0; i < count; ++i) {
+    const ObstacleD& o = s.obstacles[static_cast<std::size_t>(i)];
+    h << "    {sidestep::ObstacleShape::"
+      << (o.shape == sidestep::ObstacleShape::sphere ? "sphere" : "ellipsoid") << ", "
+      << vec3(o.center) << ", " << vec3(o.semi_axes) << ", "
+      << vec3(s.obstacle_rpy[static_cast<std::size_t>(i)]) << ", " << num(o.detected_at)
+      << "},\n";
+  }
+  if (count == 0) h << "    {sidestep::ObstacleShape::sphere, {}, {}, {}, 0.0},\n";
+  h << "};\n\n";
+
+  const Avoidance& a = s.avoidance;
+  h << "// Avoidance settings (sidestep::PlannerSettings; the budget keeps the library defaults)\n";
+  h << "inline constexpr double kClearance = " << num(a.clearance) << ";  // a (m)\n";
+  h << "inline constexpr double kWindow = " << num(a.window) << ";  // T_w (s)\n";
+  h << "inline constexpr int kSamples = " << a.samples << ";  // N\n";
+  h << "inline constexpr double kRhoMax = " << num(a.rho_max) << ";\n";
+  h << "inline constexpr sidestep::Amplitude kAmplitude = sidestep::Amplitude::"
+    << sidestep::to_string(a.amplitude) << ";\n";
+  h << "inline constexpr sidestep::WindowPolicy kWindowPolicy = sidestep::WindowPolicy::"
+    << to_string(a.window_policy) << ";\n";
+  h << "inline constexpr sidestep::EllipsoidModel kEllipsoidModel = sidestep::EllipsoidModel::"
+    << sidestep::to_string(model) << ";\n";
+  h << "inline constexpr double kJointMotionWeight = " << num(a.joint_motion_weight)
+    << ";  // lambda (m/rad^2)\n";
+  h << "inline constexpr bool kLinkCollisions = " << (a.link_collisions ? "true" : "false")
+    << ";  // not used by the planner yet\n\n";
+
+  h << "// Host reference results. Lengths: tip polyline over the N-sample grid; clearances: least\n"
+       "// over the same grid. The *Float figures come from Planner<float> on the host.\n";
+  h << "namespace host {\n";
+  print_results(h, "", d);
+  h << "inline constexpr int kWorstCaseEvaluations = " << d.planner->worst_case_evaluations()
+    << ";\n";
+  const auto& traj = d.planner->trajectory();
+  h << "struct WindowRow {\n  double start, duration;  // s\n  double rho[kJoints];\n};\n";
+  h << "inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {\n";
+  for (int w = 0; w < traj.window_count(); ++w)
+    h << "    {" << num(traj.window(w).start) << ", " << num(traj.window(w).duration) << ", "
+      << joints(traj.window(w).rho) << "},\n";
+  if (traj.window_count() == 0) h << "    {0.0, 0.0, {}},\n";
+  h << "};\n";
+  if (f.status != sidestep::Status::ok && std::string(f.stage) != "plan")
+    h << "// Planner<float> rejected the scenario at " << f.stage << ": "
+      << sidestep::to_string(f.status) << "\n";
+  print_results(h, "Float", f);
+  h << "}  // namespace host\n\n";
+  h << "}  // namespace " << ns << "\n";
+
+  std::cout << h.str();
+  std::cout.flush();
+  if (!std::cout) {
+    std::cerr << "host_sim header: cannot write the header to stdout\n";
+    return 2;
+  }
+  return 0;
+}
+
+}  // namespace host_sim
