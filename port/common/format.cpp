@@ -31,6 +31,7 @@ class Sink {
 struct Spec {
   bool left = false;   // '-'
   bool zero = false;   // '0'
+  bool plus = false;   // '+': a sign on non-negative numbers too (d, i, f, e)
   int width = 0;
   int precision = -1;  // -1: not given
 };
@@ -66,7 +67,7 @@ void emit_integer(Sink& out, const Spec& spec, bool negative, std::uint64_t magn
                   unsigned base) {
   char digits[24];
   const int n = unsigned_digits(magnitude, base, digits);
-  emit_padded(out, spec, negative ? "-" : "", digits, n);
+  emit_padded(out, spec, negative ? "-" : spec.plus ? "+" : "", digits, n);
 }
 
 std::uint64_t pow10_u64(int n) {
@@ -99,7 +100,7 @@ int append_fraction(char* buf, int at, std::uint64_t f, int p) {
 void emit_double(Sink& out, Spec spec, double v, char conversion) {
   const bool negative = std::signbit(v);
   if (negative) v = -v;
-  const char* sign = negative ? "-" : "";
+  const char* sign = negative ? "-" : spec.plus ? "+" : "";
   if (!std::isfinite(v)) spec.zero = false;
   if (std::isnan(v)) return emit_padded(out, spec, "", "nan", 3);
   if (std::isinf(v)) return emit_padded(out, spec, sign, "inf", 3);
@@ -168,6 +169,7 @@ int vformat(char* buf, std::uint32_t size, const char* fmt, std::va_list args) {
     for (;; ++fmt) {
       if (*fmt == '-') spec.left = true;
       else if (*fmt == '0') spec.zero = true;
+      else if (*fmt == '+') spec.plus = true;
       else break;
     }
     if (spec.left) spec.zero = false;
@@ -220,6 +222,7 @@ int vformat(char* buf, std::uint32_t size, const char* fmt, std::va_list args) {
       }
       case 'u':
       case 'x': {
+        spec.plus = false;
         std::uint64_t v = 0;
         if (longs == 0) v = va_arg(args, unsigned);
         else if (longs == 1) v = va_arg(args, unsigned long);

@@ -50,7 +50,7 @@ void print(const char* format, ...) SIDESTEP_PORT_PRINTF(1, 2);
 // A small printf subset that never allocates (port/common/format.cpp), into buf (always
 // terminated; output beyond size - 1 characters is dropped). Returns the number of characters
 // written. Supports %%, %c, %s, %d %i %u %x with the h/l/ll/z length modifiers, a minimum field
-// width and the '-' and '0' flags, and %f / %e with a precision (default 6) for doubles, which
+// width, the '-', '0' and '+' flags, and %f / %e with a precision (default 6) for doubles, which
 // are printed for display: the last of 17 significant digits may be off by one.
 int vformat(char* buf, std::uint32_t size, const char* format, std::va_list args);
 int format(char* buf, std::uint32_t size, const char* format, ...) SIDESTEP_PORT_PRINTF(3, 4);
