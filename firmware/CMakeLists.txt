@@ -1,14 +1,23 @@
 # sidestep_firmware: a bare-metal Cortex-M image (only configured when cross-compiling, see
-# toolchains/). For now it exercises trajectory sampling and kinematics in a simulated 1 kHz servo
-# loop; the planner call goes into prepare_motion() in src/demo.cpp once it exists.
+# toolchains/). It plans the scenario of SIDESTEP_FIRMWARE_SCENARIO (a header written by
+# `host_sim header`, committed under scenarios/) with sidestep::Planner, runs a simulated servo
+# loop over the planned motion, prints instruction counts and memory figures, and compares its
+# results with the host's reference results recorded in the header.
 #
 # Tests (ctest):
 #   firmware_run              runs the image under QEMU (CMAKE_CROSSCOMPILING_EMULATOR), which
-#                             prints its figures and exits 0 only if they are sane and match the
-#                             host reference
+#                             prints its figures and exits 0 only if the plan is ok and matches
+#                             the host reference, and nothing touched the heap
 #   firmware_run_systick_wraps  the same image with SysTick wrapping every 1024 ticks (tests
 #                             the port's 64-bit extension of the 24-bit counter)
 #   firmware_no_heap_symbols  nm -C on the library archive: no malloc/free/new/delete/__cxa_/_Unwind_
+#   firmware_memory_report    code in the image by origin (library, libm, newlib, ...), from the map
+#   firmware_stack_static     worst static stack depth of plan() from GCC's call graphs
+#                             (-fcallgraph-info=su, set by the toolchain files)
+# The scenario header is generated on the host and committed; check_scenario_header.sh checks
+# that it is current (the cross build does not build host_sim).
+set(SIDESTEP_FIRMWARE_SCENARIO ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/paper_like.hpp CACHE FILEPATH
+  "Scenario header (host_sim header SCENARIO.json) the firmware image plans")
 if(NOT SIDESTEP_FIRMWARE_SCALAR MATCHES "^(float|double)$")
   message(FATAL_ERROR "SIDESTEP_FIRMWARE_SCALAR must be float or double (set by the toolchain file)")
 endif()
@@ -20,6 +29,7 @@ function(sidestep_add_firmware name port)
   target_compile_options(${name} PRIVATE ${SIDESTEP_WARNINGS})
   target_compile_definitions(${name} PRIVATE
     SIDESTEP_FIRMWARE_SCALAR=${SIDESTEP_FIRMWARE_SCALAR}
+    "SIDESTEP_FIRMWARE_SCENARIO_HEADER=\"${SIDESTEP_FIRMWARE_SCENARIO}\""
     "SIDESTEP_FIRMWARE_TARGET=\"${SIDESTEP_CPU_NAME} (QEMU ${SIDESTEP_QEMU_MACHINE})\"")
   # Link check: every heap entry point goes through the counters of src/heap_wrap.cpp.
   target_link_options(${name} PRIVATE
@@ -43,9 +53,26 @@ if(SIDESTEP_SIZE)
     VERBATIM)
 endif()
 
+# Memory figures from the build's own files: code in the image by origin (linker map), and the
+# worst static stack depth of plan() (GCC call graphs of the library and the firmware objects).
+find_package(Python3 COMPONENTS Interpreter)
+find_program(SIDESTEP_CXXFILT NAMES arm-none-eabi-c++filt HINTS "${_sidestep_bin_dir}")
+if(Python3_Interpreter_FOUND AND SIDESTEP_CXXFILT)
+  add_test(NAME firmware_memory_report
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/memory_report.py code $<TARGET_FILE_DIR:sidestep_firmware>/sidestep_firmware.map --cxxfilt ${SIDESTEP_CXXFILT}
+      --library-text-target 49152)
+  add_test(NAME firmware_stack_static
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/memory_report.py
+      stack --cxxfilt ${SIDESTEP_CXXFILT}
+      --root "Planner<Scalar, MaxJoints, MaxWindows, MaxObstacles>::plan\\(.*Scalar = ${SIDESTEP_FIRMWARE_SCALAR}; int MaxJoints = 7; int MaxWindows = 4; int MaxObstacles = 8"
+      ${CMAKE_BINARY_DIR}/lib ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/sidestep_firmware.dir)
+  set_tests_properties(firmware_memory_report firmware_stack_static PROPERTIES LABELS firmware)
+endif()
+
 add_test(NAME firmware_run COMMAND sidestep_firmware)
 add_test(NAME firmware_run_systick_wraps COMMAND sidestep_firmware_fast_wraps)
-set_tests_properties(firmware_run firmware_run_systick_wraps PROPERTIES TIMEOUT 120 LABELS firmware)
+# plan() runs the optimiser under QEMU: generous time-out (a run takes well under a minute).
+set_tests_properties(firmware_run firmware_run_systick_wraps PROPERTIES TIMEOUT 300 LABELS firmware)
 
 add_test(NAME firmware_no_heap_symbols
   COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DFILE=$<TARGET_FILE:sidestep>
