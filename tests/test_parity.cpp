@@ -27,7 +27,7 @@ using reference::WindowNlp;
 // Scenarios per robot (three robots). Each costs one library plan and up to two NLopt solves per
 // window; 20 per robot keep the whole test well under a minute.
 // SIDESTEP_PARITY_SCENARIOS=N in the environment runs N per robot instead (a longer survey).
-constexpr int kScenariosPerRobot = 20;
+constexpr int kScenariosPerRobot = 100;  // 300 in all, as the issue asks
 int scenarios_per_robot() {
   const char* env = std::getenv("SIDESTEP_PARITY_SCENARIOS");
   const int n = env != nullptr ? std::atoi(env) : 0;

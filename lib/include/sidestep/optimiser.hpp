@@ -61,7 +61,8 @@ class WindowOptimiser {
     Vector rho[kMaxStarts];
     Scalar score[kMaxStarts];
     bool finished[kMaxStarts] = {};
-    const int count = starting_points(p, obstacles, hazard_sample, s, rho);
+    int zero_start = 0;
+    const int count = starting_points(p, obstacles, hazard_sample, s, rho, zero_start);
     for (int i = 0; i < count; ++i) {
       if (budget.evaluations_left <= 0) {
         best.hit_evaluation_limit = true;
@@ -76,10 +77,20 @@ class WindowOptimiser {
         finished[i] = true;
       }
     }
-    for (int f = 0; f < s.finalists; ++f) {
+    // The finalists; then, while nothing feasible is known, the remaining starts in order of
+    // promise (a feasible answer beats a short infeasible one), as far as the budget allows.
+    for (int f = 0; f < count; ++f) {
+      if (f >= s.finalists + 1 && best.feasible) break;
       int pick = -1;
-      for (int i = 0; i < count; ++i)
-        if (!finished[i] && (pick < 0 || score[i] < score[pick])) pick = i;
+      // The pre-designed point always goes on (the point every reference solver starts from);
+      // then the most promising probes.
+      if (f == 0 && !finished[zero_start]) pick = zero_start;
+      for (int i = 0; i < count && pick < 0; ++i) {
+        int cand = -1;
+        for (int j = 0; j < count; ++j)
+          if (!finished[j] && (cand < 0 || score[j] < score[cand])) cand = j;
+        pick = cand;
+      }
       if (pick < 0) break;
       finished[pick] = true;
       if (budget.evaluations_left <= 0) {
@@ -303,7 +314,7 @@ class WindowOptimiser {
   // linearised request. Then the pre-designed point, then seeded random points.
   static int starting_points(const Problem& p, const ObstacleSet<Scalar, MaxObstacles>& obstacles,
                              int hazard_sample, const PlannerSettings<Scalar>& s,
-                             Vector* starts) {
+                             Vector* starts, int& zero_start) {
     const int n = p.joints();
     int max = s.max_starts < kMaxStarts ? s.max_starts : kMaxStarts;
     if (max < 1) max = 1;
@@ -316,6 +327,7 @@ class WindowOptimiser {
     p.tip_at(k, zero, x, &G);
     p.tip_at(k + 1 <= p.last_sample() ? k + 1 : k - 1, zero, xn, nullptr);
     const ClearanceValue<Scalar> c = obstacles.clearance_gradient(x);
+    zero_start = 0;
     if (c.obstacle < 0) {
       starts[0] = zero;
       return 1;
@@ -351,6 +363,7 @@ class WindowOptimiser {
       Vector rho = llt.solve(G.transpose() * delta);
       starts[count++] = p.clamp(rho);
     }
+    zero_start = count;
     starts[count++] = zero;  // the pre-designed path itself: the SQP pushes it out
     // The rest: seeded pseudo-random points in the inner half of the box. Aimed starts cover the
     // obvious sides; with obstacles close together the best basin is often none of those.

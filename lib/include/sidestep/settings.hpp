@@ -27,10 +27,10 @@ struct PlannerSettings {
 
   // The optimiser's budget. Worst case = max_starts x max_iterations evaluations of the coarse
   // window problem, plus max_starts x (1 + max_repairs) full-grid verifications per window.
-  int coarse_stride = 16;     // optimise on every stride-th window sample (1 = the full grid)
+  int coarse_stride = 8;      // optimise on every stride-th window sample (1 = the full grid)
   int max_starts = 10;        // starting points per window (the problem has several minima)
   int probe_iterations = 4;   // iterations every start gets before the most promising go on
-  int finalists = 2;          // starts run to convergence after the probes
+  int finalists = 2;          // probed starts run to convergence (besides the rho = 0 start)
   int max_iterations = 40;    // SQP iterations of one descent to convergence
   int max_evaluations = 600;  // cap on coarse evaluations for the whole plan
   int max_repairs = 2;        // re-optimisations after a full-grid check finds a violation
