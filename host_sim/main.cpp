@@ -10,11 +10,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -44,7 +46,129 @@ struct RunOptions {
   std::string out;
   bool plots = false;
   int repeat = 1;
+  bool quiet = false;  // batch: no per-run summary on stdout
 };
+
+// What one run leaves for batch: the results (when it got that far) or the bad-input message.
+struct RunOutcome {
+  std::string error;  // set when the run exited 2
+  std::optional<host_sim::RunResults> results;
+};
+
+// A message built with <<, for fail().
+struct cat {
+  std::ostringstream os;
+  template <typename T>
+  cat& operator<<(const T& v) {
+    os << v;
+    return *this;
+  }
+};
+
+// --- plots (host_sim/plots.py, run by python3 with matplotlib) ---
+
+#ifndef HOST_SIM_PLOTS_PY
+#define HOST_SIM_PLOTS_PY "plots.py"
+#endif
+
+std::string env_or(const char* name, const char* fallback) {
+  const char* v = std::getenv(name);
+  return v != nullptr && *v != '\0' ? std::string(v) : std::string(fallback);
+}
+
+// The interpreter: $HOST_SIM_PYTHON, else /usr/bin/python3 (Debian's python3-matplotlib).
+std::string plots_python() { return env_or("HOST_SIM_PYTHON", "/usr/bin/python3"); }
+// The script: $HOST_SIM_PLOTS_SCRIPT, else the source tree's host_sim/plots.py.
+std::string plots_script() { return env_or("HOST_SIM_PLOTS_SCRIPT", HOST_SIM_PLOTS_PY); }
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (const char c : s) {
+    if (c == '\'') q += "'\\''";
+    else q += c;
+  }
+  return q + "'";
+}
+
+// Empty when python3 and matplotlib are usable, else the reason.
+std::string plots_unavailable() {
+  const std::string py = plots_python();
+  const std::string script = plots_script();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(script, ec))
+    return "--plots: the plotting script " + script + " is missing";
+  const std::string cmd =
+      shell_quote(py) + " -c 'import matplotlib' >/dev/null 2>&1";
+  if (std::system(cmd.c_str()) != 0)
+    return "--plots: needs " + py + " with matplotlib (Debian: apt-get install python3-matplotlib); '" +
+           py + " -c \"import matplotlib\"' failed";
+  return "";
+}
+
+nlohmann::ordered_json vec3_json(const host_sim::Vec3d& v) {
+  return nlohmann::ordered_json::array({v[0], v[1], v[2]});
+}
+
+nlohmann::ordered_json joint_rows(const std::vector<host_sim::JointVec>& rows) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (const host_sim::JointVec& v : rows) {
+    nlohmann::ordered_json r = nlohmann::ordered_json::array();
+    for (int j = 0; j < v.size(); ++j) r.push_back(v[j]);
+    a.push_back(std::move(r));
+  }
+  return a;
+}
+
+nlohmann::ordered_json sampled_json(const host_sim::SampledTrajectory& t) {
+  nlohmann::ordered_json o;
+  o["q"] = joint_rows(t.q);
+  o["qdd"] = joint_rows(t.qdd);
+  nlohmann::ordered_json tip = nlohmann::ordered_json::array();
+  for (const host_sim::Vec3d& x : t.tip) tip.push_back(vec3_json(x));
+  o["tip"] = std::move(tip);
+  nlohmann::ordered_json c = nlohmann::ordered_json::array();
+  for (const double v : t.clearance) c.push_back(std::isfinite(v) ? nlohmann::ordered_json(v) : nullptr);
+  o["clearance"] = std::move(c);
+  return o;
+}
+
+// DIR/plot_data.json: what the plots need beyond trajectory.csv and report.json.
+nlohmann::ordered_json plot_data_json(const host_sim::Scenario& s,
+                                      const host_sim::SampledTrajectory& pre,
+                                      const std::optional<host_sim::SampledTrajectory>& uniform,
+                                      const host_sim::RunResults& r) {
+  nlohmann::ordered_json d;
+  d["scenario"] = s.name;
+  d["robot"] = s.robot.name;
+  d["joints"] = s.joints();
+  d["clearance"] = s.avoidance.clearance;
+  d["ellipsoid_model"] = sidestep::to_string(s.avoidance.ellipsoid_model);
+  nlohmann::ordered_json windows = nlohmann::ordered_json::array();
+  for (const host_sim::WindowSpan& w : r.windows)
+    windows.push_back({{"start", w.start}, {"duration", w.duration}});
+  d["windows"] = std::move(windows);
+  nlohmann::ordered_json obstacles = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
+    const host_sim::ObstacleD& o = s.obstacles[i];
+    nlohmann::ordered_json j;
+    const bool sphere = o.shape == sidestep::ObstacleShape::sphere;
+    j["type"] = sphere ? "sphere" : "ellipsoid";
+    j["center"] = vec3_json(o.center);
+    if (sphere) j["radius"] = o.semi_axes[0];
+    j["semi_axes"] = vec3_json(o.semi_axes);
+    j["rpy"] = vec3_json(s.obstacle_rpy[i]);
+    nlohmann::ordered_json rot = nlohmann::ordered_json::array();
+    for (int row = 0; row < 3; ++row)
+      rot.push_back({o.rotation(row, 0), o.rotation(row, 1), o.rotation(row, 2)});
+    j["rotation"] = std::move(rot);
+    j["detected_at"] = o.detected_at;
+    obstacles.push_back(std::move(j));
+  }
+  d["obstacles"] = std::move(obstacles);
+  d["predesigned"] = sampled_json(pre);
+  d["uniform"] = uniform ? sampled_json(*uniform) : nlohmann::ordered_json(nullptr);
+  return d;
+}
 
 bool has_ellipsoid(const host_sim::Scenario& s) {
   for (const host_sim::ObstacleD& o : s.obstacles)
@@ -55,9 +179,10 @@ bool has_ellipsoid(const host_sim::Scenario& s) {
 // reference.<key> when it is a finite number.
 bool reference_number(const host_sim::Scenario& s, const char* key, double& out) {
   if (!s.has_reference()) return false;
-  const auto it = s.reference.find(key);
-  if (it == s.reference.end() || !it->is_number()) return false;
-  out = it->get<double>();
+  if (!s.reference.contains(key)) return false;
+  const nlohmann::json& v = s.reference.at(key);
+  if (!v.is_number()) return false;
+  out = v.get<double>();
   return std::isfinite(out);
 }
 
@@ -170,7 +295,7 @@ void print_length(const char* label, const std::optional<double>& length,
 
 void print_summary(const host_sim::Scenario& s, const host_sim::RunResults& r,
                    const host_sim::SampledTrajectory& pre, const host_sim::LeastClearance& least,
-                   const RunOptions& opt) {
+                   const RunOptions& /*opt*/) {
   std::printf("scenario %s (%s)\n", s.name.c_str(), s.file.c_str());
   std::printf("  robot %s, %d joints; T = %g s; %zu obstacle%s; %d samples\n",
               s.robot.name.c_str(), s.joints(), s.motion.duration, s.obstacles.size(),
@@ -225,23 +350,29 @@ void print_summary(const host_sim::Scenario& s, const host_sim::RunResults& r,
                 c.name.c_str(), json_text(c.value).c_str(), json_text(c.limit).c_str(),
                 c.note.empty() ? "" : "; ", c.note.c_str());
   }
-  if (opt.plots) std::printf("  --plots: not implemented yet, no plots written\n");
 }
 
-int run_command(const RunOptions& opt) {
+int run_command(const RunOptions& opt, RunOutcome* outcome = nullptr) {
+  const auto fail = [&](const cat& m) {
+    if (outcome != nullptr) outcome->error = m.os.str();
+    else std::cerr << m.os.str() << '\n';
+    return kExitBadInput;
+  };
+  // Before anything is planned or written: --plots without matplotlib is a usage error.
+  if (opt.plots) {
+    const std::string why = plots_unavailable();
+    if (!why.empty()) return fail(cat() << "host_sim: " << why);
+  }
   const host_sim::LoadResult loaded = host_sim::load_scenario(opt.scenario);
   if (!loaded) {
-    std::cerr << loaded.error << '\n';
-    return kExitBadInput;
+    return fail(cat() << loaded.error);
   }
   const host_sim::Scenario& s = loaded.scenario;
 
   host_sim::TrajectoryD traj;
   sidestep::Status st = host_sim::make_trajectory(s, traj);
   if (st != sidestep::Status::ok) {
-    std::cerr << s.file << ": motion: rejected by the library: " << sidestep::to_string(st)
-              << '\n';
-    return kExitBadInput;
+    return fail(cat() << s.file << ": motion: rejected by the library: " << sidestep::to_string(st));
   }
   host_sim::ObstacleSetD obstacles;
   sidestep::EllipsoidModel model = s.avoidance.ellipsoid_model;
@@ -253,31 +384,24 @@ int run_command(const RunOptions& opt) {
     st = host_sim::make_obstacle_set(spheres, obstacles);
   }
   if (st == sidestep::Status::unsupported) {
-    std::cerr << s.file << ": avoidance.ellipsoid_model: \""
-              << sidestep::to_string(s.avoidance.ellipsoid_model)
-              << "\" is not supported by this build of the library\n";
-    return kExitBadInput;
+    return fail(cat() << s.file << ": avoidance.ellipsoid_model: \""
+                      << sidestep::to_string(s.avoidance.ellipsoid_model)
+                      << "\" is not supported by this build of the library");
   }
   if (st != sidestep::Status::ok) {
-    std::cerr << s.file << ": obstacles: rejected by the library: " << sidestep::to_string(st)
-              << '\n';
-    return kExitBadInput;
+    return fail(cat() << s.file << ": obstacles: rejected by the library: " << sidestep::to_string(st));
   }
 
   // The planner (large: on the heap). Every obstacle is known at t = 0 for now.
   auto planner = std::make_unique<PlannerD>();
   st = planner->configure(s.robot.robot, planner_settings(s, model));
   if (st != sidestep::Status::ok) {
-    std::cerr << s.file << ": avoidance: rejected by the planner: " << sidestep::to_string(st)
-              << '\n';
-    return kExitBadInput;
+    return fail(cat() << s.file << ": avoidance: rejected by the planner: " << sidestep::to_string(st));
   }
   for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
     st = planner->obstacles().add(s.obstacles[i]);
     if (st != sidestep::Status::ok) {
-      std::cerr << s.file << ": obstacles[" << i << "]: rejected by the planner: "
-                << sidestep::to_string(st) << '\n';
-      return kExitBadInput;
+      return fail(cat() << s.file << ": obstacles[" << i << "]: rejected by the planner: " << sidestep::to_string(st));
     }
   }
   std::vector<double> times;
@@ -323,6 +447,7 @@ int run_command(const RunOptions& opt) {
   }
 
   // The uniform baseline, on a copy of the planner, where the windows were placed.
+  std::optional<host_sim::SampledTrajectory> uniform_sampled;
   if (planned || plan_status == sidestep::Status::no_feasible_solution) {
     auto baseline = std::make_unique<PlannerD>(*planner);
     host_sim::RhoTable uniform_rho;
@@ -343,6 +468,9 @@ int run_command(const RunOptions& opt) {
       r.path_length.uniform = length;
       if (!s.obstacles.empty()) r.min_clearance.uniform = clearance;
       r.uniform_rho = uniform_rho;
+      if (opt.plots)
+        uniform_sampled = host_sim::sample_trajectory(s.robot.robot, baseline->trajectory(),
+                                                      obstacles, s.avoidance.samples);
     }
   }
 
@@ -385,36 +513,219 @@ int run_command(const RunOptions& opt) {
 
   host_sim::AtomicOutput out(opt.out);
   if (!out.prepare()) {
-    std::cerr << out.error() << '\n';
-    return kExitBadInput;
+    return fail(cat() << out.error());
   }
   std::ofstream* csv = out.open("trajectory.csv");
   if (csv == nullptr) {
-    std::cerr << out.error() << '\n';
-    return kExitBadInput;
+    return fail(cat() << out.error());
   }
   host_sim::write_trajectory_csv(*csv, executed, pre);
+  if (opt.plots) {
+    std::ofstream* pd = out.open("plot_data.json");
+    if (pd == nullptr) return fail(cat() << out.error());
+    *pd << plot_data_json(s, pre, uniform_sampled, r).dump() << '\n';
+  }
   std::ofstream* report = out.open("report.json");  // renamed last: marks a complete run
   if (report == nullptr) {
+    return fail(cat() << out.error());
+  }
+  *report << host_sim::report_json(r).dump(2) << '\n';
+  if (!out.commit()) {
+    return fail(cat() << out.error());
+  }
+
+  const std::filesystem::path dir(opt.out);
+  if (opt.plots) {
+    // plots.py writes each PNG to a temporary file and renames it into place.
+    const std::string cmd = shell_quote(plots_python()) + " " + shell_quote(plots_script()) +
+                            " " + shell_quote(dir.string()) + (opt.quiet ? " >/dev/null" : "");
+    if (std::system(cmd.c_str()) != 0)
+      return fail(cat() << "host_sim: --plots: " << plots_script() << " failed on "
+                        << dir.string() << " (report.json and trajectory.csv were written)");
+  }
+  if (outcome != nullptr) outcome->results = r;
+  if (!opt.quiet) {
+    print_summary(s, r, pre, least, opt);
+    std::printf("  wrote %s, %s%s\n", (dir / "report.json").string().c_str(),
+                (dir / "trajectory.csv").string().c_str(),
+                opt.plots ? ", plot_data.json, path.png, joints.png, accelerations.png, deviation.png"
+                          : "");
+  }
+  return all_checks_pass(r) ? kExitOk : kExitCheckFailed;
+}
+
+// --- batch ---
+
+std::string csv_field(const std::string& v) {
+  if (v.find_first_of(",\"\n") == std::string::npos) return v;
+  std::string q = "\"";
+  for (const char c : v) {
+    if (c == '"') q += '"';
+    q += c == '\n' ? ' ' : c;
+  }
+  return q + "\"";
+}
+
+std::string csv_number(const std::optional<double>& v) {
+  if (!v || !std::isfinite(*v)) return "";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", *v);
+  return buf;
+}
+
+// "%.4f", or with percent: "%+.3f%%" of 100 v; "n/a" when empty.
+std::string short_number(const std::optional<double>& v, bool percent = false) {
+  if (!v || !std::isfinite(*v)) return "n/a";
+  char buf[40];
+  if (percent)
+    std::snprintf(buf, sizeof buf, "%+.3f%%", 100.0 * *v);
+  else
+    std::snprintf(buf, sizeof buf, "%.4f", *v);
+  return buf;
+}
+
+// host_sim batch SCENARIO_DIR --out DIR: every *.json of the directory (sorted by file name),
+// each run as `run` would into DIR/<file stem>/, then DIR/summary.csv and DIR/summary.json.
+// Exit: 2 when the directory is unusable (nothing run) or when any scenario was bad input (it is
+// reported in its summary row and the batch goes on), else 1 when any scenario's checks failed,
+// else 0.
+int batch_command(const std::string& scenario_dir, const std::string& out_dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(scenario_dir, ec)) {
+    std::cerr << scenario_dir << ": not a directory\n";
+    return kExitBadInput;
+  }
+  std::vector<fs::path> files;
+  for (const fs::directory_entry& e : fs::directory_iterator(scenario_dir, ec))
+    if (e.path().extension() == ".json" && e.is_regular_file()) files.push_back(e.path());
+  if (ec) {
+    std::cerr << scenario_dir << ": cannot list: " << ec.message() << '\n';
+    return kExitBadInput;
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) {
+    std::cerr << scenario_dir << ": no *.json scenario files\n";
+    return kExitBadInput;
+  }
+
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  std::ostringstream csv;
+  csv << "name,file,status,exit,windows,predesigned_length,uniform_length,optimised_length,"
+         "min_clearance,parity_gap,plan_us,budget_us,checks_ok,failed_checks,error\n";
+  int bad = 0, failed = 0;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const std::string stem = files[i].stem().string();
+    RunOptions opt;
+    opt.scenario = files[i].string();
+    opt.out = (fs::path(out_dir) / stem).string();
+    opt.quiet = true;
+    RunOutcome o;
+    int code = kExitBadInput;
+    try {
+      code = run_command(opt, &o);
+    } catch (const std::exception& e) {
+      o.error = std::string("host_sim: ") + e.what();
+    }
+    nlohmann::ordered_json row;
+    std::string failed_checks;
+    std::printf("[%zu/%zu] ", i + 1, files.size());
+    if (code == kExitBadInput || !o.results) {
+      ++bad;
+      code = kExitBadInput;
+      row["name"] = stem;
+      row["file"] = files[i].filename().string();
+      row["status"] = "error";
+      row["exit"] = code;
+      row["windows"] = nullptr;
+      row["predesigned_length"] = nullptr;
+      row["uniform_length"] = nullptr;
+      row["optimised_length"] = nullptr;
+      row["min_clearance"] = nullptr;
+      row["parity_gap"] = nullptr;
+      row["plan_us"] = nullptr;
+      row["budget_us"] = nullptr;
+      row["checks_ok"] = false;
+      row["failed_checks"] = nlohmann::ordered_json::array();
+      row["error"] = o.error;
+      std::printf("%s: ERROR: %s\n", stem.c_str(), o.error.c_str());
+      csv << csv_field(stem) << ',' << csv_field(files[i].filename().string()) << ",error,"
+          << code << ",,,,,,,,,false,," << csv_field(o.error) << '\n';
+    } else {
+      const host_sim::RunResults& r = *o.results;
+      const bool ok = code == kExitOk;
+      if (!ok) ++failed;
+      nlohmann::ordered_json fc = nlohmann::ordered_json::array();
+      for (const host_sim::Check& c : r.checks)
+        if (!c.skipped && !c.ok) {
+          fc.push_back(c.name);
+          failed_checks += (failed_checks.empty() ? "" : " ") + c.name;
+        }
+      row["name"] = r.scenario;
+      row["file"] = files[i].filename().string();
+      row["status"] = r.status;
+      row["exit"] = code;
+      row["windows"] = r.windows.size();
+      row["predesigned_length"] = optional_number(r.path_length.predesigned);
+      row["uniform_length"] = optional_number(r.path_length.uniform);
+      row["optimised_length"] = optional_number(r.path_length.optimised);
+      row["min_clearance"] = optional_number(r.min_clearance.optimised);
+      row["parity_gap"] = optional_number(r.parity_gap);
+      row["plan_us"] = r.timing.plan_us;
+      row["budget_us"] = r.timing.budget_us;
+      row["checks_ok"] = ok;
+      row["failed_checks"] = std::move(fc);
+      row["error"] = nullptr;
+      std::printf("%s: %s, optimised %s m (baseline %s m), gap vs NLopt %s, plan %.0f us, "
+                  "checks %s%s%s\n",
+                  r.scenario.c_str(), r.status.c_str(),
+                  short_number(r.path_length.optimised).c_str(),
+                  short_number(r.path_length.uniform).c_str(),
+                  short_number(r.parity_gap, true).c_str(),
+                  r.timing.plan_us, ok ? "PASS" : "FAIL", ok ? "" : ": ", failed_checks.c_str());
+      csv << csv_field(r.scenario) << ',' << csv_field(files[i].filename().string()) << ','
+          << r.status << ',' << code << ',' << r.windows.size() << ','
+          << csv_number(r.path_length.predesigned) << ',' << csv_number(r.path_length.uniform)
+          << ',' << csv_number(r.path_length.optimised) << ','
+          << csv_number(r.min_clearance.optimised) << ',' << csv_number(r.parity_gap) << ','
+          << csv_number(r.timing.plan_us) << ',' << csv_number(r.timing.budget_us) << ','
+          << (ok ? "true" : "false") << ',' << csv_field(failed_checks) << ",\n";
+    }
+    std::fflush(stdout);
+    rows.push_back(std::move(row));
+  }
+
+  const int code = bad > 0 ? kExitBadInput : failed > 0 ? kExitCheckFailed : kExitOk;
+  nlohmann::ordered_json summary;
+  summary["scenario_dir"] = scenario_dir;
+  summary["scenarios"] = files.size();
+  summary["passed"] = files.size() - static_cast<std::size_t>(bad + failed);
+  summary["failed"] = failed;
+  summary["errors"] = bad;
+  summary["exit"] = code;
+  summary["rows"] = std::move(rows);
+  host_sim::AtomicOutput out(out_dir);
+  if (!out.prepare()) {
     std::cerr << out.error() << '\n';
     return kExitBadInput;
   }
-  *report << host_sim::report_json(r).dump(2) << '\n';
+  std::ofstream* c = out.open("summary.csv");
+  std::ofstream* j = c != nullptr ? out.open("summary.json") : nullptr;
+  if (j == nullptr) {
+    std::cerr << out.error() << '\n';
+    return kExitBadInput;
+  }
+  *c << csv.str();
+  *j << summary.dump(2) << '\n';
   if (!out.commit()) {
     std::cerr << out.error() << '\n';
     return kExitBadInput;
   }
-
-  print_summary(s, r, pre, least, opt);
-  const std::filesystem::path dir(opt.out);
-  std::printf("  wrote %s, %s\n", (dir / "report.json").string().c_str(),
-              (dir / "trajectory.csv").string().c_str());
-  return all_checks_pass(r) ? kExitOk : kExitCheckFailed;
-}
-
-int not_implemented(const char* command) {
-  std::cerr << "host_sim " << command << ": not implemented yet\n";
-  return kExitBadInput;
+  std::printf("%zu scenarios: %zu passed, %d failed checks, %d bad input; wrote %s, %s\n",
+              files.size(), files.size() - static_cast<std::size_t>(bad + failed), failed, bad,
+              (fs::path(out_dir) / "summary.csv").string().c_str(),
+              (fs::path(out_dir) / "summary.json").string().c_str());
+  return code;
 }
 
 }  // namespace
@@ -471,7 +782,7 @@ int main(int argc, char** argv) {
 
   try {
     if (run->parsed()) return run_command(run_opt);
-    if (batch->parsed()) return not_implemented("batch");
+    if (batch->parsed()) return batch_command(batch_dir, batch_out);
     if (header->parsed()) return host_sim::header_command(header_scenario, header_namespace);
   } catch (const std::exception& e) {
     std::cerr << "host_sim: " << e.what() << '\n';

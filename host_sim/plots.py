@@ -1,0 +1,230 @@
+#!/usr/bin/python3
+"""Plots of one host_sim run (the paper's figures 2 to 5).
+
+    /usr/bin/python3 plots.py DIR
+
+Reads DIR/trajectory.csv, DIR/report.json and DIR/plot_data.json (written by
+`host_sim run --plots`) and writes DIR/path.png, DIR/joints.png, DIR/accelerations.png and
+DIR/deviation.png, each to a temporary file renamed into place. Needs numpy and matplotlib
+(Debian: python3-matplotlib); uses the Agg backend (no display).
+"""
+import csv
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.patches import Patch  # noqa: E402
+
+COLOURS = {"predesigned": "tab:gray", "uniform": "tab:orange", "optimised": "tab:blue"}
+LABELS = {"predesigned": "pre-designed", "uniform": "baseline (uniform)",
+          "optimised": "optimised"}
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    header = rows[0]
+    data = np.array([[float(v) for v in r] for r in rows[1:]], dtype=float)
+    return {name: data[:, i] for i, name in enumerate(header)}
+
+
+def save(fig, directory, name):
+    final = os.path.join(directory, name)
+    temp = os.path.join(directory, ".%s.tmp.%d" % (name, os.getpid()))
+    try:
+        fig.savefig(temp, format="png", dpi=110)
+        os.replace(temp, final)
+    finally:
+        plt.close(fig)
+        if os.path.exists(temp):
+            os.remove(temp)
+
+
+def shade_windows(ax, windows, label=True):
+    for i, w in enumerate(windows):
+        ax.axvspan(w["start"], w["start"] + w["duration"], color="tab:green", alpha=0.12,
+                   label="window" if (label and i == 0) else None)
+
+
+def ellipsoid_mesh(centre, rotation, semi, offset=0.0, n=28):
+    """Surface at distance `offset` outside the ellipsoid (offset 0: the ellipsoid itself)."""
+    u = np.linspace(0.0, 2.0 * np.pi, n)
+    v = np.linspace(0.0, np.pi, n // 2 + 1)
+    uu, vv = np.meshgrid(u, v)
+    unit = np.stack([np.cos(uu) * np.sin(vv), np.sin(uu) * np.sin(vv), np.cos(vv)], axis=-1)
+    semi = np.asarray(semi, dtype=float)
+    local = unit * semi
+    if offset > 0.0:
+        normal = local / np.maximum(semi, 1e-12) ** 2
+        normal /= np.maximum(np.linalg.norm(normal, axis=-1, keepdims=True), 1e-300)
+        local = local + offset * normal
+    world = local @ np.asarray(rotation, dtype=float).T + np.asarray(centre, dtype=float)
+    return world[..., 0], world[..., 1], world[..., 2]
+
+
+def trajectories(traj, data, report):
+    """(key, tip (N,3), q (N,n), qdd (N,n), clearance or None) of the available trajectories."""
+    n = data["joints"]
+    out = []
+    pre = data["predesigned"]
+    out.append(("predesigned", np.array(pre["tip"]), np.array(pre["q"]), np.array(pre["qdd"]),
+                pre.get("clearance")))
+    if data.get("uniform"):
+        u = data["uniform"]
+        out.append(("uniform", np.array(u["tip"]), np.array(u["q"]), np.array(u["qdd"]),
+                    u.get("clearance")))
+    tip = np.stack([traj["x"], traj["y"], traj["z"]], axis=1)
+    q = np.stack([traj["q%d" % j] for j in range(1, n + 1)], axis=1)
+    qdd = np.stack([traj["qdd%d" % j] for j in range(1, n + 1)], axis=1)
+    out.append(("optimised", tip, q, qdd, list(traj["clearance"])))
+    return out
+
+
+def title(report, what):
+    return "%s: %s (%s, status %s)" % (report["scenario"], what, report["robot"]["name"],
+                                       report["status"])
+
+
+def plot_path(directory, report, data, series):
+    fig = plt.figure(figsize=(8.5, 7.5))
+    ax = fig.add_subplot(111, projection="3d")
+    points = []
+    shell = ""
+    for key, tip, _, _, _ in series:
+        ls = "--" if key == "predesigned" else "-"
+        ax.plot(tip[:, 0], tip[:, 1], tip[:, 2], ls, color=COLOURS[key], lw=1.8,
+                label=LABELS[key])
+        points.append(tip)
+    start, goal = series[0][1][0], series[0][1][-1]
+    ax.scatter(*start, color="k", marker="o", s=25, label="start")
+    ax.scatter(*goal, color="k", marker="s", s=25, label="goal")
+    a = float(data["clearance"])
+    bounding = data.get("ellipsoid_model", "bounding_sphere") == "bounding_sphere"
+    for i, o in enumerate(data["obstacles"]):
+        semi = np.array(o["semi_axes"], dtype=float)
+        rot = np.array(o["rotation"], dtype=float)
+        x, y, z = ellipsoid_mesh(o["center"], rot, semi)
+        ax.plot_surface(x, y, z, color="tab:red", alpha=0.55, linewidth=0)
+        if o["type"] == "ellipsoid" and bounding:
+            r = float(semi.max())
+            x, y, z = ellipsoid_mesh(o["center"], np.eye(3), [r, r, r], offset=a)
+            shell = "clearance shell (bounding sphere + a)"
+        else:
+            x, y, z = ellipsoid_mesh(o["center"], rot, semi, offset=a)
+            shell = "clearance shell (a = %g m)" % a
+        ax.plot_wireframe(x, y, z, color="tab:red", alpha=0.25, linewidth=0.5)
+        points.append(np.stack([x.ravel(), y.ravel(), z.ravel()], axis=1))
+    allp = np.concatenate(points, axis=0)
+    lo, hi = allp.min(axis=0), allp.max(axis=0)
+    centre, half = 0.5 * (lo + hi), 0.5 * float((hi - lo).max()) * 1.05 + 1e-6
+    ax.set_xlim(centre[0] - half, centre[0] + half)
+    ax.set_ylim(centre[1] - half, centre[1] + half)
+    ax.set_zlim(centre[2] - half, centre[2] + half)
+    ax.set_box_aspect((1, 1, 1))
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_zlabel("z (m)")
+    pl = report["path_length"]
+    lengths = ", ".join("%s %.3f m" % (LABELS[k], pl[k]) for k in COLOURS
+                        if pl.get(k) is not None)
+    ax.set_title(title(report, "tip paths") + "\n" + lengths, fontsize=9)
+    handles, labels = ax.get_legend_handles_labels()
+    if data["obstacles"]:  # surfaces cannot stand in a 3-D legend: a proxy patch
+        handles.append(Patch(color="tab:red", alpha=0.55))
+        labels.append("obstacle")
+        handles.append(Line2D([], [], color="tab:red", alpha=0.6, lw=0.8))
+        labels.append(shell)
+    ax.legend(handles, labels, loc="upper left", fontsize=8)
+    fig.tight_layout()
+    save(fig, directory, "path.png")
+
+
+def plot_joints(directory, report, data, series, t, index, name, ylabel, what):
+    n = data["joints"]
+    cols = 2 if n > 3 else 1
+    rows = (n + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(11 if cols == 2 else 7, 2.2 * rows + 0.8),
+                             sharex=True, squeeze=False)
+    for j in range(n):
+        ax = axes[j // cols][j % cols]
+        shade_windows(ax, data["windows"], label=(j == 0))
+        for s in series:
+            ls = "--" if s[0] == "predesigned" else "-"
+            lw = 1.0 if s[0] == "uniform" else 1.5
+            ax.plot(t, s[index][:, j], ls, color=COLOURS[s[0]], lw=lw,
+                    zorder=3 if s[0] == "predesigned" else 2,
+                    label=LABELS[s[0]] if j == 0 else None)
+        ax.set_ylabel(ylabel % (j + 1))
+        ax.grid(alpha=0.3)
+    for j in range(n, rows * cols):
+        axes[j // cols][j % cols].axis("off")
+    for c in range(cols):
+        axes[rows - 1][c].set_xlabel("t (s)")
+        if n % cols and c >= n % cols:
+            axes[rows - 2][c].set_xlabel("t (s)")
+            axes[rows - 2][c].xaxis.set_tick_params(labelbottom=True)
+    fig.legend(loc="upper right", fontsize=8, ncol=4)
+    fig.suptitle(title(report, what), fontsize=10, x=0.02, ha="left")
+    fig.tight_layout(rect=(0, 0, 1, 0.95))
+    save(fig, directory, name)
+
+
+def plot_deviation(directory, report, data, series, t):
+    fig, (ax, bx) = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True)
+    pre_tip = series[0][1]
+    shade_windows(ax, data["windows"])
+    shade_windows(bx, data["windows"], label=False)
+    for key, tip, _, _, clearance in series:
+        if key != "predesigned":
+            d = np.linalg.norm(tip - pre_tip, axis=1)
+            ax.plot(t, d * 1000.0, color=COLOURS[key], lw=1.5, label=LABELS[key])
+        if clearance is not None and data["obstacles"]:
+            c = np.array([np.nan if v is None else v for v in clearance], dtype=float)
+            ls = "--" if key == "predesigned" else "-"
+            bx.plot(t, c, ls, color=COLOURS[key], lw=1.3, label=LABELS[key])
+    ax.set_ylabel("|x - x0| (mm)")
+    ax.set_title(title(report, "deviation from the pre-designed tip"), fontsize=10)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    if data["obstacles"]:
+        bx.axhline(float(data["clearance"]), color="tab:red", lw=1.0, ls=":",
+                   label="required clearance a")
+        bx.set_ylabel("tip clearance (m)")
+        bx.legend(fontsize=8)
+    else:
+        bx.text(0.5, 0.5, "no obstacles", transform=bx.transAxes, ha="center")
+    bx.set_xlabel("t (s)")
+    bx.grid(alpha=0.3)
+    fig.tight_layout()
+    save(fig, directory, "deviation.png")
+
+
+def main(argv):
+    if len(argv) != 2:
+        sys.stderr.write("usage: plots.py DIR\n")
+        return 2
+    directory = argv[1]
+    traj = read_csv(os.path.join(directory, "trajectory.csv"))
+    with open(os.path.join(directory, "report.json")) as f:
+        report = json.load(f)
+    with open(os.path.join(directory, "plot_data.json")) as f:
+        data = json.load(f)
+    t = traj["t"]
+    series = trajectories(traj, data, report)
+    plot_path(directory, report, data, series)
+    plot_joints(directory, report, data, series, t, 2, "joints.png", "q%d (rad)",
+                "joint angles")
+    plot_joints(directory, report, data, series, t, 3, "accelerations.png",
+                "q''%d (rad/s$^2$)", "joint accelerations")
+    plot_deviation(directory, report, data, series, t)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
