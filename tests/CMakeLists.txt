@@ -11,6 +11,7 @@ function(sidestep_test name)
 endfunction()
 
 sidestep_test(test_shapes test_shapes.cpp)
+sidestep_test(test_sincos test_sincos.cpp)
 sidestep_test(test_trajectory test_trajectory.cpp)
 sidestep_test(test_kinematics test_kinematics.cpp)
 sidestep_test(test_obstacles test_obstacles.cpp)

@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "sidestep/profile.hpp"
+#include "sidestep/sincos.hpp"
 #include "sidestep/types.hpp"
 
 namespace sidestep {
@@ -21,8 +22,8 @@ template <typename Scalar>
 ShapeValue<Scalar> bump(Scalar u) {
   if (!(u >= Scalar(0)) || u >= Scalar(4)) return {Scalar(0), Scalar(0), Scalar(0), Scalar(0)};
   const Scalar pi = kPi<Scalar>;
-  const Scalar s = std::sin(pi * u);
-  const Scalar c = std::cos(pi * u);
+  Scalar s, c;
+  sincos(pi * u, s, c);
   if (u < Scalar(2)) return {u - s / pi, Scalar(1) - c, pi * s, pi * pi * c};
   return {Scalar(4) - u + s / pi, c - Scalar(1), -pi * s, -pi * pi * c};
 }

@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "sidestep/robot.hpp"
+#include "sidestep/sincos.hpp"
 #include "sidestep/types.hpp"
 
 namespace sidestep {
@@ -41,8 +42,8 @@ Vec3<Scalar> walk_chain(const Robot<Scalar, MaxJoints>& robot,
       const Scalar ca = robot.cos_alpha(i);
       const Scalar sa = robot.sin_alpha(i);
       const Scalar th = q[i] + jt.offset;
-      const Scalar ct = std::cos(th);
-      const Scalar st = std::sin(th);
+      Scalar st, ct;
+      sincos(th, st, ct);
       p += jt.a * c0;                                // TransX(a_{i-1}) along the old x
       const Vec3<Scalar> y = ca * c1 + sa * c2;      // RotX(alpha_{i-1})
       const Vec3<Scalar> z = ca * c2 - sa * c1;
@@ -59,8 +60,8 @@ Vec3<Scalar> walk_chain(const Robot<Scalar, MaxJoints>& robot,
       const Scalar ca = robot.cos_alpha(i);
       const Scalar sa = robot.sin_alpha(i);
       const Scalar th = q[i] + jt.offset;
-      const Scalar ct = std::cos(th);
-      const Scalar st = std::sin(th);
+      Scalar st, ct;
+      sincos(th, st, ct);
       const Vec3<Scalar> axis = c2;                  // joint i turns about z_{i-1} ...
       const Vec3<Scalar> on_axis = p;                // ... through origin_{i-1}
       const Vec3<Scalar> x = ct * c0 + st * c1;      // RotZ(theta_i)
