@@ -75,31 +75,31 @@ namespace host {
 inline constexpr sidestep::Status kStatus = sidestep::Status::ok;
 inline constexpr double kPredesignedLength = 0.532605258389126;  // m
 inline constexpr double kPredesignedMinClearance = 0.025395405126174705;  // m
-inline constexpr double kOptimisedLength = 0.5814794492428893;  // m
-inline constexpr double kMinClearance = 0.1000002126926829;  // m
+inline constexpr double kOptimisedLength = 0.5814792426760622;  // m
+inline constexpr double kMinClearance = 0.10000020155799015;  // m
 inline constexpr int kWindowCount = 1;
-inline constexpr int kEvaluations = 142;
-inline constexpr int kIterations = 74;
+inline constexpr int kEvaluations = 174;
+inline constexpr int kIterations = 93;
 inline constexpr int kStarts = 10;
-inline constexpr int kVerifications = 2;
+inline constexpr int kVerifications = 3;
 inline constexpr int kWorstCaseEvaluations = 600;
 struct WindowRow {
   double start, duration;  // s
   double rho[kJoints];
 };
 inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
-    {4.926, 5.148, {0.06125947124653951, 0.019450681114052355, -0.7624879881190424, -0.28803388078663084, 0.8612904230896699, -7.213984162864756e-07}},
+    {4.926, 5.148, {0.06126541796243223, 0.019416374386859756, -0.7624879794064533, -0.28807258210893405, 0.8612137044030213, 0.0}},
 };
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 0.5326060652732849;  // m
 inline constexpr double kPredesignedMinClearanceFloat = 0.02539537474513054;  // m
-inline constexpr double kOptimisedLengthFloat = 0.582007646560669;  // m
-inline constexpr double kMinClearanceFloat = 0.10000662505626678;  // m
+inline constexpr double kOptimisedLengthFloat = 0.5820701122283936;  // m
+inline constexpr double kMinClearanceFloat = 0.10000751912593842;  // m
 inline constexpr int kWindowCountFloat = 1;
-inline constexpr int kEvaluationsFloat = 234;
-inline constexpr int kIterationsFloat = 76;
+inline constexpr int kEvaluationsFloat = 216;
+inline constexpr int kIterationsFloat = 80;
 inline constexpr int kStartsFloat = 10;
-inline constexpr int kVerificationsFloat = 2;
+inline constexpr int kVerificationsFloat = 3;
 }  // namespace host
 
 }  // namespace sidestep_scenario

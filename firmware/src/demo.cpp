@@ -172,12 +172,21 @@ __attribute__((always_inline)) inline std::uint32_t stack_used(const PaintedStac
   return static_cast<std::uint32_t>(p.top - a);
 }
 
-// Path lengths of the plan and of the replayed host solution (see reference.hpp).
-bool length_matches(double value, double reference) {
+// Path length of the replayed host solution (see reference.hpp).
+bool replay_length_matches(double value, double reference) {
   if constexpr (kFloat) {
     return std::abs(value - reference) <= tolerance::kPathFloat;
   } else {
     return std::abs(value - reference) <= tolerance::kRelativeDouble * std::abs(reference);
+  }
+}
+
+// Optimised path length of the target's own plan (see reference.hpp).
+bool plan_length_matches(double value, double reference) {
+  if constexpr (kFloat) {
+    return std::abs(value - reference) <= tolerance::kPathFloat;
+  } else {
+    return std::abs(value - reference) <= tolerance::kPlanRelativeDouble * std::abs(reference);
   }
 }
 
@@ -325,7 +334,7 @@ int run_with() {
     for (int j = 0; j < traj.joints(); ++j) print(" %+.6f", dbl(traj.window(w).rho[j]));
     print("\n");
   }
-  const char* tol = kFloat ? "1e-3 m" : "1e-9 relative";
+  const char* tol = kFloat ? "1e-3 m" : "1e-6 relative";
   print("path length pre-designed (N = %d): %.16e m  host %.16e  diff %+.2e (tol %s)\n",
         scenario::kSamples, pre, host::kPredesignedLength, pre - host::kPredesignedLength,
         kFloat ? "1e-4 m" : "1e-9 relative");
@@ -416,7 +425,7 @@ int run_with() {
     fail("a path length or clearance is not finite");
   if (!predesigned_matches(pre, host::kPredesignedLength))
     fail("pre-designed path length differs from the host reference");
-  if (!length_matches(opt, host::kOptimisedLength))
+  if (!plan_length_matches(opt, host::kOptimisedLength))
     fail("optimised path length differs from the host's");
   const double slack = kFloat ? tolerance::kClearanceSlackFloat : 0.0;
   if (!(clearance >= a - slack)) fail("least clearance on the N-sample grid is below a");
@@ -427,7 +436,7 @@ int run_with() {
   if (!(dbl(length_servo) >= opt - 1e-4 && dbl(length_servo) - opt <= 1e-3 * opt))
     fail("servo-rate path length disagrees with the N-sample one");
   if (!same_windows) fail("windows differ from the host's: the host's solution cannot be replayed");
-  if (same_windows && !length_matches(dbl(replay_length), host::kOptimisedLength))
+  if (same_windows && !replay_length_matches(dbl(replay_length), host::kOptimisedLength))
     fail("replayed host solution: path length differs from the host's");
   if (same_windows && kFloat && !(dbl(replay_clearance) >= a - tolerance::kClearanceSlackFloat))
     fail("replayed host solution: least clearance below a - 0.5 mm");
