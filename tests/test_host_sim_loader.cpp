@@ -82,11 +82,15 @@ TEST(host_sim_loader, every_recorded_scenario_loads) {
     EXPECT_EQ(s.motion.start.size(), s.joints());
     EXPECT_EQ(s.motion.goal.size(), s.joints());
     EXPECT_EQ(s.robot.joints.size(), static_cast<std::size_t>(s.joints()));
-    EXPECT_FALSE(s.obstacles.empty());
+    // Only a scenario that expects no window may have no obstacle (no_obstacle).
+    if (s.expect.windows.value_or(1) != 0) EXPECT_FALSE(s.obstacles.empty());
     EXPECT_EQ(s.obstacles.size(), s.obstacle_rpy.size());
-    // Every solvable recorded scenario carries an independent reference; an infeasible one
-    // (expect.status other than "ok") has nothing to refer to.
-    if (s.expect.status.value_or("ok") == "ok") {
+    // Every solvable copy of the shared scenarios (paper_like, sample_*) carries an independent
+    // reference; an infeasible one (expect.status other than "ok") has nothing to refer to. The
+    // project's own recorded scenarios have no independent solver figures: their expect blocks
+    // hold the limits instead.
+    const bool shared = s.name == "paper_like" || s.name.rfind("sample_", 0) == 0;
+    if (shared && s.expect.status.value_or("ok") == "ok") {
       EXPECT_TRUE(s.has_reference());
       EXPECT_TRUE(s.reference.contains("predesigned"));
     }
