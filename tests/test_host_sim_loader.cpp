@@ -83,7 +83,9 @@ TEST(host_sim_loader, every_recorded_scenario_loads) {
     EXPECT_EQ(s.motion.goal.size(), s.joints());
     EXPECT_EQ(s.robot.joints.size(), static_cast<std::size_t>(s.joints()));
     // Only a scenario that expects no window may have no obstacle (no_obstacle).
-    if (s.expect.windows.value_or(1) != 0) EXPECT_FALSE(s.obstacles.empty());
+    if (s.expect.windows.value_or(1) != 0) {
+      EXPECT_FALSE(s.obstacles.empty());
+    }
     EXPECT_EQ(s.obstacles.size(), s.obstacle_rpy.size());
     // Every solvable copy of the shared scenarios (paper_like, sample_*) carries an independent
     // reference; an infeasible one (expect.status other than "ok") has nothing to refer to. The
