@@ -1,5 +1,5 @@
 // Host benchmarks of the hot paths, side by side in one run: one servo-tick sample(t), one FK,
-// one FK + Jacobian, one clearance query, and one whole plan of paper_like.
+// one FK + Jacobian (whole plans: bench_plan.cpp).
 #include <benchmark/benchmark.h>
 
 #include "sidestep/sidestep.hpp"
@@ -61,16 +61,7 @@ void BM_TipJacobian(benchmark::State& state) {
 BENCHMARK(BM_TipJacobian<double>);
 BENCHMARK(BM_TipJacobian<float>);
 
-void BM_PlanPaperLike(benchmark::State& state) {
-  Planner<double> planner;
-  planner.configure(melfa_rv1a<double, kMaxJoints>(), PlannerSettings<double>{});
-  planner.obstacles().add(Obstacle<double>::sphere({0.1957, 0.1401, 0.5738}, 0.0561));
-  for (auto _ : state) benchmark::DoNotOptimize(planner.plan(kStart, kGoal, 15.0));
-  state.counters["evaluations"] = planner.statistics().evaluations;
-  state.counters["length_mm"] = 1e3 * planner.statistics().optimised_length;
-  state.counters["sizeof_planner"] = sizeof(Planner<double>);
-}
-BENCHMARK(BM_PlanPaperLike)->Unit(benchmark::kMicrosecond);
+// Whole plans are in bench_plan.cpp, beside the NLopt reference.
 
 }  // namespace
 
