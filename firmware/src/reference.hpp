@@ -17,8 +17,8 @@
 // than PlannerSettings::objective_tolerance (1e-6 m), so two runs whose rounding differs stop
 // at points whose lengths differ by up to about that much, even when both converge to the same
 // optimum. Measured on paper_like (M7 minus host): 2.2e-11 m with the planner of commit
-// c68ab4d, 6.7e-10 m (1.15e-9 relative) with that of 2d635e4. 1e-9 relative would fail on
-// one optimiser version and pass on the next. The replay, which does not depend on the
+// c68ab4d, 6.7e-10 m (1.15e-9 relative) with 2d635e4, -3.2e-10 m with bf4dfc4. 1e-9 relative
+// fails on one optimiser version and passes on the next. The replay, which does not depend on the
 // optimiser's path, agrees to about 1e-15 relative. An optimiser that stops on its evaluation
 // cap instead of converging does not meet even 1e-6: the one before cb6296d (600 evaluations,
 // capped) landed 1.2 mm (0.2 %) from the host on both targets.
