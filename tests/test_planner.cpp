@@ -242,3 +242,73 @@ TEST(Planner, RandomScenariosOnMelfaAreFeasibleWheneverOk) {
 
 }  // namespace
 }  // namespace sidestep::test
+
+namespace sidestep::test {
+namespace {
+
+// Replanning on a detection (SCENARIOS.md, replay): windows that started stay, new ones start at
+// or after detection + budget, and the motion before that is untouched, so it stays C2.
+TEST(Planner, ReplanKeepsThePastAndPlacesNewWindowsLater) {
+  const PaperLike s;
+  PlannerD planner;
+  ASSERT_EQ(planner.configure(melfa_rv1a<double, J>(), PlannerSettings<double>{}), Status::ok);
+  ASSERT_EQ(planner.plan(s.start, s.goal, s.duration), Status::ok);  // nothing known yet
+  ASSERT_EQ(planner.trajectory().window_count(), 0);
+  const TrajD before = planner.trajectory();
+
+  // The sphere is reported at t = 1.5 s; planning may take until 2.0 s.
+  planner.obstacles().add(Obstacle<double>::sphere(s.centre, s.radius));
+  ASSERT_EQ(planner.replan(2.0), Status::ok);
+  ASSERT_EQ(planner.trajectory().window_count(), 1);
+  EXPECT_GE(planner.trajectory().window(0).start, 2.0);
+  EXPECT_TRUE(planner.feasible());
+  for (double t = 0; t < 2.0; t += 0.01) {
+    const auto a = before.sample(t), b = planner.trajectory().sample(t);
+    EXPECT_EQ(a.q, b.q);
+    EXPECT_EQ(a.qdd, b.qdd);
+  }
+
+  // A second detection once the first window has started keeps that window exactly; an
+  // obstacle that causes no new hazard adds no window.
+  const TrajD once = planner.trajectory();
+  const double earliest = once.window(0).start + 0.5;
+  planner.obstacles().add(Obstacle<double>::sphere({2.0, 2.0, 2.0}, 0.1));
+  ASSERT_EQ(planner.replan(earliest), Status::ok);
+  ASSERT_EQ(planner.trajectory().window_count(), 1);
+  EXPECT_EQ(planner.trajectory().window(0).start, once.window(0).start);
+  EXPECT_EQ(planner.trajectory().window(0).rho, once.window(0).rho);
+  for (double t = 0; t < s.duration; t += 0.01) EXPECT_EQ(once.sample(t).q, planner.trajectory().sample(t).q);
+
+  // A detection before the window starts: the window is not kept but placed again, now for
+  // both obstacles (a second one just beside the first), still after the detection.
+  PlannerD early;
+  early.configure(melfa_rv1a<double, J>(), PlannerSettings<double>{});
+  early.obstacles().add(Obstacle<double>::sphere(s.centre, s.radius));
+  ASSERT_EQ(early.plan(s.start, s.goal, s.duration), Status::ok);
+  const TrajD first = early.trajectory();
+  early.obstacles().add(Obstacle<double>::sphere(s.centre + Vec3<double>(0.0, 0.0, 0.05), 0.03));
+  const Status st = early.replan(3.0);
+  ASSERT_TRUE(st == Status::ok || st == Status::no_feasible_solution) << to_string(st);
+  ASSERT_EQ(early.trajectory().window_count(), 1);
+  EXPECT_GE(early.trajectory().window(0).start, 3.0);
+  if (st == Status::ok) {
+    EXPECT_TRUE(early.feasible());
+  }
+  for (double t = 0; t < 3.0; t += 0.01) EXPECT_EQ(first.sample(t).q, early.trajectory().sample(t).q);
+}
+
+TEST(Planner, ReplanTooLateSaysSoAndLeavesTheTrajectory) {
+  const PaperLike s;
+  PlannerD planner;
+  planner.configure(melfa_rv1a<double, J>(), PlannerSettings<double>{});
+  ASSERT_EQ(planner.plan(s.start, s.goal, s.duration), Status::ok);
+  const TrajD before = planner.trajectory();
+  planner.obstacles().add(Obstacle<double>::sphere(s.centre, s.radius));
+  // The hazard starts near 5.5 s: a detection whose budget ends at 7 s is too late.
+  EXPECT_EQ(planner.replan(7.0), Status::late_detection);
+  EXPECT_EQ(planner.trajectory().window_count(), before.window_count());
+  EXPECT_EQ(planner.replan(-1.0), Status::invalid_value);
+}
+
+}  // namespace
+}  // namespace sidestep::test

@@ -70,7 +70,7 @@ class WindowOptimiser {
       }
       ++budget.starts;
       p.clear_pins();
-      const Descent d = descend(p, s, budget, rho[i], best, s.probe_iterations);
+      const Descent d = descend(p, s, budget, rho[i], best, s.probe_iterations, true);
       score[i] = d.objective + Scalar(100) * d.violation;
       if (d.converged) {  // already at its minimum: check it now (anytime-feasible)
         finish(p, s, budget, rho[i], best);
@@ -160,7 +160,8 @@ class WindowOptimiser {
   // clearance constraints that bends the path around the obstacle. Stops on the step tolerance,
   // the iteration cap or the evaluation budget.
   static Descent descend(const Problem& p, const PlannerSettings<Scalar>& s, Budget& budget,
-                         Vector& rho, Result& best, int max_iterations) {
+                         Vector& rho, Result& best, int max_iterations,
+                         bool start_is_candidate = false) {
     using Matrix = typename Qp::Matrix;
     const int n = p.joints();
     Evaluation e, trial;
@@ -168,6 +169,12 @@ class WindowOptimiser {
     Descent out;
     if (!spend(budget)) return out;
     p.evaluate(rho, e, true);
+    if (start_is_candidate && e.violation() <= Scalar(0)) {
+      // A start that is already feasible is an answer itself: the result is never longer.
+      const WindowCheck<Scalar> check = p.verify(rho);
+      ++budget.verifications;
+      if (check.feasible) consider(p, s, rho, check, best);
+    }
     Matrix H = e.curvature;
     const Scalar reg = Scalar(1e-6) * (H.trace() / Scalar(n)) + Scalar(1e-12);
     H.diagonal().array() += reg;

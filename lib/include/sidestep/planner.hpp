@@ -70,6 +70,28 @@ class Planner {
     return status_;
   }
 
+  // Replanning while the motion runs (e.g. after a sensor reports a new obstacle): the windows
+  // that start before `earliest` (the detection time plus the planning budget) are kept as they
+  // are, later ones are dropped, and new windows are placed for the hazards of the trajectory as
+  // it stands, starting at or after `earliest` and after the kept ones. The motion stays C2: a
+  // window added at or after the moment it is added changes nothing before it.
+  // late_detection: a hazard begins before a new window could; the trajectory is left as it was.
+  Status replan(Scalar earliest) {
+    if (!std::isfinite(earliest) || earliest < Scalar(0)) return Status::invalid_value;
+    const TrajectoryType previous = trajectory_;
+    int keep = 0;
+    Scalar min_start = earliest;
+    while (keep < trajectory_.window_count() && trajectory_.window(keep).start < earliest) {
+      if (trajectory_.window(keep).end() > min_start) min_start = trajectory_.window(keep).end();
+      ++keep;
+    }
+    trajectory_.truncate_windows(keep);
+    stats_ = Statistics{};
+    status_ = place_and_optimise(earliest, min_start);
+    if (status_ == Status::late_detection) trajectory_ = previous;
+    return status_;
+  }
+
   // The problem of window w of the last plan, set up for outside evaluation (the baseline, the
   // NLopt reference and the tests solve exactly this problem).
   void window_problem(int w, Problem& p, int stride = 1) const {
@@ -130,15 +152,24 @@ class Planner {
     if (st != Status::ok) return st;
     if (!robot_.within_limits(start)) return Status::start_outside_limits;
     if (!robot_.within_limits(goal)) return Status::goal_outside_limits;
+    return place_and_optimise(Scalar(0), Scalar(0));
+  }
 
-    placement_ = place_windows(robot_, obstacles_, trajectory_, settings_);
+  // Places windows for the hazards of the current trajectory (see place_windows) and optimises
+  // the new ones; windows already in the trajectory stay as they are.
+  Status place_and_optimise(Scalar earliest, Scalar min_start) {
+    const int n = robot_.joints();
+    const int kept = trajectory_.window_count();
+    Status st = Status::ok;
+    placement_ = place_windows(robot_, obstacles_, trajectory_, settings_, earliest, min_start);
     stats_.predesigned_length = placement_.path_length;
     stats_.predesigned_min_clearance = placement_.min_clearance;
     stats_.optimised_length = placement_.path_length;
     stats_.min_clearance = placement_.min_clearance;
     if (placement_.status != Status::ok) return placement_.status;
-    stats_.windows = placement_.count;
+    stats_.windows = kept + placement_.count;
     if (placement_.count == 0) return Status::ok;  // nothing in the way
+    if (kept + placement_.count > MaxWindows) return Status::capacity_exceeded;
 
     for (int w = 0; w < placement_.count; ++w) {
       st = trajectory_.add_window(placement_.start[w], placement_.duration[w], Vector::Zero(n));
@@ -148,11 +179,12 @@ class Planner {
     budget.evaluations_left = settings_.max_evaluations;
     bool all_feasible = true;
     bool iteration_limit = false, evaluation_limit = false;
-    for (int w = 0; w < placement_.count; ++w) {
+    for (int i = 0; i < placement_.count; ++i) {
+      const int w = kept + i;
       Problem p;
       window_problem(w, p, settings_.coarse_stride);
       const typename Optimiser::Result r =
-          Optimiser::run(p, obstacles_, placement_.closest[w], settings_, budget);
+          Optimiser::run(p, obstacles_, placement_.closest[i], settings_, budget);
       iteration_limit = iteration_limit || r.hit_iteration_limit;
       evaluation_limit = evaluation_limit || r.hit_evaluation_limit;
       if (r.feasible) {

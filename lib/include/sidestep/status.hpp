@@ -22,6 +22,7 @@ enum class Status : std::uint8_t {
   start_in_collision,      // the start tip is closer than the clearance: no window can help
   goal_in_collision,       // the goal tip is closer than the clearance
   no_feasible_solution,    // no amplitudes found that satisfy every constraint
+  late_detection,          // replanning: a hazard starts before a new window may start
 };
 
 constexpr const char* to_string(Status s) {
@@ -40,6 +41,7 @@ constexpr const char* to_string(Status s) {
     case Status::start_in_collision: return "start_in_collision";
     case Status::goal_in_collision: return "goal_in_collision";
     case Status::no_feasible_solution: return "no_feasible_solution";
+    case Status::late_detection: return "late_detection";
   }
   return "unknown";
 }

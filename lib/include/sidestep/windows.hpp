@@ -63,11 +63,15 @@ void window_for_hazard(const SampleGrid<Scalar>& grid, const HazardInterval<Scal
 
 }  // namespace detail
 
-// Scans the pre-designed motion of traj (its windows are ignored) and places windows.
+// Scans the motion of traj as it stands (with the windows it already has) and places windows
+// for its hazards. Replanning passes earliest > 0: a hazard sample before it cannot be helped
+// (late_detection), and no new window starts before min_start (>= earliest, after every window
+// kept); a window that would is shifted later, never earlier.
 template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
 WindowPlacement<Scalar, MaxWindows> place_windows(
     const Robot<Scalar, MaxJoints>& robot, const ObstacleSet<Scalar, MaxObstacles>& obstacles,
-    const Trajectory<Scalar, MaxJoints, MaxWindows>& traj, const PlannerSettings<Scalar>& s) {
+    const Trajectory<Scalar, MaxJoints, MaxWindows>& traj, const PlannerSettings<Scalar>& s,
+    Scalar earliest = Scalar(0), Scalar min_start = Scalar(0)) {
   WindowPlacement<Scalar, MaxWindows> out;
   const SampleGrid<Scalar> grid{s.samples, traj.duration()};
   const Scalar a = s.clearance;
@@ -78,9 +82,7 @@ WindowPlacement<Scalar, MaxWindows> place_windows(
   Vec3<Scalar> prev = Vec3<Scalar>::Zero();
   for (int k = 0; k < grid.samples; ++k) {
     const Scalar t = grid.time(k);
-    const JointVector<Scalar, MaxJoints> q =
-        traj.start() + traj.delta() * profile345(t / traj.duration()).value;
-    const Vec3<Scalar> x = tip_position(robot, q);
+    const Vec3<Scalar> x = tip_position(robot, traj.position(t));
     if (k > 0) out.path_length += (x - prev).norm();
     prev = x;
     const Scalar c = obstacles.clearance(x);
@@ -88,6 +90,8 @@ WindowPlacement<Scalar, MaxWindows> place_windows(
     if (c < a) {
       if (k == 0 && out.status == Status::ok) out.status = Status::start_in_collision;
       if (k == grid.samples - 1 && out.status == Status::ok) out.status = Status::goal_in_collision;
+      if (earliest > Scalar(0) && t < earliest && out.status == Status::ok)
+        out.status = Status::late_detection;
       if (!in_hazard) {
         in_hazard = true;
         h.first = k;
@@ -105,6 +109,17 @@ WindowPlacement<Scalar, MaxWindows> place_windows(
     ++out.hazards;
     Scalar ws = Scalar(0), wd = Scalar(0);
     detail::window_for_hazard(grid, h, s, ws, wd);
+    if (ws < min_start) {
+      ws = min_start;
+      if (ws + wd > grid.duration) {
+        wd = grid.duration - ws;  // what is left of the motion
+        if (!(wd > Scalar(0)) && out.status == Status::ok) out.status = Status::late_detection;
+      }
+    }
+    // Every hazard sample must lie inside its window, or no amplitude can fix it.
+    if ((grid.time(h.first) <= ws || grid.time(h.last) >= ws + wd) && earliest > Scalar(0) &&
+        out.status == Status::ok)
+      out.status = Status::late_detection;
     // Merge with the previous window when they would overlap (hazards come in time order, so
     // only the last window can overlap; a merge can grow it into the one before, so repeat).
     int closest = h.closest;
