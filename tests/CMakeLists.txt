@@ -41,3 +41,10 @@ if(TARGET sidestep_host_sim_core AND TARGET host_sim)
   target_compile_definitions(test_host_sim_batch PRIVATE HOST_SIM_EXE="$<TARGET_FILE:host_sim>")
   add_dependencies(test_host_sim_batch host_sim)
 endif()
+# The shared scenarios against their independent reference figures.
+if(TARGET sidestep_host_sim_core)
+  sidestep_test(test_shared_scenarios test_shared_scenarios.cpp)
+  target_link_libraries(test_shared_scenarios PRIVATE sidestep_host_sim_core)
+  target_compile_definitions(test_shared_scenarios PRIVATE
+    HOST_SIM_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/host_sim/scenarios")
+endif()
