@@ -5,6 +5,52 @@
 
 namespace host_sim {
 
+namespace {
+
+template <typename PieceAt>
+SampledTrajectory sample_with(const RobotD& robot, double T, int joints, PieceAt piece_at,
+                              const ObstacleSetD& obstacles, int samples) {
+  SampledTrajectory out;
+  out.joints = joints;
+  const std::size_t n = samples > 0 ? static_cast<std::size_t>(samples) : 0;
+  out.t.reserve(n);
+  out.q.reserve(n);
+  out.qd.reserve(n);
+  out.qdd.reserve(n);
+  out.qddd.reserve(n);
+  out.tip.reserve(n);
+  out.clearance.reserve(n);
+  const double last = samples > 1 ? static_cast<double>(samples - 1) : 1.0;
+  TrajectoryD::State state;
+  for (int k = 0; k < samples; ++k) {
+    // The last sample is T exactly, so the goal is sampled as such.
+    const double t = k == samples - 1 ? T : T * static_cast<double>(k) / last;
+    piece_at(t).sample(t, state);
+    const Vec3d x = sidestep::tip_position(robot, state.q);
+    out.t.push_back(t);
+    out.q.push_back(state.q);
+    out.qd.push_back(state.qd);
+    out.qdd.push_back(state.qdd);
+    out.qddd.push_back(state.qddd);
+    out.tip.push_back(x);
+    out.clearance.push_back(obstacles.clearance(x));
+  }
+  return out;
+}
+
+}  // namespace
+
+SampledTrajectory sample_piecewise(const RobotD& robot, const std::vector<TimedTrajectory>& pieces,
+                                   const ObstacleSetD& obstacles, int samples) {
+  const auto piece_at = [&](double t) -> const TrajectoryD& {
+    std::size_t i = 0;
+    while (i + 1 < pieces.size() && pieces[i + 1].from <= t) ++i;
+    return pieces[i].traj;
+  };
+  return sample_with(robot, pieces.front().traj.duration(), pieces.front().traj.joints(), piece_at,
+                     obstacles, samples);
+}
+
 SampledTrajectory sample_trajectory(const RobotD& robot, const TrajectoryD& traj,
                                     const ObstacleSetD& obstacles, int samples) {
   SampledTrajectory out;

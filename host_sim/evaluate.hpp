@@ -22,6 +22,17 @@ struct SampledTrajectory {
 SampledTrajectory sample_trajectory(const RobotD& robot, const TrajectoryD& traj,
                                     const ObstacleSetD& obstacles, int samples);
 
+// One piece of an executed trajectory: `traj` is the one being executed from `from` on.
+struct TimedTrajectory {
+  double from = 0.0;
+  TrajectoryD traj;
+};
+
+// Samples a piecewise trajectory on the same grid (T of the first piece): at t_k the last piece
+// with from <= t_k. pieces must be non-empty and sorted by from.
+SampledTrajectory sample_piecewise(const RobotD& robot, const std::vector<TimedTrajectory>& pieces,
+                                   const ObstacleSetD& obstacles, int samples);
+
 // p = sum_{k>=1} |x_k - x_{k-1}|.
 double path_length(const std::vector<Vec3d>& tip);
 

@@ -7,6 +7,8 @@
 // Exit status: 0 success (every expect and budget held), 1 a check failed, 2 bad input or usage
 // (one line on stderr naming the file, the key path and the problem).
 #include <algorithm>
+#include <cassert>
+#include <limits>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -312,8 +314,27 @@ void print_summary(const host_sim::Scenario& s, const host_sim::RunResults& r,
   for (const host_sim::WindowSpan& w : r.windows)
     std::printf(" [%.3f s, +%.3f s]", w.start, w.duration);
   std::printf("\n");
-  print_length("baseline:", r.path_length.uniform, r.min_clearance.uniform);
-  print_length("optimised:", r.path_length.optimised, r.min_clearance.optimised);
+  if (r.replay) {
+    const host_sim::Replay& p = *r.replay;
+    std::printf("  replay at %g Hz, %ld ticks: initial plan (%d obstacle%s known at t = 0) %s; "
+                "C2 across replans %s (max error %.3g)\n",
+                p.rate_hz, p.ticks, p.initial_obstacles, p.initial_obstacles == 1 ? "" : "s",
+                p.initial_status.c_str(), p.c2_ok ? "ok" : "BROKEN", p.c2_max_error);
+    for (const host_sim::ReplayDetection& d : p.detections) {
+      std::string ids;
+      for (const int i : d.obstacles) ids += (ids.empty() ? "" : ",") + std::to_string(i);
+      std::printf("    detection at %.3f s (obstacle %s): replan from %.3f s %s, %d window%s, "
+                  "%.0f us",
+                  d.time, ids.c_str(), d.earliest, d.status.c_str(), d.windows_after,
+                  d.windows_after == 1 ? "" : "s", d.plan_us);
+      if (d.least_clearance)
+        std::printf("; not avoided: least clearance to it %.6f m at t = %.3f s",
+                    *d.least_clearance, d.least_clearance_t ? *d.least_clearance_t : 0.0);
+      std::printf("\n");
+    }
+  }
+  print_length(r.replay ? "baseline (hindsight):" : "baseline:", r.path_length.uniform, r.min_clearance.uniform);
+  print_length(r.replay ? "executed:" : "optimised:", r.path_length.optimised, r.min_clearance.optimised);
   if (r.path_length.uniform && r.path_length.optimised && *r.path_length.uniform > 0.0)
     std::printf("  optimised / baseline = %.4f\n",
                 *r.path_length.optimised / *r.path_length.uniform);
@@ -350,6 +371,123 @@ void print_summary(const host_sim::Scenario& s, const host_sim::RunResults& r,
                 c.name.c_str(), json_text(c.value).c_str(), json_text(c.limit).c_str(),
                 c.note.empty() ? "" : "; ", c.note.c_str());
   }
+}
+
+constexpr double kC2Tolerance = 1e-9;
+
+// max over joints of |a - b| for q, q', q''.
+double c2_difference(const PlannerD::TrajectoryType& a, const PlannerD::TrajectoryType& b,
+                     double t) {
+  const auto x = a.sample(t);
+  const auto y = b.sample(t);
+  double e = 0.0;
+  for (int j = 0; j < x.q.size(); ++j) {
+    e = std::max(e, std::abs(x.q[j] - y.q[j]));
+    e = std::max(e, std::abs(x.qd[j] - y.qd[j]));
+    e = std::max(e, std::abs(x.qdd[j] - y.qdd[j]));
+  }
+  return e;
+}
+
+// The simulated control loop of a replay: ticks t = i / rate_hz over [0, T]; each tick samples
+// the trajectory being executed, then hands the obstacles detected by t to the planner and
+// replans with new windows at or after t + budget.plan_us. A replan that does not succeed leaves
+// the robot on the old trajectory (and the planner as before the detection). pieces gets one
+// entry per successful replan; run_status the first status that is not ok. Empty when the
+// planner rejects an obstacle.
+std::optional<host_sim::Replay> replay_loop(const host_sim::Scenario& s,
+                                            sidestep::EllipsoidModel model, PlannerD& planner,
+                                            sidestep::Status plan_status,
+                                            std::vector<host_sim::TimedTrajectory>& pieces,
+                                            sidestep::Status& run_status,
+                                            double& slowest_replan_us) {
+  host_sim::Replay rp;
+  rp.rate_hz = s.rate_hz;
+  rp.initial_status = sidestep::to_string(plan_status);
+  std::vector<std::size_t> pending;  // detected later, by detected_at
+  for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
+    if (s.obstacles[i].detected_at > 0.0) pending.push_back(i);
+    else ++rp.initial_obstacles;
+  }
+  std::stable_sort(pending.begin(), pending.end(), [&](std::size_t a, std::size_t b) {
+    return s.obstacles[a].detected_at < s.obstacles[b].detected_at;
+  });
+  host_sim::ObstacleSetD all;
+  if (all.set_model(model) != sidestep::Status::ok) return std::nullopt;
+  for (const host_sim::ObstacleD& o : s.obstacles)
+    if (all.add(o) != sidestep::Status::ok) return std::nullopt;
+  const double T = s.motion.duration;
+  const double dt = 1.0 / s.rate_hz;
+  const double budget = s.plan_us * 1e-6;
+  std::size_t next = 0;
+  if (plan_status == sidestep::Status::ok) {
+    const long ticks = static_cast<long>(std::floor(T * s.rate_hz + 1e-9)) + 1;
+    rp.ticks = ticks;
+    bool have_prev = false;
+    PlannerD::TrajectoryType::State prev, now;
+    double max_qd = 0.0, min_clearance = std::numeric_limits<double>::infinity();
+    for (long i = 0; i < ticks; ++i) {
+      const double t = std::min(static_cast<double>(i) * dt, T);
+      pieces.back().traj.sample(t, now);  // what the robot executes at t
+      for (int j = 0; j < now.q.size(); ++j) {
+        max_qd = std::max(max_qd, std::abs(now.qd[j]));
+        if (have_prev) rp.max_tick_step = std::max(rp.max_tick_step, std::abs(now.q[j] - prev.q[j]));
+      }
+      min_clearance = std::min(min_clearance, all.clearance(sidestep::tip_position(s.robot.robot, now.q)));
+      prev = now;
+      have_prev = true;
+      if (next >= pending.size() || s.obstacles[pending[next]].detected_at > t + 1e-12) continue;
+      // Every obstacle detected by this tick, in one replan.
+      host_sim::ReplayDetection d;
+      d.detected_at = s.obstacles[pending[next]].detected_at;
+      d.time = t;
+      d.earliest = t + budget;
+      auto before = std::make_unique<PlannerD>(planner);
+      while (next < pending.size() && s.obstacles[pending[next]].detected_at <= t + 1e-12) {
+        d.obstacles.push_back(static_cast<int>(pending[next]));
+        if (planner.obstacles().add(s.obstacles[pending[next]]) != sidestep::Status::ok)
+          return std::nullopt;
+        ++next;
+      }
+      const auto t0 = std::chrono::steady_clock::now();
+      const sidestep::Status st = planner.replan(d.earliest);
+      const auto t1 = std::chrono::steady_clock::now();
+      d.plan_us = std::chrono::duration<double, std::micro>(t1 - t0).count();
+      slowest_replan_us = std::max(slowest_replan_us, d.plan_us);
+      d.status = sidestep::to_string(st);
+      if (st == sidestep::Status::ok) {
+        // C2 across the switch: the new trajectory must agree with the old one where the robot
+        // switches (t) and up to where new windows may start (earliest).
+        const PlannerD::TrajectoryType& old = pieces.back().traj;
+        d.c2_error = std::max(c2_difference(old, planner.trajectory(), t),
+                              c2_difference(old, planner.trajectory(), std::min(d.earliest, T)));
+        assert(d.c2_error <= kC2Tolerance);
+        pieces.push_back({t, planner.trajectory()});
+      } else {
+        // Keep executing the old trajectory; the planner goes back to it (without these
+        // obstacles, so that later detections are still planned for).
+        planner = *before;
+        if (run_status == sidestep::Status::ok) run_status = st;
+      }
+      rp.c2_max_error = std::max(rp.c2_max_error, d.c2_error);
+      d.windows_after = pieces.back().traj.window_count();
+      rp.detections.push_back(std::move(d));
+    }
+    rp.max_tick_step_bound = max_qd * dt;
+    rp.tick_min_clearance = min_clearance;
+  }
+  // Detections the motion never reached (after T, or no initial plan to execute).
+  for (; next < pending.size(); ++next) {
+    host_sim::ReplayDetection d;
+    d.detected_at = d.time = s.obstacles[pending[next]].detected_at;
+    d.earliest = d.time + budget;
+    d.obstacles.push_back(static_cast<int>(pending[next]));
+    d.status = "not_reached";
+    d.windows_after = pieces.back().traj.window_count();
+    rp.detections.push_back(std::move(d));
+  }
+  rp.c2_ok = rp.c2_max_error <= kC2Tolerance;
+  return rp;
 }
 
 int run_command(const RunOptions& opt, RunOutcome* outcome = nullptr) {
@@ -392,13 +530,28 @@ int run_command(const RunOptions& opt, RunOutcome* outcome = nullptr) {
     return fail(cat() << s.file << ": obstacles: rejected by the library: " << sidestep::to_string(st));
   }
 
-  // The planner (large: on the heap). Every obstacle is known at t = 0 for now.
+  // Replay (SCENARIOS.md, "Replay of recorded detections") when any obstacle is detected later.
+  bool replay = false;
+  for (const host_sim::ObstacleD& o : s.obstacles)
+    if (o.detected_at > 0.0) replay = true;
+
+  // The planner (large: on the heap). Without replay every obstacle is known at t = 0; with it,
+  // only those with detected_at <= 0.
   auto planner = std::make_unique<PlannerD>();
   st = planner->configure(s.robot.robot, planner_settings(s, model));
   if (st != sidestep::Status::ok) {
     return fail(cat() << s.file << ": avoidance: rejected by the planner: " << sidestep::to_string(st));
   }
+  // A planner with every obstacle, for the figures computed as if all were known at t = 0.
+  std::unique_ptr<PlannerD> hindsight;
+  if (replay) hindsight = std::make_unique<PlannerD>(*planner);
   for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
+    if (hindsight) {
+      st = hindsight->obstacles().add(s.obstacles[i]);
+      if (st != sidestep::Status::ok)
+        return fail(cat() << s.file << ": obstacles[" << i << "]: rejected by the planner: " << sidestep::to_string(st));
+      if (s.obstacles[i].detected_at > 0.0) continue;
+    }
     st = planner->obstacles().add(s.obstacles[i]);
     if (st != sidestep::Status::ok) {
       return fail(cat() << s.file << ": obstacles[" << i << "]: rejected by the planner: " << sidestep::to_string(st));
@@ -415,19 +568,51 @@ int run_command(const RunOptions& opt, RunOutcome* outcome = nullptr) {
     const auto t1 = std::chrono::steady_clock::now();
     times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
   }
-  const bool planned = plan_status == sidestep::Status::ok;
+  // Of the plan; in replay of the last successful replan (or the initial plan without one).
   const PlannerD::Statistics& stats = planner->statistics();
-  const PlannerD::TrajectoryType& executed_traj = planner->trajectory();
+
+  // The control loop: the robot executes pieces.back() from pieces.back().from on.
+  std::vector<host_sim::TimedTrajectory> pieces;
+  pieces.push_back({0.0, planner->trajectory()});
+  std::optional<host_sim::Replay> replay_info;
+  sidestep::Status run_status = plan_status;
+  double slowest_replan_us = 0.0;
+  if (replay) {
+    replay_info = replay_loop(s, model, *planner, plan_status, pieces, run_status, slowest_replan_us);
+    if (!replay_info) return fail(cat() << s.file << ": obstacles: rejected by the planner");
+  }
+  const bool planned = plan_status == sidestep::Status::ok;  // the initial plan
+  const PlannerD::TrajectoryType& executed_traj = pieces.back().traj;
 
   const host_sim::SampledTrajectory pre =
       host_sim::sample_trajectory(s.robot.robot, traj, obstacles, s.avoidance.samples);
   const host_sim::LeastClearance least = host_sim::least_clearance(pre);
   const host_sim::SampledTrajectory executed =
-      host_sim::sample_trajectory(s.robot.robot, executed_traj, obstacles, s.avoidance.samples);
+      host_sim::sample_piecewise(s.robot.robot, pieces, obstacles, s.avoidance.samples);
+  if (replay_info) {
+    // What the robot did about each detection that was not avoided.
+    for (host_sim::ReplayDetection& d : replay_info->detections) {
+      if (d.status == "ok") continue;
+      host_sim::ObstacleSetD these;
+      if (these.set_model(model) != sidestep::Status::ok) continue;
+      for (const int i : d.obstacles) (void)these.add(s.obstacles[static_cast<std::size_t>(i)]);
+      double best = std::numeric_limits<double>::infinity();
+      double when = 0.0;
+      for (std::size_t k = 0; k < executed.size(); ++k) {
+        const double c = these.clearance(executed.tip[k]);
+        if (c < best) {
+          best = c;
+          when = executed.t[k];
+        }
+      }
+      d.least_clearance = best;
+      d.least_clearance_t = when;
+    }
+  }
 
   host_sim::RunResults r;
   r.scenario = s.name;
-  r.status = sidestep::to_string(plan_status);
+  r.status = sidestep::to_string(run_status);
   r.robot_name = s.robot.name;
   r.joints = s.joints();
   r.samples = s.avoidance.samples;
@@ -439,17 +624,28 @@ int run_command(const RunOptions& opt, RunOutcome* outcome = nullptr) {
     r.rho.push_back(row(executed_traj.window(w).rho));
   }
   if (planned) {
-    r.path_length.optimised = stats.optimised_length;
-    if (!s.obstacles.empty()) r.min_clearance.optimised = stats.min_clearance;
+    // Replay: the executed trajectory (whatever the replans did), on the full grid.
+    const double length = replay ? host_sim::path_length(executed.tip) : stats.optimised_length;
+    r.path_length.optimised = length;
+    if (!s.obstacles.empty())
+      r.min_clearance.optimised =
+          replay ? host_sim::least_clearance(executed).value : stats.min_clearance;
     double ref = 0.0;
     if (reference_number(s, "optimised", ref) && ref > 0.0)
-      r.reference_gap = (stats.optimised_length - ref) / ref;
+      r.reference_gap = (length - ref) / ref;
   }
+
+  // Baseline and NLopt: on the plan's windows; in replay on a plan with every obstacle known at
+  // t = 0 (hindsight), since the executed trajectory is no single plan.
+  sidestep::Status ref_status = plan_status;
+  if (hindsight) ref_status = hindsight->plan(s.motion.start, s.motion.goal, s.motion.duration);
+  const PlannerD& ref_planner = hindsight ? *hindsight : *planner;
+  const bool ref_planned = ref_status == sidestep::Status::ok;
 
   // The uniform baseline, on a copy of the planner, where the windows were placed.
   std::optional<host_sim::SampledTrajectory> uniform_sampled;
-  if (planned || plan_status == sidestep::Status::no_feasible_solution) {
-    auto baseline = std::make_unique<PlannerD>(*planner);
+  if (ref_planned || ref_status == sidestep::Status::no_feasible_solution) {
+    auto baseline = std::make_unique<PlannerD>(ref_planner);
     host_sim::RhoTable uniform_rho;
     bool feasible = true;
     for (int w = 0; w < baseline->trajectory().window_count() && feasible; ++w) {
@@ -476,8 +672,8 @@ int run_command(const RunOptions& opt, RunOutcome* outcome = nullptr) {
 
 #ifdef HOST_SIM_WITH_NLOPT
   // The NLopt reference on the same windows, each from rho = 0 (the pre-designed point).
-  if (planned || plan_status == sidestep::Status::no_feasible_solution) {
-    const sidestep::reference::NloptPlanResult ref = sidestep::reference::solve_plan_nlopt(*planner);
+  if (ref_planned || ref_status == sidestep::Status::no_feasible_solution) {
+    const sidestep::reference::NloptPlanResult ref = sidestep::reference::solve_plan_nlopt(ref_planner);
     host_sim::NloptFigures n;
     n.result = ref.result;
     n.feasible = ref.feasible;
@@ -487,7 +683,9 @@ int run_command(const RunOptions& opt, RunOutcome* outcome = nullptr) {
     n.evaluations = ref.evaluations;
     n.time_us = ref.time_us;
     r.nlopt = n;
-    if (planned && ref.feasible && ref.path_length > 0.0)
+    // Replay: no gap - the executed trajectory and the hindsight reference solve different
+    // problems.
+    if (!replay && planned && ref.feasible && ref.path_length > 0.0)
       r.parity_gap = (stats.optimised_length - ref.path_length) / ref.path_length;
   }
 #endif
@@ -498,18 +696,24 @@ int run_command(const RunOptions& opt, RunOutcome* outcome = nullptr) {
   r.optimiser.starts = stats.starts;
   r.optimiser.verifications = stats.verifications;
   r.optimiser.worst_case_evaluations = planner->worst_case_evaluations();
-  r.timing.plan_us = median(times);
+  r.timing.plan_us = std::max(median(times), slowest_replan_us);
   r.timing.repeats = opt.repeat;
   r.timing.budget_us = s.plan_us;
   r.timing.within_budget = r.timing.plan_us <= s.plan_us;
   r.peaks = host_sim::peaks(executed);
-  int late = 0;
-  for (const host_sim::ObstacleD& o : s.obstacles)
-    if (o.detected_at > 0.0) ++late;
-  if (late > 0)
-    r.notes.push_back(std::to_string(late) + " obstacle" + (late == 1 ? "" : "s") +
-                      " with detected_at > 0 treated as known at t = 0 (replay not implemented)");
+  if (replay_info) {
+    r.replay = replay_info;
+    r.notes.push_back("replay: optimised figures, windows, rho, peaks and trajectory.csv are of "
+                      "the executed trajectory; uniform and nlopt are of a plan with every "
+                      "obstacle known at t = 0 (hindsight: status " +
+                      std::string(sidestep::to_string(ref_status)) + "); parity is null");
+    r.notes.push_back("replay: timing.plan_us is the slower of the initial plan (median) and "
+                      "the slowest replan (one call each)");
+  }
   add_checks(s, r);
+  if (replay_info)
+    r.checks.push_back({"replay.c2", false, replay_info->c2_ok, replay_info->c2_max_error,
+                        kC2Tolerance, "q, q', q'' of old and new trajectory at each replan"});
 
   host_sim::AtomicOutput out(opt.out);
   if (!out.prepare()) {

@@ -103,6 +103,34 @@ nlohmann::ordered_json report_json(const RunResults& r) {
     if (!c.note.empty()) e["note"] = c.note;
     checks.push_back(e);
   }
+  if (r.replay) {
+    const Replay& p = *r.replay;
+    nlohmann::ordered_json d = nlohmann::ordered_json::array();
+    for (const ReplayDetection& e : p.detections) {
+      nlohmann::ordered_json o;
+      o["detected_at"] = figure(e.detected_at);
+      o["time"] = figure(e.time);
+      o["obstacles"] = e.obstacles;
+      o["earliest"] = figure(e.earliest);
+      o["status"] = e.status;
+      o["windows_after"] = e.windows_after;
+      o["plan_us"] = figure(e.plan_us);
+      o["c2_error"] = figure(e.c2_error);
+      o["least_clearance"] = figure(e.least_clearance);
+      o["least_clearance_t"] = figure(e.least_clearance_t);
+      d.push_back(std::move(o));
+    }
+    j["replay"] = {{"rate_hz", figure(p.rate_hz)},
+                   {"ticks", p.ticks},
+                   {"initial_obstacles", p.initial_obstacles},
+                   {"initial_status", p.initial_status},
+                   {"detections", std::move(d)},
+                   {"c2_ok", p.c2_ok},
+                   {"c2_max_error", figure(p.c2_max_error)},
+                   {"max_tick_step", figure(p.max_tick_step)},
+                   {"max_tick_step_bound", figure(p.max_tick_step_bound)},
+                   {"tick_min_clearance", figure(p.tick_min_clearance)}};
+  }
   j["checks"] = checks;
   if (!r.notes.empty()) j["notes"] = r.notes;
   return j;

@@ -73,6 +73,35 @@ struct NloptFigures {
   double time_us = 0.0;
 };
 
+// Replay of recorded detections (SCENARIOS.md, "Replay of recorded detections").
+struct ReplayDetection {
+  double detected_at = 0.0;  // the obstacle's recorded detection time, s
+  double time = 0.0;         // the control tick that handled it, s
+  std::vector<int> obstacles;  // indices into the scenario's obstacles (several may share a tick)
+  double earliest = 0.0;     // time + budget.plan_us: where new windows may start
+  std::string status;        // the replan's sidestep::Status ("not_reached" after the motion)
+  int windows_after = 0;     // windows of the trajectory executed from `time` on
+  double plan_us = 0.0;      // the replan's wall time (one call)
+  double c2_error = 0.0;     // max |old - new| of q, q', q'' at `time` and `earliest`
+  // For a replan that did not succeed: the least tip clearance of the executed path to these
+  // obstacles, and when (full N-sample grid).
+  std::optional<double> least_clearance;
+  std::optional<double> least_clearance_t;
+};
+
+struct Replay {
+  double rate_hz = 0.0;
+  long ticks = 0;
+  int initial_obstacles = 0;  // known at t = 0 (detected_at <= 0)
+  std::string initial_status;
+  std::vector<ReplayDetection> detections;
+  bool c2_ok = true;
+  double c2_max_error = 0.0;
+  double max_tick_step = 0.0;        // max over ticks and joints of |q_{i+1} - q_i|
+  double max_tick_step_bound = 0.0;  // max|q'| / rate_hz
+  std::optional<double> tick_min_clearance;  // least tip clearance over the ticks
+};
+
 struct RunResults {
   std::string scenario;  // scenario name
   std::string status;    // the plan's sidestep::Status as a string: "ok", ...
@@ -95,7 +124,8 @@ struct RunResults {
   Timing timing;
   Peaks peaks;  // of the executed trajectory
   std::vector<Check> checks;
-  std::vector<std::string> notes;  // free-text remarks (e.g. detected_at ignored)
+  std::optional<Replay> replay;    // present when some obstacle has detected_at > 0
+  std::vector<std::string> notes;  // free-text remarks
 };
 
 // The results as the report.json document (keys in the order of SCENARIOS.md).
