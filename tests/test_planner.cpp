@@ -78,6 +78,27 @@ TEST(WindowProblem, GradientsMatchFiniteDifferences) {
   }
 }
 
+TEST(Cholesky, SolvesAndInvertsLikeEigen) {
+  using Ch = Cholesky<double, J>;
+  Rng rng(64);
+  for (int trial = 0; trial < 100; ++trial) {
+    const int n = rng.integer(1, J);
+    Ch::Matrix A(n, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) A(i, j) = rng.uniform(-1, 1);
+    const Ch::Matrix H = A * A.transpose() + 1e-3 * Ch::Matrix::Identity(n, n);
+    Ch c;
+    ASSERT_TRUE(c.factor(H));
+    const Vec b = rng.vector(n, -1, 1);
+    const Vec x = c.solve(b);
+    EXPECT_LT((H * x - b).norm(), 1e-9 * (1 + b.norm()) * (1 + H.norm()) * 1e3);
+    EXPECT_LT((c.inverse() - H.inverse()).norm(), 1e-8 * (1 + H.inverse().norm()));
+  }
+  Ch c;
+  Ch::Matrix bad = -Ch::Matrix::Identity(3, 3);
+  EXPECT_FALSE(c.factor(bad));
+}
+
 TEST(BoxQp, BeatsEveryRandomFeasiblePoint) {
   using Qp = BoxQp<double, J, kMaxActiveConstraints>;
   Rng rng(62);

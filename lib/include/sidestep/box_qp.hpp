@@ -9,10 +9,10 @@
 // loop is capped so the worst case is fixed. The returned d is always inside the box.
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <cmath>
 #include <limits>
 
+#include "sidestep/cholesky.hpp"
 #include "sidestep/types.hpp"
 
 namespace sidestep {
@@ -30,8 +30,9 @@ struct BoxQp {
                        const Vector* a, const Scalar* b, int m, Vector& d, Scalar* mu) {
     const int n = static_cast<int>(g.size());
     const int rows = m + 2 * n;
-    Matrix Hinv = Matrix::Identity(n, n);
-    Eigen::LLT<Matrix>(H).solveInPlace(Hinv);
+    Cholesky<Scalar, MaxN> chol;
+    chol.factor(H);
+    const Matrix Hinv = chol.inverse();
     d = -(Hinv * g);
     int active[static_cast<std::size_t>(MaxN)];
     Scalar u[static_cast<std::size_t>(MaxN) + 1];
@@ -72,7 +73,9 @@ struct BoxQp {
           for (int i = 0; i < k; ++i) N.col(i) = normal(active[i], a, m, n);
           const Matrix HN = Hinv * N;
           const Matrix M = N.transpose() * HN;
-          r = Eigen::LDLT<Matrix>(M).solve(N.transpose() * hp);
+          Cholesky<Scalar, MaxN> mk;  // N has independent columns: M is positive definite
+          mk.factor(M);
+          r = mk.solve(N.transpose() * hp);
           z = hp - HN * r;
         }
         // n independent active constraints span the space: no primal move is left, only a

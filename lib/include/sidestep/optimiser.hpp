@@ -13,6 +13,7 @@
 #pragma once
 
 #include "sidestep/box_qp.hpp"
+#include "sidestep/cholesky.hpp"
 #include "sidestep/settings.hpp"
 #include "sidestep/window_problem.hpp"
 
@@ -353,7 +354,8 @@ class WindowOptimiser {
         G.transpose() * G;
     const Scalar mu = Scalar(1e-3) * (N.trace() / Scalar(n)) + Scalar(1e-12);
     N.diagonal().array() += mu;
-    const Eigen::LLT<decltype(N)> llt(N);
+    Cholesky<Scalar, MaxJoints> llt;
+    llt.factor(N);
     int count = 0;
     for (int i = 0; i < 6 && count < max - 1; ++i) {
       // Move along the direction until clear of every obstacle's shell (the union of shells
@@ -367,7 +369,7 @@ class WindowOptimiser {
         if (disc > Scalar(0)) reach = std::max(reach, -bq + std::sqrt(disc));
       }
       const Vec3<Scalar> delta = reach * dirs[i];
-      Vector rho = llt.solve(G.transpose() * delta);
+      const Vector rho = llt.solve(G.transpose() * delta);
       starts[count++] = p.clamp(rho);
     }
     zero_start = count;
