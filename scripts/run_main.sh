@@ -5,4 +5,4 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake -S . -B build/host -DCMAKE_BUILD_TYPE=Release > /dev/null
 cmake --build build/host -j2 --target host_sim
-./build/host/host_sim/host_sim run host_sim/scenarios/paper_like.json --out out/paper_like --repeat 21
+./build/host/host_sim/host_sim run host_sim/scenarios/paper_like.json --out out/paper_like --plots --repeat 21
