@@ -48,3 +48,12 @@ if(TARGET sidestep_host_sim_core)
   target_compile_definitions(test_shared_scenarios PRIVATE
     HOST_SIM_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/host_sim/scenarios")
 endif()
+# host_sim run with recorded detections (replay; needs the host_sim targets).
+if(TARGET sidestep_host_sim_core AND TARGET host_sim)
+  sidestep_test(test_host_sim_replay test_host_sim_replay.cpp)
+  target_link_libraries(test_host_sim_replay PRIVATE sidestep_host_sim_core)
+  target_compile_definitions(test_host_sim_replay PRIVATE
+    HOST_SIM_EXE="$<TARGET_FILE:host_sim>"
+    HOST_SIM_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/host_sim/scenarios")
+  add_dependencies(test_host_sim_replay host_sim)
+endif()
