@@ -57,3 +57,10 @@ if(TARGET sidestep_host_sim_core AND TARGET host_sim)
     HOST_SIM_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/host_sim/scenarios")
   add_dependencies(test_host_sim_replay host_sim)
 endif()
+# The firmware image compares its plan with host results recorded in a generated header: that
+# header must be what host_sim writes with this library, or the target test checks stale figures.
+if(TARGET host_sim)
+  add_test(NAME firmware_scenario_header_current
+           COMMAND bash ${PROJECT_SOURCE_DIR}/firmware/check_scenario_header.sh $<TARGET_FILE:host_sim>)
+  set_tests_properties(firmware_scenario_header_current PROPERTIES LABELS unit)
+endif()

@@ -73,12 +73,12 @@ inline constexpr bool kLinkCollisions = false;  // not used by the planner yet
 // over the same grid. The *Float figures come from Planner<float> on the host.
 namespace host {
 inline constexpr sidestep::Status kStatus = sidestep::Status::ok;
-inline constexpr double kPredesignedLength = 0.5326052583891253;  // m
+inline constexpr double kPredesignedLength = 0.532605258389126;  // m
 inline constexpr double kPredesignedMinClearance = 0.025395405126174705;  // m
-inline constexpr double kOptimisedLength = 0.5814792419698892;  // m
-inline constexpr double kMinClearance = 0.10000020040002357;  // m
+inline constexpr double kOptimisedLength = 0.5814792432754732;  // m
+inline constexpr double kMinClearance = 0.10000020316737442;  // m
 inline constexpr int kWindowCount = 1;
-inline constexpr int kEvaluations = 172;
+inline constexpr int kEvaluations = 171;
 inline constexpr int kIterations = 93;
 inline constexpr int kStarts = 10;
 inline constexpr int kVerifications = 3;
@@ -88,16 +88,16 @@ struct WindowRow {
   double rho[kJoints];
 };
 inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
-    {4.926, 5.148, {0.061265422249153004, 0.0194163417388487, -0.7624879669473453, -0.2880726114412573, 0.8612136471722716, 0.0}},
+    {4.926, 5.148, {0.06126542380957281, 0.019416312379753903, -0.7624879406102959, -0.28807260930587597, 0.8612136081501147, 0.0}},
 };
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
-inline constexpr double kPredesignedLengthFloat = 0.5326062440872192;  // m
+inline constexpr double kPredesignedLengthFloat = 0.5326065421104431;  // m
 inline constexpr double kPredesignedMinClearanceFloat = 0.02539537474513054;  // m
-inline constexpr double kOptimisedLengthFloat = 0.5820795297622681;  // m
-inline constexpr double kMinClearanceFloat = 0.1000075489282608;  // m
+inline constexpr double kOptimisedLengthFloat = 0.5820598602294922;  // m
+inline constexpr double kMinClearanceFloat = 0.10000742971897125;  // m
 inline constexpr int kWindowCountFloat = 1;
-inline constexpr int kEvaluationsFloat = 223;
-inline constexpr int kIterationsFloat = 81;
+inline constexpr int kEvaluationsFloat = 207;
+inline constexpr int kIterationsFloat = 79;
 inline constexpr int kStartsFloat = 10;
 inline constexpr int kVerificationsFloat = 3;
 }  // namespace host
