@@ -103,21 +103,6 @@ std::string comment_block(const std::string& text, const std::string& prefix) {
   return out;
 }
 
-sidestep::PlannerSettings<double> settings_of(const Scenario& s, sidestep::EllipsoidModel model) {
-  sidestep::PlannerSettings<double> p;
-  const Avoidance& a = s.avoidance;
-  p.clearance = a.clearance;
-  p.window = a.window;
-  p.samples = a.samples;
-  p.rho_max = a.rho_max;
-  p.amplitude = a.amplitude;
-  p.window_policy = a.window_policy == WindowPolicy::centred ? sidestep::WindowPolicy::centred
-                                                             : sidestep::WindowPolicy::on_entry;
-  p.ellipsoid_model = model;
-  p.joint_motion_weight = a.joint_motion_weight;
-  return p;
-}
-
 template <typename Scalar>
 sidestep::PlannerSettings<Scalar> cast_settings(const sidestep::PlannerSettings<double>& d) {
   sidestep::PlannerSettings<Scalar> p;
@@ -158,7 +143,7 @@ Outcome<Scalar> plan_in(const Scenario& s, sidestep::EllipsoidModel model) {
   out.status = robot.configure(rd.convention(), rows, rd.joints(), rd.tool().cast<Scalar>());
   out.stage = "robot";
   if (out.status != sidestep::Status::ok) return out;
-  out.status = out.planner->configure(robot, cast_settings<Scalar>(settings_of(s, model)));
+  out.status = out.planner->configure(robot, cast_settings<Scalar>(planner_settings(s, model)));
   out.stage = "avoidance";
   if (out.status != sidestep::Status::ok) return out;
   out.stage = "obstacles";
@@ -321,7 +306,7 @@ int header_command(const std::string& path, const std::string& ns) {
   h << "inline constexpr sidestep::Amplitude kAmplitude = sidestep::Amplitude::"
     << sidestep::to_string(a.amplitude) << ";\n";
   h << "inline constexpr sidestep::WindowPolicy kWindowPolicy = sidestep::WindowPolicy::"
-    << to_string(a.window_policy) << ";\n";
+    << sidestep::to_string(a.window_policy) << ";\n";
   h << "inline constexpr sidestep::EllipsoidModel kEllipsoidModel = sidestep::EllipsoidModel::"
     << sidestep::to_string(model) << ";\n";
   h << "inline constexpr double kJointMotionWeight = " << num(a.joint_motion_weight)

@@ -190,23 +190,6 @@ bool reference_number(const host_sim::Scenario& s, const char* key, double& out)
 
 using PlannerD = sidestep::Planner<double>;
 
-sidestep::PlannerSettings<double> planner_settings(const host_sim::Scenario& s,
-                                                   sidestep::EllipsoidModel model) {
-  sidestep::PlannerSettings<double> p;
-  const host_sim::Avoidance& a = s.avoidance;
-  p.clearance = a.clearance;
-  p.window = a.window;
-  p.samples = a.samples;
-  p.rho_max = a.rho_max;
-  p.amplitude = a.amplitude;
-  p.window_policy = a.window_policy == host_sim::WindowPolicy::centred
-                        ? sidestep::WindowPolicy::centred
-                        : sidestep::WindowPolicy::on_entry;
-  p.ellipsoid_model = model;
-  p.joint_motion_weight = a.joint_motion_weight;
-  return p;
-}
-
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());

@@ -30,9 +30,6 @@ const std::vector<std::string>& expect_status_names() {
   return names;
 }
 
-const char* to_string(WindowPolicy p) {
-  return p == WindowPolicy::centred ? "centred" : "on_entry";
-}
 
 namespace {
 
@@ -404,8 +401,8 @@ Avoidance parse_avoidance(const json& j) {
                       : sidestep::Amplitude::absolute;
   if (const json* v = optional_member(j, "window_policy"))
     a.window_policy = choice(*v, at("window_policy"), {"centred", "on_entry"}) == 0
-                          ? WindowPolicy::centred
-                          : WindowPolicy::on_entry;
+                          ? sidestep::WindowPolicy::centred
+                          : sidestep::WindowPolicy::on_entry;
   if (const json* v = optional_member(j, "ellipsoid_model"))
     a.ellipsoid_model = choice(*v, at("ellipsoid_model"), {"bounding_sphere", "exact"}) == 0
                             ? sidestep::EllipsoidModel::bounding_sphere
@@ -608,6 +605,21 @@ sidestep::Status make_obstacle_set(const Scenario& s, ObstacleSetD& out) {
 
 sidestep::Status make_trajectory(const Scenario& s, TrajectoryD& out) {
   return out.configure(s.motion.start, s.motion.goal, s.motion.duration, s.avoidance.amplitude);
+}
+
+sidestep::PlannerSettings<double> planner_settings(const Scenario& s,
+                                                   sidestep::EllipsoidModel model) {
+  sidestep::PlannerSettings<double> p;
+  const Avoidance& a = s.avoidance;
+  p.clearance = a.clearance;
+  p.window = a.window;
+  p.samples = a.samples;
+  p.rho_max = a.rho_max;
+  p.amplitude = a.amplitude;
+  p.window_policy = a.window_policy;
+  p.ellipsoid_model = model;
+  p.joint_motion_weight = a.joint_motion_weight;
+  return p;
 }
 
 }  // namespace host_sim

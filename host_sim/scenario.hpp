@@ -55,8 +55,6 @@ struct Motion {
   double duration = 0.0;  // T (s)
 };
 
-enum class WindowPolicy { centred, on_entry };
-const char* to_string(WindowPolicy p);
 
 // Every key optional; defaults of SCENARIOS.md.
 struct Avoidance {
@@ -65,7 +63,7 @@ struct Avoidance {
   int samples = 1501;      // N
   double rho_max = 2.0;
   sidestep::Amplitude amplitude = sidestep::Amplitude::relative;
-  WindowPolicy window_policy = WindowPolicy::centred;
+  sidestep::WindowPolicy window_policy = sidestep::WindowPolicy::centred;
   sidestep::EllipsoidModel ellipsoid_model = sidestep::EllipsoidModel::bounding_sphere;
   double joint_motion_weight = 0.001;  // lambda (m/rad^2)
   bool link_collisions = false;
@@ -120,5 +118,13 @@ sidestep::Status make_obstacle_set(const Scenario& s, ObstacleSetD& out);
 
 // The pre-designed trajectory (no windows) with the scenario's amplitude mode.
 sidestep::Status make_trajectory(const Scenario& s, TrajectoryD& out);
+
+// The library's planner settings for the scenario's avoidance block (model: the ellipsoid model
+// to plan with; the scenario's own unless the caller overrides it).
+sidestep::PlannerSettings<double> planner_settings(const Scenario& s,
+                                                   sidestep::EllipsoidModel model);
+inline sidestep::PlannerSettings<double> planner_settings(const Scenario& s) {
+  return planner_settings(s, s.avoidance.ellipsoid_model);
+}
 
 }  // namespace host_sim

@@ -122,7 +122,7 @@ TEST(host_sim_loader, paper_like_fields_and_defaults) {
   // Defaults of SCENARIOS.md.
   EXPECT_DOUBLE_EQ(s.avoidance.rho_max, 2.0);
   EXPECT_EQ(s.avoidance.amplitude, sidestep::Amplitude::relative);
-  EXPECT_EQ(s.avoidance.window_policy, host_sim::WindowPolicy::centred);
+  EXPECT_EQ(s.avoidance.window_policy, sidestep::WindowPolicy::centred);
   EXPECT_EQ(s.avoidance.ellipsoid_model, sidestep::EllipsoidModel::bounding_sphere);
   EXPECT_DOUBLE_EQ(s.avoidance.joint_motion_weight, 0.001);
   EXPECT_FALSE(s.avoidance.link_collisions);
@@ -197,7 +197,7 @@ TEST(host_sim_loader, full_scenario_loads_every_key) {
   const host_sim::Scenario& s = r.scenario;
   EXPECT_EQ(s.description, "every key");
   EXPECT_EQ(s.avoidance.amplitude, sidestep::Amplitude::absolute);
-  EXPECT_EQ(s.avoidance.window_policy, host_sim::WindowPolicy::on_entry);
+  EXPECT_EQ(s.avoidance.window_policy, sidestep::WindowPolicy::on_entry);
   EXPECT_DOUBLE_EQ(s.avoidance.joint_motion_weight, 0.002);
   EXPECT_DOUBLE_EQ(s.rate_hz, 500.0);
   EXPECT_DOUBLE_EQ(s.plan_us, 3000.0);

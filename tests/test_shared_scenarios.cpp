@@ -20,16 +20,7 @@ TEST_P(SharedScenario, ReproducesTheReferenceFigures) {
   ASSERT_TRUE(loaded.ok) << loaded.error;
   const host_sim::Scenario& s = loaded.scenario;
   ASSERT_TRUE(s.has_reference());
-  sidestep::PlannerSettings<double> settings;
-  settings.clearance = s.avoidance.clearance;
-  settings.window = s.avoidance.window;
-  settings.samples = s.avoidance.samples;
-  settings.rho_max = s.avoidance.rho_max;
-  settings.amplitude = s.avoidance.amplitude;
-  settings.window_policy = s.avoidance.window_policy == host_sim::WindowPolicy::on_entry
-                               ? sidestep::WindowPolicy::on_entry
-                               : sidestep::WindowPolicy::centred;
-  settings.joint_motion_weight = s.avoidance.joint_motion_weight;
+  const sidestep::PlannerSettings<double> settings = host_sim::planner_settings(s);
   sidestep::Planner<double> planner;
   ASSERT_EQ(planner.configure(s.robot.robot, settings), Status::ok);
   for (const auto& o : s.obstacles) ASSERT_EQ(planner.obstacles().add(o), Status::ok);
