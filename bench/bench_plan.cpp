@@ -4,22 +4,18 @@
 #include <benchmark/benchmark.h>
 
 #include "nlopt_reference.hpp"
+#include "paper_like.hpp"
 #include "sidestep/sidestep.hpp"
 
 namespace {
 
 using namespace sidestep;
-using Vec = JointVector<double, kMaxJoints>;
+using bench::kGoal;
+using bench::kStart;
+using Vec = bench::Vec;
 
-Vec v6(double a, double b, double c, double d, double e, double f) {
-  Vec q(6);
-  q << a, b, c, d, e, f;
-  return q;
-}
-const Vec kStart = v6(1.521, 0.227, 2.3258, 1.6777, -0.2054, 1.0823);
-const Vec kGoal = v6(-0.4935, -0.2382, 1.9635, -1.6169, 0.3592, 1.3599);
-const Vec3<double> kCentre(0.1957, 0.1401, 0.5738);
-constexpr double kRadius = 0.0561;
+using bench::kCentre;
+using bench::kRadius;
 
 // paper_like with N samples and `extra` further small spheres placed along the same path (they
 // add hazards, windows merge).
