@@ -1,4 +1,5 @@
-// The library's sin/cos pair against the C library's, over joint-angle ranges and beyond.
+// The library's polynomial sin/cos pair (used on bare-metal targets) against the C library's,
+// over joint-angle ranges and beyond.
 #include <gtest/gtest.h>
 
 #include "test_support.hpp"
@@ -13,11 +14,11 @@ TEST(Sincos, MatchesTheCLibraryToAnUlpOrTwo) {
   for (int k = 0; k < 200000; ++k) {
     const double x = rng.uniform(-50.0, 50.0);
     double s, c;
-    sincos(x, s, c);
+    polynomial_sincos(x, s, c);
     worst = std::max({worst, std::abs(s - std::sin(x)), std::abs(c - std::cos(x))});
     const float xf = static_cast<float>(x);
     float sf, cf;
-    sincos(xf, sf, cf);
+    polynomial_sincos(xf, sf, cf);
     worst_f = std::max({worst_f, std::abs(sf - std::sin(xf)), std::abs(cf - std::cos(xf))});
   }
   EXPECT_LT(worst, 3e-16);
@@ -28,15 +29,15 @@ TEST(Sincos, QuadrantsExactPointsAndFallback) {
   for (int q = -8; q <= 8; ++q) {
     const double x = q * kPi<double> / 2;
     double s, c;
-    sincos(x, s, c);
+    polynomial_sincos(x, s, c);
     EXPECT_NEAR(s, std::sin(x), 1e-15) << q;
     EXPECT_NEAR(c, std::cos(x), 1e-15) << q;
   }
   double s, c;
-  sincos(1e7, s, c);  // outside the reduced range: the C library answers
+  polynomial_sincos(1e7, s, c);  // outside the reduced range: the C library answers
   EXPECT_EQ(s, std::sin(1e7));
   EXPECT_EQ(c, std::cos(1e7));
-  sincos(std::nan(""), s, c);
+  polynomial_sincos(std::nan(""), s, c);
   EXPECT_TRUE(std::isnan(s) && std::isnan(c));
 }
 

@@ -17,6 +17,14 @@
 #  endif
 #endif
 
+// sin/cos: the library's polynomial pair by default, on every platform, so that a host and a
+// target compute the same numbers (the firmware test compares a Cortex-M7 plan with the host's
+// to 1e-9). -DSIDESTEP_POLYNOMIAL_SINCOS=0 uses the C library's instead: on glibc that is ~10 %
+// faster (FMA-dispatched, merged into sincos by GCC); on newlib it is much slower.
+#ifndef SIDESTEP_POLYNOMIAL_SINCOS
+#  define SIDESTEP_POLYNOMIAL_SINCOS 1
+#endif
+
 namespace sidestep {
 
 // Default capacities used by the explicit instantiations in the static library. They bound every

@@ -1,10 +1,13 @@
 // sin and cos of one angle together, by Cody-Waite reduction to [-pi/4, pi/4] and Taylor
-// polynomials: within 2 ulp of the C library's for |x| <= 1e5 rad, and much cheaper, above all
-// on a Cortex-M where newlib's sin and cos cost ~90 instructions each and GCC does not merge
-// them. Kinematics spends most of its time here (one pair per joint per sample).
+// polynomials: within an ulp of the C library's for |x| <= 1e5 rad, and much cheaper on a
+// Cortex-M, where newlib's sin and cos cost ~90 instructions each and GCC does not merge them.
+// The platform profile can switch to the C library's (SIDESTEP_POLYNOMIAL_SINCOS, platform.hpp).
+// Kinematics spends most of its time here.
 #pragma once
 
 #include <cmath>
+
+#include "sidestep/platform.hpp"
 
 namespace sidestep {
 
@@ -44,7 +47,7 @@ inline void sincos_reduced(float r, float& s, float& c) {
 }  // namespace detail
 
 template <typename Scalar>
-inline void sincos(Scalar x, Scalar& s, Scalar& c) {
+inline void polynomial_sincos(Scalar x, Scalar& s, Scalar& c) {
   if (!(std::abs(x) <= Scalar(1e5))) {  // far outside any joint range (or NaN): the C library
     s = std::sin(x);
     c = std::cos(x);
@@ -65,6 +68,17 @@ inline void sincos(Scalar x, Scalar& s, Scalar& c) {
     case 2: s = -sr; c = -cr; break;
     default: s = -cr; c = sr; break;
   }
+}
+
+// What kinematics and the bump call.
+template <typename Scalar>
+inline void sincos(Scalar x, Scalar& s, Scalar& c) {
+#if SIDESTEP_POLYNOMIAL_SINCOS
+  polynomial_sincos(x, s, c);
+#else
+  s = std::sin(x);
+  c = std::cos(x);
+#endif
 }
 
 }  // namespace sidestep
