@@ -122,22 +122,36 @@ class Trajectory {
       out.qddd.setZero(joints());
       return;
     }
+    // One pass per joint, scale factors formed once: this runs every servo tick.
     const Scalar inv_t = Scalar(1) / duration_;
     const ShapeValue<Scalar> s = profile345(t * inv_t);
-    out.q = start_ + delta_ * s.value;
-    out.qd = delta_ * (s.d1 * inv_t);
-    out.qdd = delta_ * (s.d2 * inv_t * inv_t);
-    out.qddd = delta_ * (s.d3 * inv_t * inv_t * inv_t);
+    const Scalar s1 = s.d1 * inv_t, s2 = s.d2 * inv_t * inv_t, s3 = s.d3 * inv_t * inv_t * inv_t;
+    const int n = joints();
+    out.q.resize(n);
+    out.qd.resize(n);
+    out.qdd.resize(n);
+    out.qddd.resize(n);
+    for (int j = 0; j < n; ++j) {
+      const Scalar d = delta_[j];
+      out.q[j] = start_[j] + d * s.value;
+      out.qd[j] = d * s1;
+      out.qdd[j] = d * s2;
+      out.qddd[j] = d * s3;
+    }
     for (int w = 0; w < window_count_; ++w) {
       const WindowType& win = windows_[w];
       const Scalar u = win.phase(t);
       if (!(u >= Scalar(0) && u < Scalar(4))) continue;  // outside: B and all derivatives are 0
       const ShapeValue<Scalar> b = bump(u);
       const Scalar k = Scalar(4) / win.duration;  // du/dt
-      out.q += win.amplitude * b.value;
-      out.qd += win.amplitude * (b.d1 * k);
-      out.qdd += win.amplitude * (b.d2 * k * k);
-      out.qddd += win.amplitude * (b.d3 * k * k * k);
+      const Scalar b1 = b.d1 * k, b2 = b.d2 * k * k, b3 = b.d3 * k * k * k;
+      for (int j = 0; j < n; ++j) {
+        const Scalar a = win.amplitude[j];
+        out.q[j] += a * b.value;
+        out.qd[j] += a * b1;
+        out.qdd[j] += a * b2;
+        out.qddd[j] += a * b3;
+      }
     }
   }
 
