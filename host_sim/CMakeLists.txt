@@ -10,7 +10,7 @@ target_link_libraries(sidestep_host_sim_core PUBLIC sidestep::sidestep nlohmann_
 target_compile_options(sidestep_host_sim_core PRIVATE ${SIDESTEP_WARNINGS})
 
 add_executable(host_sim main.cpp header.cpp)
-target_link_libraries(host_sim PRIVATE sidestep_host_sim_core CLI11::CLI11)
+target_link_libraries(host_sim PRIVATE sidestep_host_sim_core sidestep_port_host CLI11::CLI11)
 target_compile_options(host_sim PRIVATE ${SIDESTEP_WARNINGS})
 # run --plots runs this script (override with $HOST_SIM_PLOTS_SCRIPT).
 target_compile_definitions(host_sim PRIVATE HOST_SIM_PLOTS_PY="${CMAKE_CURRENT_SOURCE_DIR}/plots.py")

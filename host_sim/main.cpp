@@ -24,6 +24,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "sidestep_port/port.hpp"
 #include "evaluate.hpp"
 #include "report.hpp"
 #include "scenario.hpp"
@@ -189,6 +190,11 @@ bool reference_number(const host_sim::Scenario& s, const char* key, double& out)
 }
 
 using PlannerD = sidestep::Planner<double>;
+
+// Plan times go through the port layer's clock, as on a target (host: steady_clock, in ns).
+double elapsed_us(std::uint64_t t0, std::uint64_t t1) {
+  return static_cast<double>(sidestep::port::to_units(t1 - t0)) / 1000.0;
+}
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -432,10 +438,9 @@ std::optional<host_sim::Replay> replay_loop(const host_sim::Scenario& s,
           return std::nullopt;
         ++next;
       }
-      const auto t0 = std::chrono::steady_clock::now();
+      const std::uint64_t t0 = sidestep::port::now();
       const sidestep::Status st = planner.replan(d.earliest);
-      const auto t1 = std::chrono::steady_clock::now();
-      d.plan_us = std::chrono::duration<double, std::micro>(t1 - t0).count();
+      d.plan_us = elapsed_us(t0, sidestep::port::now());
       slowest_replan_us = std::max(slowest_replan_us, d.plan_us);
       d.status = sidestep::to_string(st);
       if (st == sidestep::Status::ok) {
@@ -546,10 +551,9 @@ int run_command(const RunOptions& opt, RunOutcome* outcome = nullptr) {
   // is a cost of the host, not of the plan.
   sidestep::Status plan_status = planner->plan(s.motion.start, s.motion.goal, s.motion.duration);
   for (int i = 0; i < opt.repeat; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const std::uint64_t t0 = sidestep::port::now();
     plan_status = planner->plan(s.motion.start, s.motion.goal, s.motion.duration);
-    const auto t1 = std::chrono::steady_clock::now();
-    times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    times.push_back(elapsed_us(t0, sidestep::port::now()));
   }
   // Of the plan; in replay of the last successful replan (or the initial plan without one).
   const PlannerD::Statistics& stats = planner->statistics();
@@ -918,6 +922,7 @@ int batch_command(const std::string& scenario_dir, const std::string& out_dir) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  sidestep::port::init();
   CLI::App app{"host_sim: plans sidestep scenarios on the host and reports the results.\n"
                "Exit status: 0 success, 1 a check failed, 2 bad input or usage."};
   app.require_subcommand(1);
