@@ -53,33 +53,8 @@ SampledTrajectory sample_piecewise(const RobotD& robot, const std::vector<TimedT
 
 SampledTrajectory sample_trajectory(const RobotD& robot, const TrajectoryD& traj,
                                     const ObstacleSetD& obstacles, int samples) {
-  SampledTrajectory out;
-  out.joints = traj.joints();
-  const std::size_t n = samples > 0 ? static_cast<std::size_t>(samples) : 0;
-  out.t.reserve(n);
-  out.q.reserve(n);
-  out.qd.reserve(n);
-  out.qdd.reserve(n);
-  out.qddd.reserve(n);
-  out.tip.reserve(n);
-  out.clearance.reserve(n);
-  const double T = traj.duration();
-  const double last = samples > 1 ? static_cast<double>(samples - 1) : 1.0;
-  TrajectoryD::State state;
-  for (int k = 0; k < samples; ++k) {
-    // The last sample is T exactly, so the goal is sampled as such.
-    const double t = k == samples - 1 ? T : T * static_cast<double>(k) / last;
-    traj.sample(t, state);
-    const Vec3d x = sidestep::tip_position(robot, state.q);
-    out.t.push_back(t);
-    out.q.push_back(state.q);
-    out.qd.push_back(state.qd);
-    out.qdd.push_back(state.qdd);
-    out.qddd.push_back(state.qddd);
-    out.tip.push_back(x);
-    out.clearance.push_back(obstacles.clearance(x));
-  }
-  return out;
+  return sample_with(robot, traj.duration(), traj.joints(),
+                     [&](double) -> const TrajectoryD& { return traj; }, obstacles, samples);
 }
 
 double path_length(const std::vector<Vec3d>& tip) {
