@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "host_sim_test_support.hpp"
 #include "scenario.hpp"
 #include "sidestep/kinematics.hpp"
 
@@ -22,31 +23,9 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-class TempDir {
- public:
-  TempDir() {
-    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            (std::string("host_sim_batch_") + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
+using host_sim_test::TempDir;
 
- private:
-  fs::path path_;
-};
-
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using host_sim_test::read_file;
 
 void write_file(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 

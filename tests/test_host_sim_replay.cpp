@@ -16,29 +16,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "host_sim_test_support.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-class TempDir {
- public:
-  TempDir() {
-    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            (std::string("host_sim_replay_") + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using host_sim_test::TempDir;
 
 std::string scenario(const std::string& name) {
   return std::string(HOST_SIM_SCENARIO_DIR) + "/" + name + ".json";
