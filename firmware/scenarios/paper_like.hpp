@@ -93,11 +93,11 @@ inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 0.5326065421104431;  // m
 inline constexpr double kPredesignedMinClearanceFloat = 0.02539537474513054;  // m
-inline constexpr double kOptimisedLengthFloat = 0.5820598602294922;  // m
-inline constexpr double kMinClearanceFloat = 0.10000742971897125;  // m
+inline constexpr double kOptimisedLengthFloat = 0.5820298194885254;  // m
+inline constexpr double kMinClearanceFloat = 0.10000759363174438;  // m
 inline constexpr int kWindowCountFloat = 1;
-inline constexpr int kEvaluationsFloat = 207;
-inline constexpr int kIterationsFloat = 79;
+inline constexpr int kEvaluationsFloat = 171;
+inline constexpr int kIterationsFloat = 76;
 inline constexpr int kStartsFloat = 10;
 inline constexpr int kVerificationsFloat = 3;
 }  // namespace host

@@ -23,15 +23,23 @@ struct BoxQp {
   using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, MaxN, MaxN>;
   static constexpr int kMaxRows = MaxM + 2 * MaxN;  // general rows, then lower and upper bounds
 
-  enum class Outcome : std::uint8_t { solved, infeasible, step_limit };
+  // solved: d is the exact minimiser. infeasible: the linearised constraints contradict each
+  // other (or the box); step_limit: the step cap was reached. In both, d is the last iterate,
+  // clamped into the box: a direction that reduces the violation, for the caller's line search.
+  // not_positive_definite: H (or an active set's projected matrix) could not be factored; d = 0.
+  enum class Outcome : std::uint8_t { solved, infeasible, step_limit, not_positive_definite };
 
   // mu[i] receives the multiplier of general constraint i (0 when inactive).
-  static Outcome solve(const Matrix& H, const Vector& g, const Vector& lo, const Vector& hi,
+  [[nodiscard]] static Outcome solve(const Matrix& H, const Vector& g, const Vector& lo, const Vector& hi,
                        const Vector* a, const Scalar* b, int m, Vector& d, Scalar* mu) {
     const int n = static_cast<int>(g.size());
     const int rows = m + 2 * n;
+    for (int i = 0; i < m; ++i) mu[i] = Scalar(0);
     Cholesky<Scalar, MaxN> chol;
-    chol.factor(H);
+    if (!chol.factor(H)) {
+      d = Vector::Zero(n);
+      return Outcome::not_positive_definite;
+    }
     const Matrix Hinv = chol.inverse();
     d = -(Hinv * g);
     int active[static_cast<std::size_t>(MaxN)];
@@ -73,8 +81,14 @@ struct BoxQp {
           for (int i = 0; i < k; ++i) N.col(i) = normal(active[i], a, m, n);
           const Matrix HN = Hinv * N;
           const Matrix M = N.transpose() * HN;
-          Cholesky<Scalar, MaxN> mk;  // N has independent columns: M is positive definite
-          mk.factor(M);
+          // N has independent columns, so M is positive definite; rounding can still break that
+          // for a nearly dependent set, and then the step is not defined.
+          Cholesky<Scalar, MaxN> mk;
+          if (!mk.factor(M)) {
+            outcome = Outcome::not_positive_definite;
+            step = max_steps;
+            break;
+          }
           r = mk.solve(N.transpose() * hp);
           z = hp - HN * r;
         }
@@ -103,29 +117,36 @@ struct BoxQp {
         if (std::isfinite(t2)) d += t * z;
         for (int i = 0; i < k; ++i) u[i] -= t * r[i];
         u[k] += t;
+        // A full step needs z != 0, which needs k < n <= MaxN (above): the set never overflows.
         if (t2 <= t1) {
+          if (k >= MaxN) {  // unreachable by the argument above; refused rather than written
+            outcome = Outcome::step_limit;
+            step = max_steps;
+            break;
+          }
           active[k++] = p;
           added = true;
-        } else {  // drop the constraint whose multiplier reached zero and try again
-          for (int i = drop; i < k; ++i) {
-            active[i] = active[i + 1];
-            u[i] = u[i + 1];
-          }
+        } else {  // drop the constraint whose multiplier reached zero (t1 finite: drop >= 0)
+          // u has one entry more than active: u[k] is p's multiplier so far, and it moves down
+          // with the others. active stops at k - 1 (with a full set, active[k] is past its end).
+          for (int i = drop; i + 1 < k; ++i) active[i] = active[i + 1];
+          for (int i = drop; i < k; ++i) u[i] = u[i + 1];
           --k;
         }
       }
-      if (!added && outcome == Outcome::infeasible) break;
+      if (!added && outcome != Outcome::solved) break;
     }
-    for (int i = 0; i < m; ++i) mu[i] = Scalar(0);
     for (int i = 0; i < k; ++i)
-      if (active[i] < m) mu[active[i]] = u[i];
+      if (active[i] >= 0 && active[i] < m) mu[active[i]] = u[i];
     d = d.cwiseMax(lo).cwiseMin(hi);
     return outcome;
   }
 
  private:
+  // r is a row index in [0, m + 2n) by construction; the r >= 0 test is for the compiler's
+  // bounds analysis, which cannot see that through the active-set array.
   static Vector normal(int r, const Vector* a, int m, int n) {
-    if (r < m) return a[r];
+    if (r >= 0 && r < m) return a[r];
     Vector e = Vector::Zero(n);
     if (r < m + n)
       e[r - m] = Scalar(1);  // d_j >= lo_j

@@ -16,7 +16,7 @@ class Cholesky {
   using Vector = JointVector<Scalar, MaxN>;
 
   // Factors A = L L^T. False when A is not (numerically) positive definite.
-  bool factor(const Matrix& A) {
+  [[nodiscard]] bool factor(const Matrix& A) {
     const int n = static_cast<int>(A.rows());
     L_ = A;
     for (int j = 0; j < n; ++j) {

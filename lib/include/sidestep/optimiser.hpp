@@ -179,6 +179,7 @@ class WindowOptimiser {
     Matrix H = e.curvature;
     const Scalar reg = Scalar(1e-6) * (H.trace() / Scalar(n)) + Scalar(1e-12);
     H.diagonal().array() += reg;
+    const Matrix H0 = H;  // the metric to fall back to if BFGS updates ever break definiteness
     Scalar nu = Scalar(10);
     Scalar radius = s.rho_max / Scalar(4);  // trust region on the step, rho units
     Scalar mu[kMaxActiveConstraints];
@@ -192,7 +193,16 @@ class WindowOptimiser {
       const Vector hi = (p.upper() - rho).cwiseMin(Vector::Constant(n, radius));
       for (int i = 0; i < e.constraints; ++i) b[i] = -e.value[i];
       Vector d;
-      Qp::solve(H, e.gradient, lo, hi, e.constraint_gradient, b, e.constraints, d, mu);
+      // infeasible / step_limit still give a box-feasible d that reduces the violation: the
+      // merit line search decides whether it helps. An indefinite metric gives no step at all:
+      // restart from the initial one, and give up on this descent if even that fails.
+      typename Qp::Outcome qo =
+          Qp::solve(H, e.gradient, lo, hi, e.constraint_gradient, b, e.constraints, d, mu);
+      if (qo == Qp::Outcome::not_positive_definite) {
+        H = H0;
+        qo = Qp::solve(H, e.gradient, lo, hi, e.constraint_gradient, b, e.constraints, d, mu);
+        if (qo == Qp::Outcome::not_positive_definite) return done(e, false);
+      }
       Scalar mu_max = Scalar(0);
       for (int i = 0; i < e.constraints; ++i) mu_max = std::max(mu_max, mu[i]);
       if (Scalar(2) * mu_max > nu) nu = Scalar(2) * mu_max;
@@ -223,7 +233,11 @@ class WindowOptimiser {
                    e.constraint_gradient[i].dot(d);
           Vector dc;
           Scalar mu_c[kMaxActiveConstraints];
-          Qp::solve(H, e.gradient, lo, hi, e.constraint_gradient, b, e.constraints, dc, mu_c);
+          if (Qp::solve(H, e.gradient, lo, hi, e.constraint_gradient, b, e.constraints, dc,
+                        mu_c) == Qp::Outcome::not_positive_definite) {
+            alpha *= Scalar(0.5);
+            continue;
+          }
           if (!spend(budget)) {
             best.hit_evaluation_limit = true;
             return done(e, false);
@@ -355,9 +369,10 @@ class WindowOptimiser {
     const Scalar mu = Scalar(1e-3) * (N.trace() / Scalar(n)) + Scalar(1e-12);
     N.diagonal().array() += mu;
     Cholesky<Scalar, MaxJoints> llt;
-    llt.factor(N);
+    // N = G^T G + mu I is positive definite unless G is not finite; then no start is aimed.
+    const bool aimed = llt.factor(N);
     int count = 0;
-    for (int i = 0; i < 6 && count < max - 1; ++i) {
+    for (int i = 0; i < 6 && aimed && count < max - 1; ++i) {
       // Move along the direction until clear of every obstacle's shell (the union of shells
       // matters when obstacles sit close together).
       Scalar reach = Scalar(0);
