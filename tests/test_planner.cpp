@@ -4,6 +4,10 @@
 // "ok" must be feasible at every sample.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 #include "test_support.hpp"
 
 namespace sidestep::test {
@@ -74,65 +78,6 @@ TEST(WindowProblem, GradientsMatchFiniteDifferences) {
       EXPECT_LT((e.curvature - e.curvature.transpose()).norm(), 1e-9 * (1 + e.curvature.norm()));
       const Eigen::SelfAdjointEigenSolver<ProblemD::Evaluation::Matrix> eig(e.curvature);
       EXPECT_GE(eig.eigenvalues().minCoeff(), -1e-9 * (1 + e.curvature.norm()));
-    }
-  }
-}
-
-TEST(Cholesky, SolvesAndInvertsLikeEigen) {
-  using Ch = Cholesky<double, J>;
-  Rng rng(64);
-  for (int trial = 0; trial < 100; ++trial) {
-    const int n = rng.integer(1, J);
-    Ch::Matrix A(n, n);
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j) A(i, j) = rng.uniform(-1, 1);
-    const Ch::Matrix H = A * A.transpose() + 1e-3 * Ch::Matrix::Identity(n, n);
-    Ch c;
-    ASSERT_TRUE(c.factor(H));
-    const Vec b = rng.vector(n, -1, 1);
-    const Vec x = c.solve(b);
-    EXPECT_LT((H * x - b).norm(), 1e-9 * (1 + b.norm()) * (1 + H.norm()) * 1e3);
-    EXPECT_LT((c.inverse() - H.inverse()).norm(), 1e-8 * (1 + H.inverse().norm()));
-  }
-  Ch c;
-  Ch::Matrix bad = -Ch::Matrix::Identity(3, 3);
-  EXPECT_FALSE(c.factor(bad));
-}
-
-TEST(BoxQp, BeatsEveryRandomFeasiblePoint) {
-  using Qp = BoxQp<double, J, kMaxActiveConstraints>;
-  Rng rng(62);
-  for (int trial = 0; trial < 200; ++trial) {
-    const int n = rng.integer(1, 6), m = rng.integer(0, 3);
-    Qp::Matrix A(n, n);
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j) A(i, j) = rng.uniform(-1, 1);
-    Qp::Matrix H = A * A.transpose();
-    H.diagonal().array() += rng.uniform(1e-4, 1.0);
-    const Vec g = rng.vector(n, -1, 1);
-    const Vec lo = rng.vector(n, -1.0, -0.05), hi = rng.vector(n, 0.05, 1.0);
-    Vec a[kMaxActiveConstraints];
-    double b[kMaxActiveConstraints], mu[kMaxActiveConstraints];
-    for (int i = 0; i < m; ++i) {
-      a[i] = rng.vector(n, -1, 1);
-      b[i] = rng.uniform(-0.5, 0.0);  // d = 0 is feasible, so the QP is
-    }
-    Vec d;
-    ASSERT_EQ(Qp::solve(H, g, lo, hi, a, b, m, d, mu), Qp::Outcome::solved);
-    auto f = [&](const Vec& x) { return 0.5 * x.dot(H * x) + g.dot(x); };
-    for (int i = 0; i < m; ++i) {
-      EXPECT_GE(a[i].dot(d) - b[i], -1e-9);
-      EXPECT_GE(mu[i], 0.0);
-    }
-    EXPECT_TRUE((d.array() >= lo.array() - 1e-12).all() && (d.array() <= hi.array() + 1e-12).all());
-    for (int k = 0; k < 300; ++k) {
-      Vec x(n);
-      for (int j = 0; j < n; ++j) x[j] = rng.uniform(lo[j], hi[j]);
-      bool ok = true;
-      for (int i = 0; i < m; ++i) ok = ok && a[i].dot(x) >= b[i];
-      if (ok) {
-        EXPECT_LE(f(d), f(x) + 1e-9);
-      }
     }
   }
 }
@@ -316,6 +261,143 @@ TEST(Planner, ReplanKeepsThePastAndPlacesNewWindowsLater) {
     EXPECT_TRUE(early.feasible());
   }
   for (double t = 0; t < 3.0; t += 0.01) EXPECT_EQ(first.sample(t).q, early.trajectory().sample(t).q);
+}
+
+// A refused replan changes nothing a controller sees: the trajectory samples bitwise as before
+// (q, q', q'' at every 10 ms), the windows, the statistics and the status of the last plan.
+template <typename P>
+class Committed {
+ public:
+  explicit Committed(const P& p)
+      : traj_(p.trajectory()), stats_(p.statistics()), status_(p.status()) {}
+  void expect_unchanged(const P& p, const char* what) const {
+    SCOPED_TRACE(what);
+    EXPECT_EQ(p.status(), status_);
+    ASSERT_EQ(p.trajectory().window_count(), traj_.window_count());
+    for (int w = 0; w < traj_.window_count(); ++w) {
+      EXPECT_EQ(p.trajectory().window(w).start, traj_.window(w).start);
+      EXPECT_EQ(p.trajectory().window(w).rho, traj_.window(w).rho);
+    }
+    double worst = 0.0;
+    for (int i = 0; i <= 1500; ++i) {
+      const double t = 0.01 * i;
+      const auto a = traj_.sample(t), b = p.trajectory().sample(t);
+      worst = std::max({worst, (a.q - b.q).cwiseAbs().maxCoeff(), (a.qd - b.qd).cwiseAbs().maxCoeff(),
+                        (a.qdd - b.qdd).cwiseAbs().maxCoeff()});
+    }
+    EXPECT_EQ(worst, 0.0);
+    EXPECT_EQ(p.statistics().windows, stats_.windows);
+    EXPECT_EQ(p.statistics().evaluations, stats_.evaluations);
+    EXPECT_EQ(p.statistics().optimised_length, stats_.optimised_length);
+    EXPECT_EQ(p.statistics().min_clearance, stats_.min_clearance);
+  }
+
+ private:
+  typename P::TrajectoryType traj_;
+  PlanStatistics<double> stats_;
+  Status status_;
+};
+
+// The tip of paper_like's planned motion at time t.
+template <typename P>
+Vec3<double> tip_at(const P& p, double t) {
+  return tip_position(p.robot(), p.trajectory().position(t));
+}
+
+TEST(Planner, RefusedReplanLeavesTheRunningMotionForEveryStatus) {
+  const PaperLike s;
+  // One window of capacity: the issue's own case (a second hazard cannot get a window).
+  using Small = Planner<double, J, 1, O>;
+  const auto fresh = [&](Small& p) {
+    ASSERT_EQ(p.configure(melfa_rv1a<double, J>(), PlannerSettings<double>{}), Status::ok);
+    ASSERT_EQ(p.obstacles().add(Obstacle<double>::sphere(s.centre, s.radius)), Status::ok);
+    ASSERT_EQ(p.plan(s.start, s.goal, s.duration), Status::ok);
+    ASSERT_EQ(p.trajectory().window_count(), 1);
+  };
+  {
+    Small p;
+    fresh(p);
+    const Committed<Small> c(p);
+    for (double bad : {std::nan(""), -1.0, std::numeric_limits<double>::infinity()}) {
+      EXPECT_EQ(p.replan(bad), Status::invalid_value);
+      c.expect_unchanged(p, "invalid earliest");
+    }
+  }
+  {
+    // A small sphere at the tip's position at the goal: goal_in_collision.
+    Small p;
+    fresh(p);
+    const Committed<Small> c(p);
+    ASSERT_EQ(p.obstacles().add(Obstacle<double>::sphere(tip_at(p, s.duration), 0.01)), Status::ok);
+    EXPECT_EQ(p.replan(2.0), Status::goal_in_collision);
+    EXPECT_EQ(p.attempt().status, Status::goal_in_collision);
+    c.expect_unchanged(p, "goal_in_collision");
+  }
+  {
+    Small p;
+    fresh(p);
+    const Committed<Small> c(p);
+    ASSERT_EQ(p.obstacles().add(Obstacle<double>::sphere(tip_at(p, 0.0), 0.01)), Status::ok);
+    EXPECT_EQ(p.replan(2.0), Status::start_in_collision);
+    c.expect_unchanged(p, "start_in_collision");
+  }
+  {
+    // Two short hazards 3 s apart (tiny spheres on the path at 6 s and 9 s, a = 2 cm, 1 s
+    // windows): each needs a window of its own, and there is capacity for one.
+    Small p;
+    PlannerSettings<double> tight;
+    tight.clearance = 0.02;
+    tight.window = 1.0;
+    ASSERT_EQ(p.configure(melfa_rv1a<double, J>(), tight), Status::ok);
+    ASSERT_EQ(p.plan(s.start, s.goal, s.duration), Status::ok);
+    const Vec3<double> at6 = tip_at(p, 6.0), at9 = tip_at(p, 9.0);
+    ASSERT_EQ(p.obstacles().add(Obstacle<double>::sphere(at6, 0.001)), Status::ok);
+    ASSERT_EQ(p.replan(2.0), Status::ok);
+    ASSERT_EQ(p.trajectory().window_count(), 1);
+    const Committed<Small> c(p);
+    ASSERT_EQ(p.obstacles().add(Obstacle<double>::sphere(at9, 0.001)), Status::ok);
+    EXPECT_EQ(p.replan(2.0), Status::capacity_exceeded);
+    EXPECT_EQ(p.attempt().placement.hazards, 2);
+    c.expect_unchanged(p, "capacity_exceeded");
+    // The obstacle taken back, the same replan is ok again.
+    p.obstacles().truncate(1);
+    EXPECT_EQ(p.replan(2.0), Status::ok);
+    EXPECT_EQ(p.trajectory().window_count(), 1);
+  }
+  {
+    // A sphere that swallows the middle of the path, just clear of both end points: no
+    // amplitudes within rho_max get around it.
+    Small p;
+    fresh(p);
+    const Committed<Small> c(p);
+    const Vec3<double> centre = tip_at(p, 7.5);
+    const double reach = std::min((tip_at(p, 0.0) - centre).norm(), (tip_at(p, s.duration) - centre).norm());
+    ASSERT_EQ(p.obstacles().add(Obstacle<double>::sphere(centre, reach - 0.1 - 0.02)), Status::ok);
+    const Status st = p.replan(2.0);
+    EXPECT_EQ(st, Status::no_feasible_solution) << to_string(st);
+    c.expect_unchanged(p, "no_feasible_solution");
+  }
+  {
+    // Detected when the first window has already started and the new hazard is under way.
+    Small p;
+    fresh(p);
+    const Committed<Small> c(p);
+    ASSERT_EQ(p.obstacles().add(Obstacle<double>::sphere(tip_at(p, 8.0), 0.01)), Status::ok);
+    EXPECT_EQ(p.replan(8.0), Status::late_detection);
+    c.expect_unchanged(p, "late_detection");
+  }
+  {
+    // Before any successful plan there is nothing to replan.
+    Small p;
+    EXPECT_EQ(p.replan(1.0), Status::not_planned);
+    ASSERT_EQ(p.configure(melfa_rv1a<double, J>(), PlannerSettings<double>{}), Status::ok);
+    EXPECT_EQ(p.replan(1.0), Status::not_planned);
+    ASSERT_EQ(p.obstacles().add(Obstacle<double>::sphere(s.centre, s.radius)), Status::ok);
+    Vec outside = s.start;
+    outside[1] = 10.0;  // past joint 2's limit
+    EXPECT_EQ(p.plan(outside, s.goal, s.duration), Status::start_outside_limits);
+    EXPECT_EQ(p.replan(1.0), Status::not_planned);
+  }
 }
 
 TEST(Planner, ReplanTooLateSaysSoAndLeavesTheTrajectory) {

@@ -84,6 +84,10 @@ class ObstacleSet {
     return Status::ok;
   }
   void clear() { count_ = 0; }
+  // Keeps obstacles [0, count) and drops the later ones (e.g. those added for a refused replan).
+  void truncate(int count) {
+    if (count >= 0 && count < count_) count_ = count;
+  }
 
   Status set_model(EllipsoidModel m) {
     if (m == EllipsoidModel::exact) return Status::unsupported;

@@ -32,6 +32,7 @@ class Planner {
   using Optimiser = WindowOptimiser<Scalar, MaxJoints, MaxWindows, MaxObstacles>;
 
   Status configure(const RobotType& robot, const Settings& settings) {
+    planned_ = false;  // a plan for another robot or other settings is no base for replan
     if (robot.joints() < 1) return Status::invalid_joint_count;
     const Settings& s = settings;
     if (!std::isfinite(s.clearance) || s.clearance < Scalar(0) || !std::isfinite(s.window) ||
@@ -67,6 +68,7 @@ class Planner {
   Status plan(const Vector& start, const Vector& goal, Scalar duration) {
     stats_ = Statistics{};
     status_ = plan_impl(start, goal, duration);
+    planned_ = status_ == Status::ok;
     return status_;
   }
 
@@ -75,28 +77,48 @@ class Planner {
   // are, later ones are dropped, and new windows are placed for the hazards of the trajectory as
   // it stands, starting at or after `earliest` and after the kept ones. The motion stays C2: a
   // window added at or after the moment it is added changes nothing before it.
-  // late_detection: a hazard begins before a new window could; the trajectory is left as it was.
+  //
+  // Transactional: the work is done on a candidate inside the planner, and trajectory(),
+  // placement(), statistics() and status() change only when replan returns ok. A controller that
+  // keeps sampling after a refused replan keeps executing the motion it had; what the refused
+  // attempt found is in attempt(). The obstacles added for the replan stay added (they are the
+  // caller's); ObstacleSet::truncate takes them back.
   Status replan(Scalar earliest) {
-    if (!std::isfinite(earliest) || earliest < Scalar(0)) return Status::invalid_value;
-    const TrajectoryType previous = trajectory_;
+    attempt_ = Attempt{};
+    if (!std::isfinite(earliest) || earliest < Scalar(0)) return attempt_.status = Status::invalid_value;
+    if (!planned_) return attempt_.status = Status::not_planned;
+    candidate_ = trajectory_;
     int keep = 0;
     Scalar min_start = earliest;
-    while (keep < trajectory_.window_count() && trajectory_.window(keep).start < earliest) {
-      if (trajectory_.window(keep).end() > min_start) min_start = trajectory_.window(keep).end();
+    while (keep < candidate_.window_count() && candidate_.window(keep).start < earliest) {
+      if (candidate_.window(keep).end() > min_start) min_start = candidate_.window(keep).end();
       ++keep;
     }
-    trajectory_.truncate_windows(keep);
-    stats_ = Statistics{};
-    status_ = place_and_optimise(earliest, min_start);
-    if (status_ == Status::late_detection) trajectory_ = previous;
-    return status_;
+    candidate_.truncate_windows(keep);
+    attempt_.status = place_and_optimise(candidate_, attempt_.placement, attempt_.statistics,
+                                         earliest, min_start);
+    if (attempt_.status == Status::ok) {
+      trajectory_ = candidate_;
+      placement_ = attempt_.placement;
+      stats_ = attempt_.statistics;
+      status_ = Status::ok;
+    }
+    return attempt_.status;
   }
+
+  // What the last replan found, whether or not it was committed (its status, the placement it
+  // tried and its statistics).
+  struct Attempt {
+    Status status = Status::ok;
+    Placement placement;
+    Statistics statistics;
+  };
+  const Attempt& attempt() const { return attempt_; }
 
   // The problem of window w of the last plan, set up for outside evaluation (the baseline, the
   // NLopt reference and the tests solve exactly this problem).
   void window_problem(int w, Problem& p, int stride = 1) const {
-    p.setup(robot_, obstacles_, trajectory_, w, settings_.samples, stride, settings_.clearance,
-            margin(), settings_.rho_max, settings_.joint_motion_weight);
+    window_problem(trajectory_, w, p, stride);
   }
 
   // Installs amplitudes for window w (e.g. the baseline's) and re-checks the whole trajectory.
@@ -108,13 +130,14 @@ class Planner {
     Scalar min_clearance = Scalar(0);
     bool within_limits = true;
   };
-  Measurement measure() const {
-    const SampleGrid<Scalar> grid{settings_.samples, trajectory_.duration()};
+  Measurement measure() const { return measure(trajectory_); }
+  Measurement measure(const TrajectoryType& traj) const {
+    const SampleGrid<Scalar> grid{settings_.samples, traj.duration()};
     Measurement m;
     m.min_clearance = std::numeric_limits<Scalar>::infinity();
     Vec3<Scalar> prev = Vec3<Scalar>::Zero();
     for (int k = 0; k < grid.samples; ++k) {
-      const Vector q = trajectory_.position(grid.time(k));
+      const Vector q = traj.position(grid.time(k));
       m.within_limits = m.within_limits && robot_.within_limits(q);
       const Vec3<Scalar> x = tip_position(robot_, q);
       if (k > 0) m.length += (x - prev).norm();
@@ -152,59 +175,66 @@ class Planner {
     if (st != Status::ok) return st;
     if (!robot_.within_limits(start)) return Status::start_outside_limits;
     if (!robot_.within_limits(goal)) return Status::goal_outside_limits;
-    return place_and_optimise(Scalar(0), Scalar(0));
+    return place_and_optimise(trajectory_, placement_, stats_, Scalar(0), Scalar(0));
   }
 
-  // Places windows for the hazards of the current trajectory (see place_windows) and optimises
-  // the new ones; windows already in the trajectory stay as they are.
-  Status place_and_optimise(Scalar earliest, Scalar min_start) {
-    const int n = robot_.joints();
-    const int kept = trajectory_.window_count();
-    Status st = Status::ok;
-    placement_ = place_windows(robot_, obstacles_, trajectory_, settings_, earliest, min_start);
-    stats_.predesigned_length = placement_.path_length;
-    stats_.predesigned_min_clearance = placement_.min_clearance;
-    stats_.optimised_length = placement_.path_length;
-    stats_.min_clearance = placement_.min_clearance;
-    if (placement_.status != Status::ok) return placement_.status;
-    stats_.windows = kept + placement_.count;
-    if (placement_.count == 0) return Status::ok;  // nothing in the way
-    if (kept + placement_.count > MaxWindows) return Status::capacity_exceeded;
+  void window_problem(const TrajectoryType& traj, int w, Problem& p, int stride) const {
+    p.setup(robot_, obstacles_, traj, w, settings_.samples, stride, settings_.clearance, margin(),
+            settings_.rho_max, settings_.joint_motion_weight);
+  }
 
-    for (int w = 0; w < placement_.count; ++w) {
-      st = trajectory_.add_window(placement_.start[w], placement_.duration[w], Vector::Zero(n));
+  // Places windows for the hazards of traj (see place_windows) and optimises the new ones;
+  // windows already in traj stay as they are. Writes only its three arguments.
+  Status place_and_optimise(TrajectoryType& traj, Placement& placement, Statistics& stats,
+                            Scalar earliest, Scalar min_start) const {
+    const int n = robot_.joints();
+    const int kept = traj.window_count();
+    Status st = Status::ok;
+    stats = Statistics{};
+    placement = place_windows(robot_, obstacles_, traj, settings_, earliest, min_start);
+    stats.predesigned_length = placement.path_length;
+    stats.predesigned_min_clearance = placement.min_clearance;
+    stats.optimised_length = placement.path_length;
+    stats.min_clearance = placement.min_clearance;
+    if (placement.status != Status::ok) return placement.status;
+    stats.windows = kept + placement.count;
+    if (placement.count == 0) return Status::ok;  // nothing in the way
+    if (kept + placement.count > MaxWindows) return Status::capacity_exceeded;
+
+    for (int w = 0; w < placement.count; ++w) {
+      st = traj.add_window(placement.start[w], placement.duration[w], Vector::Zero(n));
       if (st != Status::ok) return st;
     }
     typename Optimiser::Budget budget;
     budget.evaluations_left = settings_.max_evaluations;
     bool all_feasible = true;
     bool iteration_limit = false, evaluation_limit = false;
-    for (int i = 0; i < placement_.count; ++i) {
+    for (int i = 0; i < placement.count; ++i) {
       const int w = kept + i;
       Problem p;
-      window_problem(w, p, settings_.coarse_stride);
+      window_problem(traj, w, p, settings_.coarse_stride);
       const typename Optimiser::Result r =
-          Optimiser::run(p, obstacles_, placement_.closest[i], settings_, budget);
+          Optimiser::run(p, obstacles_, placement.closest[i], settings_, budget);
       iteration_limit = iteration_limit || r.hit_iteration_limit;
       evaluation_limit = evaluation_limit || r.hit_evaluation_limit;
       if (r.feasible) {
-        trajectory_.set_rho(w, r.rho);
+        traj.set_rho(w, r.rho);
       } else {
         all_feasible = false;
       }
     }
-    stats_.iterations = budget.iterations;
-    stats_.evaluations = budget.evaluations;
-    stats_.verifications = budget.verifications;
-    stats_.starts = budget.starts;
-    stats_.feasible_starts = budget.feasible_starts;
-    stats_.optimiser = evaluation_limit  ? OptimiserStatus::evaluation_limit
+    stats.iterations = budget.iterations;
+    stats.evaluations = budget.evaluations;
+    stats.verifications = budget.verifications;
+    stats.starts = budget.starts;
+    stats.feasible_starts = budget.feasible_starts;
+    stats.optimiser = evaluation_limit  ? OptimiserStatus::evaluation_limit
                        : iteration_limit ? OptimiserStatus::iteration_limit
                                          : OptimiserStatus::converged;
     // The last word: the whole trajectory, every sample, the user's clearance and the limits.
-    const Measurement m = measure();
-    stats_.optimised_length = m.length;
-    stats_.min_clearance = m.min_clearance;
+    const Measurement m = measure(traj);
+    stats.optimised_length = m.length;
+    stats.min_clearance = m.min_clearance;
     if (!all_feasible) return Status::no_feasible_solution;
     if (!m.within_limits || !(m.min_clearance >= settings_.clearance))
       return Status::no_feasible_solution;
@@ -218,6 +248,9 @@ class Planner {
   Placement placement_;
   Statistics stats_;
   Status status_ = Status::ok;
+  bool planned_ = false;      // the last plan() was ok: replan has a motion to change
+  TrajectoryType candidate_;  // replan's work; becomes trajectory_ only when it is ok
+  Attempt attempt_;
 };
 
 }  // namespace sidestep

@@ -23,6 +23,7 @@ enum class Status : std::uint8_t {
   goal_in_collision,       // the goal tip is closer than the clearance
   no_feasible_solution,    // no amplitudes found that satisfy every constraint
   late_detection,          // replanning: a hazard starts before a new window may start
+  not_planned,             // replan() without a successful plan() to start from
 };
 
 constexpr const char* to_string(Status s) {
@@ -42,6 +43,7 @@ constexpr const char* to_string(Status s) {
     case Status::goal_in_collision: return "goal_in_collision";
     case Status::no_feasible_solution: return "no_feasible_solution";
     case Status::late_detection: return "late_detection";
+    case Status::not_planned: return "not_planned";
   }
   return "unknown";
 }
