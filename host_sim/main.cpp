@@ -44,12 +44,26 @@ constexpr int kExitOk = 0;
 constexpr int kExitCheckFailed = 1;
 constexpr int kExitBadInput = 2;
 
+// How plan times are taken: through the port layer's clock, as on a target (host:
+// steady_clock, in ns), or, with --assume-plan-us, as the given figure for every plan and
+// replan. The budget logic then sees a reproducible time: tests check it that way, because a
+// test must not depend on how loaded the machine is.
+struct PlanClock {
+  std::optional<double> assumed_us;
+  std::uint64_t start() const { return sidestep::port::now(); }
+  double elapsed_us(std::uint64_t t0) const {
+    if (assumed_us) return *assumed_us;
+    return static_cast<double>(sidestep::port::to_units(sidestep::port::now() - t0)) / 1000.0;
+  }
+};
+
 struct RunOptions {
   std::string scenario;
   std::string out;
   bool plots = false;
   int repeat = 1;
   bool quiet = false;  // batch: no per-run summary on stdout
+  PlanClock clock;
 };
 
 // What one run leaves for batch: the results (when it got that far) or the bad-input message.
@@ -190,11 +204,6 @@ bool reference_number(const host_sim::Scenario& s, const char* key, double& out)
 }
 
 using PlannerD = sidestep::Planner<double>;
-
-// Plan times go through the port layer's clock, as on a target (host: steady_clock, in ns).
-double elapsed_us(std::uint64_t t0, std::uint64_t t1) {
-  return static_cast<double>(sidestep::port::to_units(t1 - t0)) / 1000.0;
-}
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -346,9 +355,13 @@ void print_summary(const host_sim::Scenario& s, const host_sim::RunResults& r,
     else
       std::printf("n/a\n");
   }
-  std::printf("  plan time %.1f us (median of %d, after one untimed plan) vs budget %.0f us: %s\n", r.timing.plan_us,
-              r.timing.repeats, r.timing.budget_us,
-              r.timing.within_budget ? "within" : "OVER");
+  if (r.timing.clock == "assumed")
+    std::printf("  plan time %.1f us (assumed with --assume-plan-us, not measured) vs budget %.0f us: %s\n",
+                r.timing.plan_us, r.timing.budget_us, r.timing.within_budget ? "within" : "OVER");
+  else
+    std::printf("  plan time %.1f us (median of %d, after one untimed plan) vs budget %.0f us: %s\n",
+                r.timing.plan_us, r.timing.repeats, r.timing.budget_us,
+                r.timing.within_budget ? "within" : "OVER");
   std::printf("  optimiser %s: %d iterations, %d evaluations (worst case %d), %d starts, "
               "%d verifications\n",
               r.optimiser.status.c_str(), r.optimiser.iterations, r.optimiser.evaluations,
@@ -381,7 +394,7 @@ double c2_difference(const PlannerD::TrajectoryType& a, const PlannerD::Trajecto
 // The simulated control loop of a replay: ticks t = i / rate_hz over [0, T]; each tick samples
 // the trajectory being executed, then hands the obstacles detected by t to the planner and
 // replans with new windows at or after t + budget.plan_us. A replan that does not succeed leaves
-// the robot on the old trajectory (and the planner as before the detection). pieces gets one
+// the robot on the old trajectory (and the planner without the obstacles of that detection). pieces gets one
 // entry per successful replan; run_status the first status that is not ok. Empty when the
 // planner rejects an obstacle.
 std::optional<host_sim::Replay> replay_loop(const host_sim::Scenario& s,
@@ -389,7 +402,7 @@ std::optional<host_sim::Replay> replay_loop(const host_sim::Scenario& s,
                                             sidestep::Status plan_status,
                                             std::vector<host_sim::TimedTrajectory>& pieces,
                                             sidestep::Status& run_status,
-                                            double& slowest_replan_us) {
+                                            double& slowest_replan_us, const PlanClock& clock) {
   host_sim::Replay rp;
   rp.rate_hz = s.rate_hz;
   rp.initial_status = sidestep::to_string(plan_status);
@@ -431,16 +444,16 @@ std::optional<host_sim::Replay> replay_loop(const host_sim::Scenario& s,
       d.detected_at = s.obstacles[pending[next]].detected_at;
       d.time = t;
       d.earliest = t + budget;
-      auto before = std::make_unique<PlannerD>(planner);
+      const int known = planner.obstacles().size();
       while (next < pending.size() && s.obstacles[pending[next]].detected_at <= t + 1e-12) {
         d.obstacles.push_back(static_cast<int>(pending[next]));
         if (planner.obstacles().add(s.obstacles[pending[next]]) != sidestep::Status::ok)
           return std::nullopt;
         ++next;
       }
-      const std::uint64_t t0 = sidestep::port::now();
+      const std::uint64_t t0 = clock.start();
       const sidestep::Status st = planner.replan(d.earliest);
-      d.plan_us = elapsed_us(t0, sidestep::port::now());
+      d.plan_us = clock.elapsed_us(t0);
       slowest_replan_us = std::max(slowest_replan_us, d.plan_us);
       d.status = sidestep::to_string(st);
       if (st == sidestep::Status::ok) {
@@ -452,9 +465,10 @@ std::optional<host_sim::Replay> replay_loop(const host_sim::Scenario& s,
         assert(d.c2_error <= kC2Tolerance);
         pieces.push_back({t, planner.trajectory()});
       } else {
-        // Keep executing the old trajectory; the planner goes back to it (without these
-        // obstacles, so that later detections are still planned for).
-        planner = *before;
+        // Keep executing the old trajectory: a refused replan leaves the planner's trajectory
+        // as it was (replan is transactional). The obstacles it could not avoid are taken back,
+        // so that later detections are still planned for.
+        planner.obstacles().truncate(known);
         if (run_status == sidestep::Status::ok) run_status = st;
       }
       rp.c2_max_error = std::max(rp.c2_max_error, d.c2_error);
@@ -551,9 +565,9 @@ int run_command(const RunOptions& opt, RunOutcome* outcome = nullptr) {
   // is a cost of the host, not of the plan.
   sidestep::Status plan_status = planner->plan(s.motion.start, s.motion.goal, s.motion.duration);
   for (int i = 0; i < opt.repeat; ++i) {
-    const std::uint64_t t0 = sidestep::port::now();
+    const std::uint64_t t0 = opt.clock.start();
     plan_status = planner->plan(s.motion.start, s.motion.goal, s.motion.duration);
-    times.push_back(elapsed_us(t0, sidestep::port::now()));
+    times.push_back(opt.clock.elapsed_us(t0));
   }
   // Of the plan; in replay of the last successful replan (or the initial plan without one).
   const PlannerD::Statistics& stats = planner->statistics();
@@ -565,7 +579,8 @@ int run_command(const RunOptions& opt, RunOutcome* outcome = nullptr) {
   sidestep::Status run_status = plan_status;
   double slowest_replan_us = 0.0;
   if (replay) {
-    replay_info = replay_loop(s, model, *planner, plan_status, pieces, run_status, slowest_replan_us);
+    replay_info = replay_loop(s, model, *planner, plan_status, pieces, run_status, slowest_replan_us,
+                              opt.clock);
     if (!replay_info) return fail(cat() << s.file << ": obstacles: rejected by the planner");
   }
   const bool planned = plan_status == sidestep::Status::ok;  // the initial plan
@@ -687,6 +702,7 @@ int run_command(const RunOptions& opt, RunOutcome* outcome = nullptr) {
   r.timing.repeats = opt.repeat;
   r.timing.budget_us = s.plan_us;
   r.timing.within_budget = r.timing.plan_us <= s.plan_us;
+  r.timing.clock = opt.clock.assumed_us ? "assumed" : "measured";
   r.peaks = host_sim::peaks(executed);
   if (replay_info) {
     r.replay = replay_info;
@@ -780,7 +796,8 @@ std::string short_number(const std::optional<double>& v, bool percent = false) {
 // Exit: 2 when the directory is unusable (nothing run) or when any scenario was bad input (it is
 // reported in its summary row and the batch goes on), else 1 when any scenario's checks failed,
 // else 0.
-int batch_command(const std::string& scenario_dir, const std::string& out_dir) {
+int batch_command(const std::string& scenario_dir, const std::string& out_dir,
+                  const PlanClock& clock) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::is_directory(scenario_dir, ec)) {
@@ -811,6 +828,7 @@ int batch_command(const std::string& scenario_dir, const std::string& out_dir) {
     opt.scenario = files[i].string();
     opt.out = (fs::path(out_dir) / stem).string();
     opt.quiet = true;
+    opt.clock = clock;
     RunOutcome o;
     int code = kExitBadInput;
     try {
@@ -941,6 +959,13 @@ int main(int argc, char** argv) {
   run->add_option("--repeat", run_opt.repeat, "Time the plan N times and report the median")
       ->check(CLI::Range(1, 1000000))
       ->type_name("N");
+  const char* assume_help =
+      "Do not measure plan times: take every plan and replan to have lasted US microseconds "
+      "(reproducible budget checks, for tests)";
+  double run_assume = 0.0;
+  CLI::Option* run_assume_opt = run->add_option("--assume-plan-us", run_assume, assume_help)
+                                    ->check(CLI::NonNegativeNumber)
+                                    ->type_name("US");
 
   std::string batch_dir;
   std::string batch_out;
@@ -952,6 +977,10 @@ int main(int argc, char** argv) {
   batch->add_option("--out", batch_out, "Output directory (one subdirectory per scenario)")
       ->required()
       ->type_name("DIR");
+  double batch_assume = 0.0;
+  CLI::Option* batch_assume_opt = batch->add_option("--assume-plan-us", batch_assume, assume_help)
+                                      ->check(CLI::NonNegativeNumber)
+                                      ->type_name("US");
 
   std::string header_scenario;
   CLI::App* header = app.add_subcommand(
@@ -973,8 +1002,15 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (run->parsed()) return run_command(run_opt);
-    if (batch->parsed()) return batch_command(batch_dir, batch_out);
+    if (run->parsed()) {
+      if (run_assume_opt->count() > 0) run_opt.clock.assumed_us = run_assume;
+      return run_command(run_opt);
+    }
+    if (batch->parsed()) {
+      PlanClock clock;
+      if (batch_assume_opt->count() > 0) clock.assumed_us = batch_assume;
+      return batch_command(batch_dir, batch_out, clock);
+    }
     if (header->parsed()) return host_sim::header_command(header_scenario, header_namespace);
   } catch (const std::exception& e) {
     std::cerr << "host_sim: " << e.what() << '\n';

@@ -87,7 +87,8 @@ nlohmann::ordered_json report_json(const RunResults& r) {
   j["timing"] = {{"plan_us", figure(r.timing.plan_us)},
                  {"repeats", r.timing.repeats},
                  {"budget_us", figure(r.timing.budget_us)},
-                 {"within_budget", r.timing.within_budget}};
+                 {"within_budget", r.timing.within_budget},
+                 {"clock", r.timing.clock}};
   j["peaks"] = {{"velocity", numbers(r.peaks.velocity)},
                 {"acceleration", numbers(r.peaks.acceleration)},
                 {"jerk", numbers(r.peaks.jerk)}};

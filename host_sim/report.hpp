@@ -46,6 +46,7 @@ struct Timing {
   int repeats = 1;
   double budget_us = 0.0;
   bool within_budget = false;
+  std::string clock = "measured";  // or "assumed" (--assume-plan-us: not measured)
 };
 
 // One entry of "checks". A skipped check (nothing to compare with) has ok = null and does not

@@ -409,11 +409,12 @@ TEST(host_sim_cli, run_paper_like_writes_report_and_trajectory) {
   const std::string scenario = std::string(HOST_SIM_SCENARIO_DIR) + "/paper_like.json";
   const fs::path out = dir.path() / "out";
   std::string err;
-  const int code = host_sim_cli("run '" + scenario + "' --out '" + out.string() + "'",
+  // The plan time is assumed (within the budget), not measured: exit 0 needs every check, and a
+  // measured time would make that depend on the machine's load.
+  const int code = host_sim_cli("run '" + scenario + "' --out '" + out.string() +
+                                    "' --assume-plan-us 500",
                                 dir.path() / "err", &err);
-  ASSERT_TRUE(code == 0 || code == 1) << err;
-  // Exit 0 needs every check; the plan-time budget depends on the machine, so the exit status
-  // is checked against what the report says about it (every other check must pass).
+  ASSERT_EQ(code, 0) << err;
   const json reference = json::parse(read_file(scenario)).at("reference");
   const json report = json::parse(read_file(out / "report.json"));
   EXPECT_EQ(report.at("scenario"), "paper_like");
@@ -465,7 +466,9 @@ TEST(host_sim_cli, run_paper_like_writes_report_and_trajectory) {
   }
   EXPECT_TRUE(budget_seen);
   EXPECT_TRUE(others_pass);
-  EXPECT_EQ(code, report.at("timing").at("within_budget").get<bool>() ? 0 : 1) << err;
+  EXPECT_TRUE(report.at("timing").at("within_budget").get<bool>());
+  EXPECT_EQ(report.at("timing").at("clock"), "assumed");
+  EXPECT_DOUBLE_EQ(report.at("timing").at("plan_us").get<double>(), 500.0);
 
   // trajectory.csv: the header of SCENARIOS.md and one row per sample.
   std::istringstream csv(read_file(out / "trajectory.csv"));
@@ -533,16 +536,15 @@ TEST(host_sim_cli, start_in_collision_follows_expect_status) {
   EXPECT_EQ(failed.at("checks")[0].at("name"), "expect.status");
   EXPECT_EQ(failed.at("checks")[0].at("ok"), false);
 
-  // The recorded scenario says the same (its default budget is machine-dependent: the exit
-  // status must agree with the report's budget check).
+  // The recorded scenario says the same (plan time assumed within its budget).
   const int code = host_sim_cli("run '" + std::string(HOST_SIM_SCENARIO_DIR) +
                                     "/infeasible_start.json' --out '" +
-                                    (dir.path() / "c").string() + "'",
+                                    (dir.path() / "c").string() + "' --assume-plan-us 1",
                                 dir.path() / "err", &err);
   const json recorded = json::parse(read_file(dir.path() / "c" / "report.json"));
   EXPECT_EQ(recorded.at("status"), "start_in_collision");
   EXPECT_EQ(recorded.at("checks")[0].at("ok"), true);
-  EXPECT_EQ(code, recorded.at("timing").at("within_budget").get<bool>() ? 0 : 1) << err;
+  EXPECT_EQ(code, 0) << err;
 }
 
 TEST(host_sim_cli, bad_scenario_exits_2_and_writes_nothing) {

@@ -29,9 +29,12 @@ std::string scenario(const std::string& name) {
   return std::string(HOST_SIM_SCENARIO_DIR) + "/" + name + ".json";
 }
 
-int run(const std::string& file, const fs::path& out) {
+// Plan times are assumed, not measured (--assume-plan-us): what these tests check must not
+// depend on how loaded the machine is. 100 us is well inside every recorded budget.
+int run(const std::string& file, const fs::path& out, double assume_plan_us = 100.0) {
   const std::string cmd = std::string("'") + HOST_SIM_EXE + "' run '" + file + "' --out '" +
-                          out.string() + "' >'" + (out.string() + ".log") + "' 2>&1";
+                          out.string() + "' --assume-plan-us " + std::to_string(assume_plan_us) +
+                          " >'" + (out.string() + ".log") + "' 2>&1";
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
@@ -194,6 +197,32 @@ TEST(HostSimReplay, SharedDetectionTimeAndFailedExpectExitOne) {
   EXPECT_EQ(r["replay"]["detections"][0]["obstacles"].size(), 2u);
   EXPECT_EQ(r["replay"]["detections"][0]["status"], "ok");
   expect_no_jumps(read_csv(out / "trajectory.csv", 6));
+}
+
+// The budget logic with an injected time: a replan taken to last longer than the budget fails
+// budget.plan_us (exit 1) and nothing else; the same run taken to be fast passes. The replans
+// themselves do not depend on the clock (new windows start at detection + budget either way).
+TEST(HostSimReplay, ReplanOverItsBudgetFailsTheBudgetCheckOnly) {
+  TempDir dir;
+  const std::string file = scenario("two_detections");
+  std::ifstream in(file);
+  const double budget = json::parse(in)["budget"]["plan_us"].get<double>();
+  const fs::path slow = dir.path() / "slow", fast = dir.path() / "fast";
+  EXPECT_EQ(run(file, slow, budget * 1.5), 1);
+  EXPECT_EQ(run(file, fast, budget * 0.5), 0);
+  const json rs = read_json(slow / "report.json"), rf = read_json(fast / "report.json");
+  EXPECT_EQ(rs["timing"]["clock"], "assumed");
+  EXPECT_FALSE(rs["timing"]["within_budget"].get<bool>());
+  EXPECT_TRUE(rf["timing"]["within_budget"].get<bool>());
+  for (const json& d : rs["replay"]["detections"]) EXPECT_DOUBLE_EQ(d["plan_us"].get<double>(), budget * 1.5);
+  for (const json& c : rs["checks"]) {
+    if (c["name"] == "budget.plan_us")
+      EXPECT_FALSE(c["ok"].get<bool>());
+    else
+      EXPECT_TRUE(c["ok"].get<bool>()) << c.dump();
+  }
+  EXPECT_EQ(rs["windows"], rf["windows"]);
+  EXPECT_EQ(rs["rho"], rf["rho"]);
 }
 
 }  // namespace
