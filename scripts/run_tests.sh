@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Every test: the host build (unit, planner, host_sim tests under ctest), then the firmware
+# Every test: the host build (unit, planner, host_sim tests under ctest), the same suite again
+# under AddressSanitizer + UndefinedBehaviorSanitizer (any report fails), then the firmware
 # images for both Cortex-M targets under QEMU when the cross toolchain is present.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -7,10 +8,17 @@ start=$(date +%s)
 cmake -S . -B build/host -DCMAKE_BUILD_TYPE=Release > /dev/null
 cmake --build build/host -j2
 ctest --test-dir build/host --output-on-failure -j2
+host_done=$(date +%s)
+echo "== sanitizers: asan (ASan + UBSan, -fno-sanitize-recover=all)"
+cmake --preset asan > /dev/null
+cmake --build --preset asan -j2
+ctest --preset asan -j2
+asan_done=$(date +%s)
 if [ -f CMakePresets.json ] && [ -d firmware ] && command -v arm-none-eabi-gcc > /dev/null; then
   for preset in cortex-m7 cortex-m4f; do
     echo "== firmware: $preset"
     cmake --workflow --preset "$preset"
   done
 fi
-echo "all tests passed in $(( $(date +%s) - start )) s"
+end=$(date +%s)
+echo "all tests passed in $(( end - start )) s (host $(( host_done - start )) s, sanitizers $(( asan_done - host_done )) s, firmware $(( end - asan_done )) s)"

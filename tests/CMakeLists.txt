@@ -15,9 +15,23 @@ sidestep_test(test_sincos test_sincos.cpp)
 sidestep_test(test_trajectory test_trajectory.cpp)
 sidestep_test(test_kinematics test_kinematics.cpp)
 sidestep_test(test_obstacles test_obstacles.cpp)
+sidestep_test(test_box_qp test_box_qp.cpp)
 sidestep_test(test_planner test_planner.cpp)
-# Replaces the global allocator: a binary of its own.
+# Replaces the global allocator: a binary of its own (under AddressSanitizer it counts through
+# the sanitizer's allocation hooks instead, see heap_guard.cpp).
 sidestep_test(test_no_heap test_no_heap.cpp heap_guard.cpp)
+# Valgrind memcheck over a 6-joint and a 7-joint plan (not in sanitizer builds: the two do not
+# mix).
+find_program(SIDESTEP_VALGRIND valgrind)
+if(SIDESTEP_VALGRIND AND NOT SIDESTEP_SANITIZE)
+  add_executable(memcheck_plans memcheck_plans.cpp)
+  target_link_libraries(memcheck_plans PRIVATE sidestep::sidestep)
+  target_compile_options(memcheck_plans PRIVATE ${SIDESTEP_WARNINGS} -Wno-useless-cast -Wno-maybe-uninitialized)
+  add_test(NAME memcheck_plans
+           COMMAND ${SIDESTEP_VALGRIND} --tool=memcheck --error-exitcode=3 --leak-check=full
+                   --errors-for-leak-kinds=all --track-origins=yes $<TARGET_FILE:memcheck_plans>)
+  set_tests_properties(memcheck_plans PROPERTIES LABELS memcheck TIMEOUT 300)
+endif()
 # host_sim: scenario loader and command line (needs the host_sim targets).
 if(TARGET sidestep_host_sim_core AND TARGET host_sim)
   sidestep_test(test_host_sim_loader test_host_sim_loader.cpp)
@@ -56,6 +70,15 @@ if(TARGET sidestep_host_sim_core AND TARGET host_sim)
     HOST_SIM_EXE="$<TARGET_FILE:host_sim>"
     HOST_SIM_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/host_sim/scenarios")
   add_dependencies(test_host_sim_replay host_sim)
+endif()
+# Every recorded scenario through host_sim batch, plan times assumed (the budget checks are the
+# logic's, not the machine's): every expect block must hold. In the sanitizer build this is the
+# run of host_sim over every recorded scenario with no report.
+if(TARGET host_sim)
+  add_test(NAME host_sim_batch_recorded_scenarios
+           COMMAND host_sim batch ${PROJECT_SOURCE_DIR}/host_sim/scenarios
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/batch_recorded --assume-plan-us 1)
+  set_tests_properties(host_sim_batch_recorded_scenarios PROPERTIES LABELS host_sim TIMEOUT 600)
 endif()
 # The firmware image compares its plan with host results recorded in a generated header: that
 # header must be what host_sim writes with this library, or the target test checks stale figures.

@@ -41,9 +41,20 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 // The C allocator: glibc exports its implementation as __libc_*, so these definitions interpose
-// malloc for the whole program and still reach the real allocator. Sanitizer builds bring their
-// own malloc; there only operator new is counted.
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+// malloc for the whole program and still reach the real allocator. AddressSanitizer brings its
+// own malloc and cannot be interposed; it calls hooks on every allocation instead.
+#if defined(__SANITIZE_ADDRESS__)
+extern "C" int __sanitizer_install_malloc_and_free_hooks(
+    void (*malloc_hook)(const volatile void*, std::size_t), void (*free_hook)(const volatile void*));
+namespace {
+void on_malloc(const volatile void*, std::size_t) { note(); }
+void on_free(const volatile void*) {}
+const bool g_hooks_installed = __sanitizer_install_malloc_and_free_hooks(on_malloc, on_free) != 0;
+}  // namespace
+namespace sidestep::test {
+bool HeapCounter::malloc_interposed() { return g_hooks_installed; }
+}
+#elif defined(__GLIBC__)
 extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
