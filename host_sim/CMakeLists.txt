@@ -1,5 +1,6 @@
-# host_sim: the host-side driver for scenario files (SCENARIOS.md). Host only: the top level adds
-# this directory when not cross-compiling. The library never includes anything from here.
+# host_sim: the host-side driver for scenario files (docs/scenario-format.md). Host only: the top
+# level adds this directory when not cross-compiling. The library never includes anything from
+# here.
 find_package(nlohmann_json 3.2 REQUIRED)
 find_package(CLI11 REQUIRED)
 

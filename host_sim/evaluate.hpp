@@ -1,4 +1,4 @@
-// Sampling a trajectory on the scenario's grid t_k = k T / (N - 1) (ALGORITHM.md section 6):
+// Sampling a trajectory on the scenario's grid t_k = k T / (N - 1) (docs/algorithm.md section 6):
 // joint states, tip positions, tip clearances, path length.
 #pragma once
 

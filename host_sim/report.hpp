@@ -1,5 +1,5 @@
 // What a run produced and how it is written: DIR/report.json and DIR/trajectory.csv
-// (SCENARIOS.md), both written atomically.
+// (docs/scenario-format.md), both written atomically.
 //
 // RunResults is filled by the run and is the only input of the report writer. It grows with the
 // planner: windows, rho, the baseline (uniform), optimiser statistics, NLopt parity, timing,
@@ -74,7 +74,7 @@ struct NloptFigures {
   double time_us = 0.0;
 };
 
-// Replay of recorded detections (SCENARIOS.md, "Replay of recorded detections").
+// Replay of recorded detections (docs/scenario-format.md section 7).
 struct ReplayDetection {
   double detected_at = 0.0;  // the obstacle's recorded detection time, s
   double time = 0.0;         // the control tick that handled it, s
@@ -129,7 +129,7 @@ struct RunResults {
   std::vector<std::string> notes;  // free-text remarks
 };
 
-// The results as the report.json document (keys in the order of SCENARIOS.md).
+// The results as the report.json document (keys in the order of docs/scenario-format.md).
 nlohmann::ordered_json report_json(const RunResults& r);
 
 // trajectory.csv: t, q1..qn, qd1..qdn, qdd1..qddn, x, y, z, x0, y0, z0, clearance; one row per

@@ -1,4 +1,4 @@
-// Scenario files (/work/shared/spec/SCENARIOS.md): a strict loader producing a host-side,
+// Scenario files (docs/scenario-format.md): a strict loader producing a host-side,
 // double-precision description of one planning problem.
 //
 // Host code only: it allocates, throws internally and uses nlohmann::json. The library never
@@ -56,7 +56,7 @@ struct Motion {
 };
 
 
-// Every key optional; defaults of SCENARIOS.md.
+// Every key optional; defaults of docs/scenario-format.md.
 struct Avoidance {
   double clearance = 0.1;  // a (m)
   double window = 4.0;     // T_w (s)

@@ -1,5 +1,5 @@
 // The NLopt reference solver (host only): LD_SLSQP on exactly the planner's discretised window
-// problem (ALGORITHM.md section 6), with analytic gradients. It is the yardstick the library's
+// problem (docs/algorithm.md section 6), with analytic gradients. It is the yardstick the library's
 // own optimiser is measured against (tests/test_parity.cpp, host_sim's "nlopt" and "parity").
 //
 // Per window w of the planner's last plan:

@@ -87,3 +87,8 @@ if(TARGET host_sim)
            COMMAND bash ${PROJECT_SOURCE_DIR}/firmware/check_scenario_header.sh $<TARGET_FILE:host_sim>)
   set_tests_properties(firmware_scenario_header_current PROPERTIES LABELS unit)
 endif()
+# The repository is self-contained: no tracked file names a path outside it (the problem and the
+# formats are docs/algorithm.md and docs/scenario-format.md). Needs git and a work tree.
+add_test(NAME repository_self_contained
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/check_self_contained.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(repository_self_contained PROPERTIES LABELS unit)

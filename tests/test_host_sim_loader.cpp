@@ -92,7 +92,7 @@ TEST(host_sim_loader, paper_like_fields_and_defaults) {
   EXPECT_DOUBLE_EQ(s.avoidance.clearance, 0.1);
   EXPECT_DOUBLE_EQ(s.avoidance.window, 4.0);
   EXPECT_EQ(s.avoidance.samples, 1501);
-  // Defaults of SCENARIOS.md.
+  // Defaults of docs/scenario-format.md.
   EXPECT_DOUBLE_EQ(s.avoidance.rho_max, 2.0);
   EXPECT_EQ(s.avoidance.amplitude, sidestep::Amplitude::relative);
   EXPECT_EQ(s.avoidance.window_policy, sidestep::WindowPolicy::centred);
@@ -470,7 +470,7 @@ TEST(host_sim_cli, run_paper_like_writes_report_and_trajectory) {
   EXPECT_EQ(report.at("timing").at("clock"), "assumed");
   EXPECT_DOUBLE_EQ(report.at("timing").at("plan_us").get<double>(), 500.0);
 
-  // trajectory.csv: the header of SCENARIOS.md and one row per sample.
+  // trajectory.csv: the header of docs/scenario-format.md and one row per sample.
   std::istringstream csv(read_file(out / "trajectory.csv"));
   std::string line;
   ASSERT_TRUE(std::getline(csv, line));

@@ -1,4 +1,4 @@
-// host_sim run with recorded detections (SCENARIOS.md, "Replay of recorded detections"): the
+// host_sim run with recorded detections (docs/scenario-format.md section 7): the
 // executed trajectory in trajectory.csv has no jump anywhere and q, q' are continuous at the
 // replan times; the report's replay block and the exit codes follow the expect blocks.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// DH kinematics (ALGORITHM.md 4, 10): poses computed by hand, the printed table's planar tip
+// DH kinematics (docs/algorithm.md 4, 10): poses computed by hand, the printed table's planar tip
 // (erratum E2), and the analytic Jacobian against finite differences for both conventions.
 #include <gtest/gtest.h>
 
@@ -20,7 +20,7 @@ void expect_tip(const RobotD& r, const Vec& q, const Vec3<double>& want) {
   EXPECT_LT((got - want).norm(), 1e-12) << "got " << got.transpose() << " want " << want.transpose();
 }
 
-// Hand walk of the table in ALGORITHM.md 10 (see docs/kinematics.md for the frame-by-frame
+// Hand walk of the table in docs/algorithm.md 10 (see docs/kinematics.md for the frame-by-frame
 // derivation): forearm horizontal; wrist pitched down; shoulder tipped forward.
 TEST(Kinematics, MelfaRv1aPosesComputedByHand) {
   const RobotD r = melfa_rv1a<double, J>();

@@ -1,4 +1,4 @@
-// Obstacles and clearance (ALGORITHM.md 5): signed distances, the bounding-sphere model of an
+// Obstacles and clearance (docs/algorithm.md 5): signed distances, the bounding-sphere model of an
 // ellipsoid, and the clearance gradient against finite differences.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The planner (ALGORITHM.md 6-9): analytic gradients of the window problem against finite
+// The planner (docs/algorithm.md 6-9): analytic gradients of the window problem against finite
 // differences, the QP against random feasible points, window placement by hand, the paper-like
 // scenario against its independent reference figures, and seeded random scenarios whose every
 // "ok" must be feasible at every sample.
@@ -22,7 +22,7 @@ Vec v6(double a, double b, double c, double d, double e, double f) {
   return q;
 }
 
-// paper_like from ../shared/scenarios/paper_like.json and its reference block.
+// paper_like from host_sim/scenarios/paper_like.json and its reference block.
 struct PaperLike {
   Vec start = v6(1.521, 0.227, 2.3258, 1.6777, -0.2054, 1.0823);
   Vec goal = v6(-0.4935, -0.2382, 1.9635, -1.6169, 0.3592, 1.3599);
@@ -212,8 +212,9 @@ TEST(Planner, RandomScenariosOnMelfaAreFeasibleWheneverOk) {
 namespace sidestep::test {
 namespace {
 
-// Replanning on a detection (SCENARIOS.md, replay): windows that started stay, new ones start at
-// or after detection + budget, and the motion before that is untouched, so it stays C2.
+// Replanning on a detection (docs/scenario-format.md section 7): windows that started stay, new
+// ones start at or after detection + budget, and the motion before that is untouched, so it
+// stays C2.
 TEST(Planner, ReplanKeepsThePastAndPlacesNewWindowsLater) {
   const PaperLike s;
   PlannerD planner;

@@ -1,4 +1,4 @@
-// The 3-4-5 profile S and the corrected bump B (ALGORITHM.md 1-2): values, derivatives against
+// The 3-4-5 profile S and the corrected bump B (docs/algorithm.md 1-2): values, derivatives against
 // finite differences, continuity, and the jerk jumps the design accepts.
 #include <gtest/gtest.h>
 

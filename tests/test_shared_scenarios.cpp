@@ -1,6 +1,7 @@
-// The scenarios of ../shared/scenarios/ (copied into host_sim/scenarios/) against the figures of
-// their independent reference solver: same windows, same pre-designed length, and an optimised
-// path within 1 % of reference.optimised (or shorter), feasible at every sample.
+// The recorded scenarios with a reference block (host_sim/scenarios/, docs/scenario-format.md
+// section 9) against the figures of their independent reference solver: same windows, same
+// pre-designed length, and an optimised path within 1 % of reference.optimised (or shorter),
+// feasible at every sample.
 #include <gtest/gtest.h>
 
 #include <string>

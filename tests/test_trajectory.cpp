@@ -1,5 +1,6 @@
-// The modified trajectory (ALGORITHM.md 3): derivatives against finite differences, C2 at every
-// window edge and apex, the expected jerk jumps, holding outside [0, T], and its status codes.
+// The modified trajectory (docs/algorithm.md 3): derivatives against finite differences, C2 at
+// every window edge and apex, the expected jerk jumps, holding outside [0, T], and its status
+// codes.
 #include <gtest/gtest.h>
 
 #include "test_support.hpp"

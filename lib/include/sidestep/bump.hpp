@@ -1,4 +1,5 @@
-// The avoidance bump B(u) (ALGORITHM.md section 2; the paper's eqs. 4-8 corrected by erratum E1).
+// The avoidance bump B(u) (docs/algorithm.md section 2; the paper's eqs. 4-8 corrected by
+// erratum E1).
 //
 // Two cycloidal halves on u in [0, 4] with B(2) = 2:
 //   rise  0 <= u <= 2:  B = u - sin(pi u)/pi,     B' = 1 - cos(pi u),  B'' =  pi sin(pi u)

@@ -1,4 +1,4 @@
-// Obstacles and the signed clearance of a point (ALGORITHM.md section 5).
+// Obstacles and the signed clearance of a point (docs/algorithm.md section 5).
 //
 // Clearance is the least signed distance from a point to any obstacle surface, negative inside.
 // Ellipsoids use the paper's model by default: the bounding sphere of radius max(semi-axes)

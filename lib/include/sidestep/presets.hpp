@@ -1,4 +1,4 @@
-// Robot presets (ALGORITHM.md section 10) and published tables used in tests and scenarios.
+// Robot presets (docs/algorithm.md section 10) and published tables used in tests and scenarios.
 #pragma once
 
 #include <cstring>

@@ -1,4 +1,4 @@
-// The 3-4-5 point-to-point profile S(tau) (ALGORITHM.md section 1, paper eqs. 1-3).
+// The 3-4-5 point-to-point profile S(tau) (docs/algorithm.md section 1, paper eqs. 1-3).
 #pragma once
 
 namespace sidestep {

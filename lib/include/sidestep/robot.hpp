@@ -1,4 +1,4 @@
-// Revolute serial arms described by Denavit-Hartenberg parameters (ALGORITHM.md section 4).
+// Revolute serial arms described by Denavit-Hartenberg parameters (docs/algorithm.md section 4).
 //
 //   modified (Craig):   T_{i-1,i} = RotX(alpha_{i-1}) TransX(a_{i-1}) RotZ(theta_i) TransZ(d_i)
 //   standard (classic): T_{i-1,i} = RotZ(theta_i) TransZ(d_i) TransX(a_i) RotX(alpha_i)

@@ -1,4 +1,4 @@
-// The N-sample time grid t_k = k T / (N - 1) of ALGORITHM.md section 6.
+// The N-sample time grid t_k = k T / (N - 1) of docs/algorithm.md section 6.
 #pragma once
 
 namespace sidestep {

@@ -1,4 +1,4 @@
-// The modified joint trajectory (ALGORITHM.md section 3, paper eqs. 9-10):
+// The modified joint trajectory (docs/algorithm.md section 3, paper eqs. 9-10):
 //
 //   q_j(t) = qI_j + D_j S(t / T) + sum_w A_wj B(u_w(t)),   u_w(t) = 4 (t - t_w) / T_w
 //
