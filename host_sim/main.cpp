@@ -1,4 +1,4 @@
-// host_sim: runs scenario files on the host (SCENARIOS.md, "host_sim").
+// host_sim: runs scenario files on the host (docs/scenario-format.md section 3).
 //
 //   host_sim run SCENARIO.json --out DIR [--plots] [--repeat N]
 //   host_sim batch SCENARIO_DIR --out DIR
@@ -223,7 +223,7 @@ nlohmann::ordered_json optional_number(const std::optional<double>& v) {
   return *v;
 }
 
-// The checks of SCENARIOS.md: every expect key, plus the plan-time budget.
+// The checks of docs/scenario-format.md: every expect key, plus the plan-time budget.
 void add_checks(const host_sim::Scenario& s, host_sim::RunResults& r) {
   const host_sim::Expect& e = s.expect;
   const std::string want = e.status ? *e.status : "ok";
@@ -532,7 +532,7 @@ int run_command(const RunOptions& opt, RunOutcome* outcome = nullptr) {
     return fail(cat() << s.file << ": obstacles: rejected by the library: " << sidestep::to_string(st));
   }
 
-  // Replay (SCENARIOS.md, "Replay of recorded detections") when any obstacle is detected later.
+  // Replay (docs/scenario-format.md section 7) when any obstacle is detected later.
   bool replay = false;
   for (const host_sim::ObstacleD& o : s.obstacles)
     if (o.detected_at > 0.0) replay = true;
@@ -948,7 +948,7 @@ int main(int argc, char** argv) {
   RunOptions run_opt;
   CLI::App* run = app.add_subcommand(
       "run", "Plan one scenario; write DIR/report.json and DIR/trajectory.csv");
-  run->add_option("scenario", run_opt.scenario, "Scenario file (JSON, SCENARIOS.md)")
+  run->add_option("scenario", run_opt.scenario, "Scenario file (JSON, docs/scenario-format.md)")
       ->required()
       ->type_name("SCENARIO.json");
   run->add_option("--out", run_opt.out, "Output directory (created when missing)")

@@ -1,5 +1,5 @@
-// The non-optimised baseline of the paper's reference [10] (ALGORITHM.md section 8): one common
-// amplitude on a subset of joints. For every non-empty subset and both signs, the smallest common
+// The non-optimised baseline of the paper's reference [10] (docs/algorithm.md section 8): one
+// common amplitude on a subset of joints. For every non-empty subset and both signs, the smallest common
 // |rho| that makes every sample of the window feasible; the shortest of those paths wins.
 // A host and diagnostic path: it evaluates up to 2 (2^n - 1) x (kScan + kBisect) full-grid
 // checks per window, far beyond a firmware budget, but well under a second on a PC.

@@ -1,4 +1,4 @@
-// Forward kinematics and the analytic position Jacobian (ALGORITHM.md section 4).
+// Forward kinematics and the analytic position Jacobian (docs/algorithm.md section 4).
 //
 // One walk along the chain keeps the running rotation as three column vectors and applies each
 // elementary rotation as two column mixes, with the twist's cos/sin precomputed in Robot: a joint

@@ -1,5 +1,5 @@
-// The rho optimiser of one window (ALGORITHM.md section 9): projected gradient in a second-order
-// metric, i.e. each step is the gradient step projected, in the metric of the Gauss-Newton
+// The rho optimiser of one window (docs/algorithm.md section 9): projected gradient in a
+// second-order metric, i.e. each step is the gradient step projected, in the metric of the Gauss-Newton
 // curvature, onto the box and the clearance linearised at its local minima (a small QP, box_qp),
 // followed by a backtracking line search on the l1 merit  f + nu * sum(violation).
 //

@@ -1,5 +1,5 @@
 // Planner settings and the statistics a plan reports. Every cap that bounds the optimiser's work
-// is here, so the worst case is fixed before plan() runs (ALGORITHM.md section 9).
+// is here, so the worst case is fixed before plan() runs (docs/algorithm.md section 9).
 #pragma once
 
 #include "sidestep/obstacles.hpp"
@@ -15,7 +15,7 @@ constexpr const char* to_string(WindowPolicy p) {
 
 template <typename Scalar>
 struct PlannerSettings {
-  // The problem (ALGORITHM.md 6-7; SCENARIOS.md "avoidance" defaults).
+  // The problem (docs/algorithm.md 6-7; docs/scenario-format.md "avoidance" defaults).
   Scalar clearance = Scalar(0.1);             // a (m)
   Scalar window = Scalar(4.0);                // T_w (s)
   int samples = 1501;                         // N

@@ -1,4 +1,4 @@
-// The discretised problem of one avoidance window (ALGORITHM.md section 6).
+// The discretised problem of one avoidance window (docs/algorithm.md section 6).
 //
 // Windows never overlap (placement merges them), so a sample is moved by one window at most and
 // the problem separates: window w's amplitudes rho_w change only the samples inside it, the two

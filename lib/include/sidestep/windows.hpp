@@ -1,4 +1,4 @@
-// Window placement (ALGORITHM.md section 7).
+// Window placement (docs/algorithm.md section 7).
 //
 // The pre-designed tip path is scanned on the N-sample grid; each maximal run of samples with
 // clearance < a is a hazard interval [t_s, t_e] with its least-clearance sample t_c.
