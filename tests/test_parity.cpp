@@ -268,7 +268,55 @@ Distribution run_robot(const char* name, const RobotD& robot, std::uint32_t seed
   return d;
 }
 
+// Every seeded scenario of the comparison below, planned by the library alone and each ok plan
+// checked feasible on every sample: in the sanitizer build (where the NLopt comparison is too
+// slow to run) this is the sweep that must leave no report; in the normal build it is cheap.
+TEST(Parity, EverySeededScenarioPlansAndEveryOkIsFeasible) {
+  const struct {
+    RobotD robot;
+    std::uint32_t seed;
+  } robots[3] = {{melfa_rv1a<double, J>(), 8101}, {panda<double, J>(), 8102}, {ur5e<double, J>(), 8103}};
+  int planned = 0, ok = 0;
+  for (const auto& r : robots) {
+    Rng rng(r.seed);
+    const int n = r.robot.joints();
+    const PlannerSettings<double> settings{};
+    // The same draws in the same order as run_robot, and the same rule for which count.
+    for (int made = 0, i = 0; made < scenarios_per_robot() && i < 20 * scenarios_per_robot(); ++i) {
+      Vec start(n), goal(n);
+      for (int j = 0; j < n; ++j) {
+        const double lo = r.robot.joint(j).lower + 0.1, hi = r.robot.joint(j).upper - 0.1;
+        start[j] = rng.uniform(lo, hi);
+        goal[j] = rng.uniform(lo, hi);
+      }
+      TrajD pre;
+      pre.configure(start, goal, 15.0);
+      const double tc = rng.uniform(5.0, 10.0);
+      const Vec3<double> x = tip_position(r.robot, pre.position(tc));
+      const double radius = rng.uniform(0.02, 0.06);
+      const Vec3<double> centre =
+          x + rng.vec3(-1, 1).normalized() * rng.uniform(0.0, 0.5 * settings.clearance);
+      auto planner = std::make_unique<PlannerD>();
+      ASSERT_EQ(planner->configure(r.robot, settings), Status::ok);
+      ASSERT_EQ(planner->obstacles().add(Obstacle<double>::sphere(centre, radius)), Status::ok);
+      const Status st = planner->plan(start, goal, 15.0);
+      ++planned;
+      if (st != Status::start_in_collision && st != Status::goal_in_collision) ++made;
+      if (st != Status::ok) continue;
+      ++ok;
+      EXPECT_TRUE(planner->feasible()) << "seed " << r.seed << " scenario " << i;
+      EXPECT_LE(planner->statistics().evaluations, planner->worst_case_evaluations());
+    }
+  }
+  EXPECT_GT(ok, planned / 2);
+  std::printf("seeded scenarios: %d planned, %d ok\n", planned, ok);
+}
+
 TEST(Parity, RandomScenariosMatchNlopt) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "sanitizer build: the NLopt comparison runs in the normal build; "
+                  "EverySeededScenarioPlansAndEveryOkIsFeasible covers these plans here";
+#endif
   std::printf("parity: library length / NLopt LD_SLSQP length (best of rho = 0 and the library's "
               "rho), %d scenarios per robot\n", scenarios_per_robot());
   std::vector<Distribution> per_robot;

@@ -1,0 +1,183 @@
+// The planner against NLopt LD_SLSQP over seeded random scenarios, side by side in one process:
+// for each sample count N, the distributions (median, p95, max) of plan time / NLopt time and of
+// library length / NLopt length, where NLopt solves the same windows from rho = 0. A benchmark,
+// not a test: it reads the wall clock and prints figures (docs/design.md quotes them).
+//
+//   parity_survey [--scenarios K] [--samples N,N,...] [--seed S] [--baseline]
+//
+// SURVEY_MAX_STARTS, SURVEY_PROBE_ITERATIONS, SURVEY_FINALISTS, SURVEY_COARSE_STRIDE and
+// SURVEY_MAX_ITERATIONS in the environment override the optimiser's budget settings.
+// --baseline also counts plans longer than the one-common-rho baseline (slow: 2^n subsets).
+//
+// Scenarios: melfa_rv1a, panda and ur5e in turn; random start and goal inside the limits, T =
+// 15 s, one to three spheres near the pre-designed tip path at random times in [4, 11] s.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "nlopt_reference.hpp"
+#include "sidestep/sidestep.hpp"
+
+namespace {
+
+using namespace sidestep;
+using PlannerD = Planner<double>;
+using Vec = PlannerD::Vector;
+using Clock = std::chrono::steady_clock;
+
+struct Figures {
+  std::vector<double> time_ratio, length_ratio, plan_us, nlopt_us, evaluations;
+  int scenarios = 0, both_ok = 0, library_only = 0, nlopt_only = 0, neither = 0, above_baseline = 0;
+};
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  std::size_t i = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
+  return v[std::min(i == 0 ? 0 : i - 1, v.size() - 1)];
+}
+
+double median_time_us(PlannerD& planner, const Vec& start, const Vec& goal, Status& st) {
+  double best[3];
+  for (double& b : best) {
+    const auto t0 = Clock::now();
+    st = planner.plan(start, goal, 15.0);
+    b = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+  }
+  std::sort(best, best + 3);
+  return best[1];
+}
+
+Figures survey(int samples, int per_robot, unsigned seed, bool with_baseline) {
+  Figures f;
+  const Robot<double, kMaxJoints> robots[3] = {melfa_rv1a<double, kMaxJoints>(),
+                                               panda<double, kMaxJoints>(),
+                                               ur5e<double, kMaxJoints>()};
+  std::mt19937 rng(seed);
+  auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  PlannerSettings<double> settings;
+  settings.samples = samples;
+  // Optimiser budget overrides, for trying settings side by side (defaults otherwise).
+  const auto env = [](const char* name, int& field) {
+    if (const char* v = std::getenv(name)) field = std::atoi(v);
+  };
+  env("SURVEY_MAX_STARTS", settings.max_starts);
+  env("SURVEY_PROBE_ITERATIONS", settings.probe_iterations);
+  env("SURVEY_FINALISTS", settings.finalists);
+  env("SURVEY_COARSE_STRIDE", settings.coarse_stride);
+  env("SURVEY_MAX_ITERATIONS", settings.max_iterations);
+  auto planner = std::make_unique<PlannerD>();
+  for (int r = 0; r < 3; ++r) {
+    const Robot<double, kMaxJoints>& robot = robots[r];
+    const int n = robot.joints();
+    int made = 0, attempts = 0;
+    while (made < per_robot && attempts < 50 * per_robot) {
+      ++attempts;
+      Vec start(n), goal(n);
+      for (int j = 0; j < n; ++j) {
+        start[j] = uniform(robot.joint(j).lower + 0.1, robot.joint(j).upper - 0.1);
+        goal[j] = uniform(robot.joint(j).lower + 0.1, robot.joint(j).upper - 0.1);
+      }
+      Trajectory<double, kMaxJoints, kMaxWindows> pre;
+      pre.configure(start, goal, 15.0);
+      planner->configure(robot, settings);
+      const int obstacles = 1 + static_cast<int>(rng() % 3);
+      for (int i = 0; i < obstacles; ++i) {
+        const Vec3<double> x = tip_position(robot, pre.position(uniform(4.0, 11.0)));
+        Vec3<double> dir(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
+        dir.normalize();
+        planner->obstacles().add(
+            Obstacle<double>::sphere(x + dir * uniform(0.0, 0.05), uniform(0.02, 0.06)));
+      }
+      Status st = Status::ok;
+      const double us = median_time_us(*planner, start, goal, st);
+      if (st == Status::start_in_collision || st == Status::goal_in_collision ||
+          planner->statistics().windows == 0)
+        continue;
+      ++made;
+      ++f.scenarios;
+      const reference::NloptPlanResult nl = reference::solve_plan_nlopt(*planner);
+      const bool ok = st == Status::ok;
+      if (ok && nl.feasible) {
+        ++f.both_ok;
+        f.length_ratio.push_back(planner->statistics().optimised_length / nl.path_length);
+        f.time_ratio.push_back(us / nl.time_us);
+        f.plan_us.push_back(us);
+        f.nlopt_us.push_back(nl.time_us);
+        f.evaluations.push_back(planner->statistics().evaluations);
+      } else if (ok) {
+        ++f.library_only;
+      } else if (nl.feasible) {
+        ++f.nlopt_only;
+      } else {
+        ++f.neither;
+      }
+      if (ok && with_baseline) {
+        // Window by window: the plan's window length against the best one-common-rho path.
+        for (int w = 0; w < planner->trajectory().window_count(); ++w) {
+          PlannerD::Problem p;
+          planner->window_problem(w, p);
+          const auto b = uniform_baseline(p, settings.rho_max);
+          if (b.feasible && p.verify(planner->trajectory().window(w).rho).length > b.length * (1 + 1e-9)) {
+            ++f.above_baseline;
+            break;
+          }
+        }
+      }
+    }
+  }
+  return f;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int per_robot = 30;
+  unsigned seed = 2026;
+  std::vector<int> sample_counts = {401, 751, 1501, 3001};
+  bool with_baseline = false;
+  for (int i = 1; i < argc; ++i)
+    if (std::strcmp(argv[i], "--baseline") == 0) with_baseline = true;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (std::strcmp(argv[i], "--baseline") == 0) {
+      --i;
+      continue;
+    }
+    if (std::strcmp(argv[i], "--scenarios") == 0) per_robot = std::atoi(argv[i + 1]);
+    else if (std::strcmp(argv[i], "--seed") == 0) seed = static_cast<unsigned>(std::atoi(argv[i + 1]));
+    else if (std::strcmp(argv[i], "--samples") == 0) {
+      sample_counts.clear();
+      for (const char* p = argv[i + 1]; *p != '\0';) {
+        sample_counts.push_back(std::atoi(p));
+        while (*p != '\0' && *p != ',') ++p;
+        if (*p == ',') ++p;
+      }
+    }
+  }
+  std::printf("parity survey: %d scenarios per robot (melfa_rv1a, panda, ur5e), seed %u\n",
+              per_robot, seed);
+  std::printf("%6s %5s %6s | %-27s | %-27s | %9s %9s %6s | %s\n", "N", "n", "both", "time ratio med/p95/max",
+              "length ratio med/p95/max", "plan us", "nlopt us", "evals", "lib-only/nlopt-only/neither, >baseline, >1.005, >1.01");
+  for (const int N : sample_counts) {
+    const Figures f = survey(N, per_robot, seed, with_baseline);
+    const auto count_above = [&](double x) {
+      return std::count_if(f.length_ratio.begin(), f.length_ratio.end(), [&](double r) { return r > x; });
+    };
+    std::printf("%6d %5d %6d | %8.4f %8.4f %8.4f | %8.5f %8.5f %8.5f | %9.0f %9.0f %6.0f | %d/%d/%d, %d, %ld, %ld\n",
+                N, f.scenarios, f.both_ok, quantile(f.time_ratio, 0.5), quantile(f.time_ratio, 0.95),
+                quantile(f.time_ratio, 1.0), quantile(f.length_ratio, 0.5),
+                quantile(f.length_ratio, 0.95), quantile(f.length_ratio, 1.0),
+                quantile(f.plan_us, 0.5), quantile(f.nlopt_us, 0.5), quantile(f.evaluations, 0.5),
+                f.library_only, f.nlopt_only, f.neither, f.above_baseline,
+                static_cast<long>(count_above(1.005)), static_cast<long>(count_above(1.01)));
+    std::fflush(stdout);
+  }
+  return 0;
+}
