@@ -9,6 +9,7 @@ namespace {
 
 using namespace sidestep;
 using bench::kGoal;
+using bench::require_ok;
 using bench::kStart;
 using Vec = bench::Vec;
 
@@ -16,8 +17,8 @@ using Vec = bench::Vec;
 template <typename S>
 void BM_Sample(benchmark::State& state) {
   Trajectory<S, kMaxJoints, kMaxWindows> traj;
-  traj.configure(kStart.cast<S>(), kGoal.cast<S>(), S(15));
-  traj.add_window(S(4.926), S(5.148), Vec::Constant(6, 0.1).cast<S>());
+  require_ok(traj.configure(kStart.cast<S>(), kGoal.cast<S>(), S(15)));
+  require_ok(traj.add_window(S(4.926), S(5.148), Vec::Constant(6, 0.1).cast<S>()));
   S t = S(4.0);
   typename Trajectory<S, kMaxJoints, kMaxWindows>::State out;
   for (auto _ : state) {

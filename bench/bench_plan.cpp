@@ -11,6 +11,7 @@ namespace {
 
 using namespace sidestep;
 using bench::kGoal;
+using bench::require_ok;
 using bench::kStart;
 using Vec = bench::Vec;
 
@@ -24,14 +25,14 @@ Planner<S> make_planner(int samples, int extra) {
   Planner<S> p;
   PlannerSettings<S> s;
   s.samples = samples;
-  p.configure(melfa_rv1a<S, kMaxJoints>(), s);
-  p.obstacles().add(Obstacle<S>::sphere(kCentre.cast<S>(), S(kRadius)));
+  require_ok(p.configure(melfa_rv1a<S, kMaxJoints>(), s));
+  require_ok(p.obstacles().add(Obstacle<S>::sphere(kCentre.cast<S>(), S(kRadius))));
   Trajectory<double, kMaxJoints, kMaxWindows> pre;
-  pre.configure(kStart, kGoal, 15.0);
+  require_ok(pre.configure(kStart, kGoal, 15.0));
   const Robot<double, kMaxJoints> robot = melfa_rv1a<double, kMaxJoints>();
   for (int i = 0; i < extra; ++i) {
     const Vec3<double> x = tip_position(robot, pre.position(6.0 + 0.6 * i));
-    p.obstacles().add(Obstacle<S>::sphere((x + Vec3<double>(0.0, 0.0, 0.12)).cast<S>(), S(0.01)));
+    require_ok(p.obstacles().add(Obstacle<S>::sphere((x + Vec3<double>(0.0, 0.0, 0.12)).cast<S>(), S(0.01))));
   }
   return p;
 }
@@ -49,7 +50,7 @@ BENCHMARK(BM_PlanPaperLike<float>)->Unit(benchmark::kMicrosecond);
 
 void BM_NloptPaperLike(benchmark::State& state) {
   Planner<double> planner = make_planner<double>(1501, 0);
-  planner.plan(kStart, kGoal, 15.0);  // places the window the reference solves in
+  require_ok(planner.plan(kStart, kGoal, 15.0));  // places the window the reference solves in
   reference::NloptPlanResult r;
   for (auto _ : state) {
     r = reference::solve_plan_nlopt(planner);
@@ -69,7 +70,7 @@ BENCHMARK(BM_NloptPaperLike)->Unit(benchmark::kMicrosecond);
 // without the curvature, and the full-grid check of one point.
 void BM_WindowEvaluation(benchmark::State& state) {
   Planner<double> planner = make_planner<double>(1501, 0);
-  planner.plan(kStart, kGoal, 15.0);
+  require_ok(planner.plan(kStart, kGoal, 15.0));
   Planner<double>::Problem p;
   planner.window_problem(0, p, static_cast<int>(state.range(0)));
   const Vec rho = planner.trajectory().window(0).rho;
@@ -84,7 +85,7 @@ BENCHMARK(BM_WindowEvaluation)->Args({8, 0})->Args({8, 1})->Args({1, 0})->Unit(b
 
 void BM_WindowVerify(benchmark::State& state) {
   Planner<double> planner = make_planner<double>(1501, 0);
-  planner.plan(kStart, kGoal, 15.0);
+  require_ok(planner.plan(kStart, kGoal, 15.0));
   Planner<double>::Problem p;
   planner.window_problem(0, p);
   const Vec rho = planner.trajectory().window(0).rho;

@@ -1,9 +1,19 @@
 // The paper_like scenario (host_sim/scenarios/paper_like.json) as constants for the benchmarks.
 #pragma once
 
+#include <cstdio>
+#include <cstdlib>
+
 #include "sidestep/sidestep.hpp"
 
 namespace bench {
+
+// Set-up steps of a benchmark must succeed, or its figures measure something else.
+inline void require_ok(sidestep::Status s) {
+  if (s == sidestep::Status::ok) return;
+  std::fprintf(stderr, "benchmark set-up failed: %s\n", sidestep::to_string(s));
+  std::abort();
+}
 
 using Vec = sidestep::JointVector<double, sidestep::kMaxJoints>;
 

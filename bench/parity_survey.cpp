@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "nlopt_reference.hpp"
+#include "paper_like.hpp"
 #include "sidestep/sidestep.hpp"
 
 namespace {
@@ -31,6 +32,7 @@ using namespace sidestep;
 using PlannerD = Planner<double>;
 using Vec = PlannerD::Vector;
 using Clock = std::chrono::steady_clock;
+using bench::require_ok;
 
 struct Figures {
   std::vector<double> time_ratio, length_ratio, plan_us, nlopt_us, evaluations;
@@ -86,15 +88,15 @@ Figures survey(int samples, int per_robot, unsigned seed, bool with_baseline) {
         goal[j] = uniform(robot.joint(j).lower + 0.1, robot.joint(j).upper - 0.1);
       }
       Trajectory<double, kMaxJoints, kMaxWindows> pre;
-      pre.configure(start, goal, 15.0);
-      planner->configure(robot, settings);
+      require_ok(pre.configure(start, goal, 15.0));
+      require_ok(planner->configure(robot, settings));
       const int obstacles = 1 + static_cast<int>(rng() % 3);
       for (int i = 0; i < obstacles; ++i) {
         const Vec3<double> x = tip_position(robot, pre.position(uniform(4.0, 11.0)));
         Vec3<double> dir(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
         dir.normalize();
-        planner->obstacles().add(
-            Obstacle<double>::sphere(x + dir * uniform(0.0, 0.05), uniform(0.02, 0.06)));
+        require_ok(planner->obstacles().add(
+            Obstacle<double>::sphere(x + dir * uniform(0.0, 0.05), uniform(0.02, 0.06))));
       }
       Status st = Status::ok;
       const double us = median_time_us(*planner, start, goal, st);

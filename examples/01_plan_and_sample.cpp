@@ -9,7 +9,9 @@ int main() {
   if (planner.configure(sidestep::melfa_rv1a<double, sidestep::kMaxJoints>(), {}) !=
       sidestep::Status::ok)
     return 1;
-  planner.obstacles().add(sidestep::Obstacle<double>::sphere({0.1957, 0.1401, 0.5738}, 0.0561));
+  if (planner.obstacles().add(sidestep::Obstacle<double>::sphere({0.1957, 0.1401, 0.5738}, 0.0561)) !=
+      sidestep::Status::ok)
+    return 1;
   Planner::Vector start(6), goal(6);
   start << 1.521, 0.227, 2.3258, 1.6777, -0.2054, 1.0823;
   goal << -0.4935, -0.2382, 1.9635, -1.6169, 0.3592, 1.3599;

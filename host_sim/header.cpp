@@ -155,7 +155,6 @@ Outcome<Scalar> plan_in(const Scenario& s, sidestep::EllipsoidModel model) {
             ? sidestep::Obstacle<Scalar>::sphere(c, to<Scalar>(o.semi_axes[0]))
             : sidestep::Obstacle<Scalar>::ellipsoid(c, o.semi_axes.cast<Scalar>(),
                                                     s.obstacle_rpy[i].cast<Scalar>());
-    ob.detected_at = to<Scalar>(o.detected_at);
     out.status = out.planner->obstacles().add(ob);
     if (out.status != sidestep::Status::ok) return out;
   }
@@ -287,7 +286,7 @@ int header_command(const std::string& path, const std::string& ns) {
   h << "inline constexpr int kObstacleCount = " << count << ";\n";
   h << "inline constexpr ObstacleRow kObstacles[kObstacleCount > 0 ? kObstacleCount : 1] = {\n";
   for (int i = 0; i < count; ++i) {
-    const ObstacleD& o = s.obstacles[static_cast<std::size_t>(i)];
+    const ScenarioObstacle& o = s.obstacles[static_cast<std::size_t>(i)];
     h << "    {sidestep::ObstacleShape::"
       << (o.shape == sidestep::ObstacleShape::sphere ? "sphere" : "ellipsoid") << ", "
       << vec3(o.center) << ", " << vec3(o.semi_axes) << ", "
@@ -311,8 +310,7 @@ int header_command(const std::string& path, const std::string& ns) {
     << sidestep::to_string(model) << ";\n";
   h << "inline constexpr double kJointMotionWeight = " << num(a.joint_motion_weight)
     << ";  // lambda (m/rad^2)\n";
-  h << "inline constexpr bool kLinkCollisions = " << (a.link_collisions ? "true" : "false")
-    << ";  // not used by the planner yet\n\n";
+  h << "\n";
 
   h << "// Host reference results. Lengths: tip polyline over the N-sample grid; clearances: least\n"
        "// over the same grid. The *Float figures come from Planner<float> on the host.\n";

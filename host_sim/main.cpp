@@ -166,7 +166,7 @@ nlohmann::ordered_json plot_data_json(const host_sim::Scenario& s,
   d["windows"] = std::move(windows);
   nlohmann::ordered_json obstacles = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
-    const host_sim::ObstacleD& o = s.obstacles[i];
+    const host_sim::ScenarioObstacle& o = s.obstacles[i];
     nlohmann::ordered_json j;
     const bool sphere = o.shape == sidestep::ObstacleShape::sphere;
     j["type"] = sphere ? "sphere" : "ellipsoid";
@@ -534,7 +534,7 @@ int run_command(const RunOptions& opt, RunOutcome* outcome = nullptr) {
 
   // Replay (docs/scenario-format.md section 7) when any obstacle is detected later.
   bool replay = false;
-  for (const host_sim::ObstacleD& o : s.obstacles)
+  for (const host_sim::ScenarioObstacle& o : s.obstacles)
     if (o.detected_at > 0.0) replay = true;
 
   // The planner (large: on the heap). Without replay every obstacle is known at t = 0; with it,

@@ -249,7 +249,6 @@ RobotSpec parse_robot(const json& j) {
     spec.preset = presets[index];
     spec.name = spec.preset;
     spec.robot = preset_robot(index);
-    spec.joints.assign(static_cast<std::size_t>(spec.robot.joints()), JointExtras{});
     return spec;
   }
   if (!j.is_object()) wrong_type(path, "a preset name or an object", j);
@@ -273,7 +272,6 @@ RobotSpec parse_robot(const json& j) {
                     std::to_string(kMaxJoints));
 
   std::vector<sidestep::DhJoint<double>> table(joints.size());
-  spec.joints.resize(joints.size());
   for (std::size_t i = 0; i < joints.size(); ++i) {
     const std::string p = element(jpath, i);
     const json& jt = object_at(joints[i], p);
@@ -290,13 +288,22 @@ RobotSpec parse_robot(const json& j) {
     if (dh.lower > dh.upper)
       fail(member(p, "lower"),
            "lower limit " + num(dh.lower) + " is above upper limit " + num(dh.upper));
-    JointExtras& extra = spec.joints[i];
-    if (const json* v = optional_member(jt, "radius"))
-      extra.radius = bounded(*v, member(p, "radius"), Bound::non_negative);
-    if (const json* v = optional_member(jt, "max_velocity"))
-      extra.max_velocity = bounded(*v, member(p, "max_velocity"), Bound::positive);
-    if (const json* v = optional_member(jt, "max_acceleration"))
-      extra.max_acceleration = bounded(*v, member(p, "max_acceleration"), Bound::positive);
+    // Keys of the format that this build does not plan for are refused, not ignored: a plan
+    // that says ok must have honoured everything its file asked for.
+    if (const json* v = optional_member(jt, "radius")) {
+      bounded(*v, member(p, "radius"), Bound::non_negative);
+      fail(member(p, "radius"), "not supported by this build: link capsules are not checked yet");
+    }
+    if (const json* v = optional_member(jt, "max_velocity")) {
+      bounded(*v, member(p, "max_velocity"), Bound::positive);
+      fail(member(p, "max_velocity"),
+           "not supported by this build: joint velocity limits are not planned for yet");
+    }
+    if (const json* v = optional_member(jt, "max_acceleration")) {
+      bounded(*v, member(p, "max_acceleration"), Bound::positive);
+      fail(member(p, "max_acceleration"),
+           "not supported by this build: joint acceleration limits are not planned for yet");
+    }
   }
   const sidestep::Status st =
       spec.robot.configure(convention, table.data(), static_cast<int>(table.size()), tool);
@@ -358,17 +365,17 @@ void parse_obstacles(const json& j, Scenario& s) {
       check_keys(o, p, {"type", "center", "semi_axes", "rpy", "detected_at"});
     }
     const Vec3d center = vec3(required_member(o, p, "center"), member(p, "center"));
-    ObstacleD obstacle;
+    ScenarioObstacle obstacle;
     Vec3d rpy = Vec3d::Zero();
     if (sphere) {
       const double r =
           bounded(required_member(o, p, "radius"), member(p, "radius"), Bound::non_negative);
-      obstacle = ObstacleD::sphere(center, r);
+      static_cast<ObstacleD&>(obstacle) = ObstacleD::sphere(center, r);
     } else {
       const Vec3d semi = vec3(required_member(o, p, "semi_axes"), member(p, "semi_axes"),
                               Bound::non_negative);
       if (const json* v = optional_member(o, "rpy")) rpy = vec3(*v, member(p, "rpy"));
-      obstacle = ObstacleD::ellipsoid(center, semi, rpy);
+      static_cast<ObstacleD&>(obstacle) = ObstacleD::ellipsoid(center, semi, rpy);
     }
     if (const json* v = optional_member(o, "detected_at"))
       obstacle.detected_at = bounded(*v, member(p, "detected_at"), Bound::non_negative);
@@ -410,7 +417,9 @@ Avoidance parse_avoidance(const json& j) {
   if (const json* v = optional_member(j, "joint_motion_weight"))
     a.joint_motion_weight = bounded(*v, at("joint_motion_weight"), Bound::non_negative);
   if (const json* v = optional_member(j, "link_collisions"))
-    a.link_collisions = boolean(*v, at("link_collisions"));
+    if (boolean(*v, at("link_collisions")))
+      fail(at("link_collisions"),
+           "not supported by this build: only the tool point is kept clear (true is refused)");
   return a;
 }
 

@@ -22,6 +22,11 @@ using RobotD = sidestep::Robot<double, kMaxJoints>;
 using JointVec = sidestep::JointVector<double, kMaxJoints>;
 using Vec3d = sidestep::Vec3<double>;
 using ObstacleD = sidestep::Obstacle<double>;
+// An obstacle of a scenario file: the library's geometry plus when a recorded sensor first
+// reports it (replay; 0 = known from the start). It converts to the library's type by slicing.
+struct ScenarioObstacle : ObstacleD {
+  double detected_at = 0.0;  // s
+};
 using ObstacleSetD = sidestep::ObstacleSet<double, kMaxObstacles>;
 using TrajectoryD = sidestep::Trajectory<double, kMaxJoints, kMaxWindows>;
 
@@ -35,18 +40,10 @@ const std::vector<std::string>& robot_preset_names();
 // Values accepted for expect.status.
 const std::vector<std::string>& expect_status_names();
 
-// Per-joint data the DH table does not hold. Absent keys stay empty.
-struct JointExtras {
-  std::optional<double> radius;            // m, link capsule from this frame to the next
-  std::optional<double> max_velocity;      // rad/s
-  std::optional<double> max_acceleration;  // rad/s^2
-};
-
 struct RobotSpec {
   std::string name;    // the preset name, or robot.name
   std::string preset;  // empty when the robot was given as an object
   RobotD robot;        // configured: robot.joints() joints
-  std::vector<JointExtras> joints;  // one per joint
 };
 
 struct Motion {
@@ -66,7 +63,6 @@ struct Avoidance {
   sidestep::WindowPolicy window_policy = sidestep::WindowPolicy::centred;
   sidestep::EllipsoidModel ellipsoid_model = sidestep::EllipsoidModel::bounding_sphere;
   double joint_motion_weight = 0.001;  // lambda (m/rad^2)
-  bool link_collisions = false;
 };
 
 // What the run must show (each key optional; absent means "not checked"). See README.md.
@@ -86,7 +82,7 @@ struct Scenario {
   RobotSpec robot;
   Motion motion;
   // Obstacles in file order; obstacle_rpy[i] is obstacle i's "rpy" (zero for spheres).
-  std::vector<ObstacleD> obstacles;
+  std::vector<ScenarioObstacle> obstacles;
   std::vector<Vec3d> obstacle_rpy;
   Avoidance avoidance;
   double rate_hz = 1000.0;   // control.rate_hz

@@ -54,7 +54,6 @@ TEST(host_sim_loader, every_recorded_scenario_loads) {
     EXPECT_GE(s.joints(), 6);
     EXPECT_EQ(s.motion.start.size(), s.joints());
     EXPECT_EQ(s.motion.goal.size(), s.joints());
-    EXPECT_EQ(s.robot.joints.size(), static_cast<std::size_t>(s.joints()));
     // Only a scenario that expects no window may have no obstacle (no_obstacle).
     if (s.expect.windows.value_or(1) != 0) {
       EXPECT_FALSE(s.obstacles.empty());
@@ -98,7 +97,6 @@ TEST(host_sim_loader, paper_like_fields_and_defaults) {
   EXPECT_EQ(s.avoidance.window_policy, sidestep::WindowPolicy::centred);
   EXPECT_EQ(s.avoidance.ellipsoid_model, sidestep::EllipsoidModel::bounding_sphere);
   EXPECT_DOUBLE_EQ(s.avoidance.joint_motion_weight, 0.001);
-  EXPECT_FALSE(s.avoidance.link_collisions);
   EXPECT_DOUBLE_EQ(s.rate_hz, 1000.0);
   EXPECT_DOUBLE_EQ(s.plan_us, 2000.0);
   EXPECT_FALSE(s.expect.status.has_value());
@@ -151,13 +149,13 @@ json full_scenario() {
   })");
 }
 
-// A custom 6-joint arm (the RV-1A table as an object) with every joint key.
+// A custom 6-joint arm (the RV-1A table as an object) with every joint key this build plans
+// for (radius, max_velocity and max_acceleration are refused: see below).
 json custom_robot(int joints) {
   json j = json::array();
   for (int i = 0; i < joints; ++i)
     j.push_back({{"alpha", 0.0}, {"a", 0.1}, {"d", 0.0}, {"offset", 0.0}, {"lower", -3.0},
-                 {"upper", 3.0}, {"max_velocity", 2.0}, {"max_acceleration", 5.0},
-                 {"radius", 0.04}});
+                 {"upper", 3.0}});
   return {{"name", "custom"}, {"convention", "standard"}, {"tool", {0.0, 0.0, 0.05}},
           {"joints", j}};
 }
@@ -194,10 +192,34 @@ TEST(host_sim_loader, full_scenario_loads_every_key) {
   EXPECT_EQ(c.scenario.robot.name, "custom");
   EXPECT_EQ(c.scenario.robot.robot.convention(), sidestep::DhConvention::standard);
   EXPECT_DOUBLE_EQ(c.scenario.robot.robot.tool()[2], 0.05);
-  ASSERT_EQ(c.scenario.robot.joints.size(), 6u);
-  EXPECT_DOUBLE_EQ(c.scenario.robot.joints[3].radius.value_or(0.0), 0.04);
-  EXPECT_DOUBLE_EQ(c.scenario.robot.joints[3].max_velocity.value_or(0.0), 2.0);
-  EXPECT_DOUBLE_EQ(c.scenario.robot.joints[3].max_acceleration.value_or(0.0), 5.0);
+  EXPECT_EQ(c.scenario.robot.robot.joints(), 6);
+}
+
+// Keys of the format that this build does not plan for are refused with the key's path, never
+// accepted and ignored; link_collisions: false (what the planner does) is accepted.
+TEST(host_sim_loader, keys_this_build_does_not_plan_for_are_refused) {
+  TempDir dir;
+  const auto error_of = [&](const json& j) {
+    const host_sim::LoadResult r =
+        host_sim::load_scenario(write_file(dir.path() / "s.json", j.dump()));
+    EXPECT_FALSE(r.ok);
+    return r.error;
+  };
+  for (const char* key : {"radius", "max_velocity", "max_acceleration"}) {
+    json j = full_scenario();
+    j["robot"] = custom_robot(6);
+    j["motion"]["start"] = {0, 0, 0, 0, 0, 0};
+    j["motion"]["goal"] = {1, 1, 1, 1, 1, 1};
+    j["robot"]["joints"][3][key] = 0.5;
+    const std::string e = error_of(j);
+    EXPECT_NE(e.find(std::string("robot.joints[3].") + key + ": not supported"), std::string::npos) << e;
+  }
+  json j = full_scenario();
+  j["avoidance"]["link_collisions"] = true;
+  const std::string e = error_of(j);
+  EXPECT_NE(e.find("avoidance.link_collisions: not supported"), std::string::npos) << e;
+  j["avoidance"]["link_collisions"] = false;
+  EXPECT_TRUE(host_sim::load_scenario(write_file(dir.path() / "s.json", j.dump())).ok);
 }
 
 TEST(host_sim_loader, minimal_scenario_takes_name_from_file) {

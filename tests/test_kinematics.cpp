@@ -125,6 +125,20 @@ TEST(Kinematics, FloatTracksDouble) {
   }
 }
 
+// Every preset's table configures (the presets assert it; a release build would otherwise
+// return an empty robot): the joint count and the convention are the tabulated ones, in both
+// scalar types.
+TEST(Kinematics, EveryPresetConfigures) {
+  EXPECT_EQ((melfa_rv1a<double, J>().joints()), 6);
+  EXPECT_EQ((melfa_rv1a_as_printed<double, J>().joints()), 6);
+  EXPECT_EQ((ur5e<double, J>().joints()), 6);
+  EXPECT_EQ((panda<double, J>().joints()), 7);
+  EXPECT_EQ((melfa_rv1a<float, J>().joints()), 6);
+  EXPECT_EQ((panda<float, J>().joints()), 7);
+  EXPECT_EQ((ur5e<double, J>().convention()), DhConvention::standard);
+  EXPECT_EQ((panda<double, J>().convention()), DhConvention::modified);
+}
+
 TEST(Kinematics, RobotRejectsBadTables) {
   RobotD r;
   DhJoint<double> t[J + 1];

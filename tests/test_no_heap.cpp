@@ -29,15 +29,15 @@ TEST(NoHeap, SamplingKinematicsAndClearance) {
   Rng rng(51);
   const RobotD robot = melfa_rv1a<double, J>();
   ObstacleSet<double, O> obstacles;
-  obstacles.add(Obstacle<double>::sphere({0.2, 0.1, 0.5}, 0.05));
-  obstacles.add(Obstacle<double>::ellipsoid({0.1, 0.2, 0.3}, {0.05, 0.03, 0.02}, {0, 0, 0.5}));
+  EXPECT_EQ(obstacles.add(Obstacle<double>::sphere({0.2, 0.1, 0.5}, 0.05)), Status::ok);
+  EXPECT_EQ(obstacles.add(Obstacle<double>::ellipsoid({0.1, 0.2, 0.3}, {0.05, 0.03, 0.02}, {0, 0, 0.5})), Status::ok);
   const Vec start = rng.vector(6, -1, 1), goal = rng.vector(6, -1, 1), rho = rng.vector(6, -1, 1);
   double sink = 0;
 
   HeapCounter::start();
   TrajD traj;
-  traj.configure(start, goal, 15.0);
-  traj.add_window(4.0, 5.0, rho);
+  EXPECT_EQ(traj.configure(start, goal, 15.0), Status::ok);
+  EXPECT_EQ(traj.add_window(4.0, 5.0, rho), Status::ok);
   for (int k = 0; k <= 1500; ++k) {
     const double t = 0.01 * k;
     const TrajD::State s = traj.sample(t);
@@ -62,8 +62,8 @@ TEST(NoHeap, PlanningAndTheBaseline) {
   start << 1.521, 0.227, 2.3258, 1.6777, -0.2054, 1.0823;
   goal << -0.4935, -0.2382, 1.9635, -1.6169, 0.3592, 1.3599;
   Planner<double> planner;
-  planner.configure(melfa_rv1a<double, J>(), PlannerSettings<double>{});
-  planner.obstacles().add(Obstacle<double>::sphere({0.1957, 0.1401, 0.5738}, 0.0561));
+  EXPECT_EQ(planner.configure(melfa_rv1a<double, J>(), PlannerSettings<double>{}), Status::ok);
+  EXPECT_EQ(planner.obstacles().add(Obstacle<double>::sphere({0.1957, 0.1401, 0.5738}, 0.0561)), Status::ok);
   HeapCounter::start();
   const Status st = planner.plan(start, goal, 15.0);
   Planner<double>::Problem p;
@@ -75,10 +75,10 @@ TEST(NoHeap, PlanningAndTheBaseline) {
   EXPECT_EQ(allocations, 0u);
 
   Planner<float> pf;
-  pf.configure(melfa_rv1a<float, J>(), PlannerSettings<float>{});
-  pf.obstacles().add(Obstacle<float>::sphere({0.1957f, 0.1401f, 0.5738f}, 0.0561f));
+  EXPECT_EQ(pf.configure(melfa_rv1a<float, J>(), PlannerSettings<float>{}), Status::ok);
+  EXPECT_EQ(pf.obstacles().add(Obstacle<float>::sphere({0.1957f, 0.1401f, 0.5738f}, 0.0561f)), Status::ok);
   HeapCounter::start();
-  pf.plan(start.cast<float>(), goal.cast<float>(), 15.0f);
+  EXPECT_EQ(pf.plan(start.cast<float>(), goal.cast<float>(), 15.0f), Status::ok);
   EXPECT_EQ(HeapCounter::stop(), 0u);
 }
 
@@ -88,8 +88,8 @@ TEST(NoHeap, FloatVariant) {
   float sink = 0;
   HeapCounter::start();
   Trajectory<float, J, W> traj;
-  traj.configure(start, goal, 15.0f);
-  traj.add_window(4.0f, 4.0f, goal);
+  EXPECT_EQ(traj.configure(start, goal, 15.0f), Status::ok);
+  EXPECT_EQ(traj.add_window(4.0f, 4.0f, goal), Status::ok);
   for (int k = 0; k <= 1500; ++k) {
     Vec3<float> tip;
     PositionJacobian<float, J> jac;

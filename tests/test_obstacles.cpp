@@ -42,9 +42,9 @@ TEST(Obstacles, ClearanceGradientMatchesFiniteDifferences) {
     const int m = rng.integer(1, O);
     for (int i = 0; i < m; ++i) {
       if (rng.integer(0, 1))
-        s.add(Obstacle<double>::sphere(rng.vec3(-1, 1), rng.uniform(0.01, 0.3)));
+        EXPECT_EQ(s.add(Obstacle<double>::sphere(rng.vec3(-1, 1), rng.uniform(0.01, 0.3))), Status::ok);
       else
-        s.add(Obstacle<double>::ellipsoid(rng.vec3(-1, 1), rng.vec3(0.01, 0.3), rng.vec3(-3, 3)));
+        EXPECT_EQ(s.add(Obstacle<double>::ellipsoid(rng.vec3(-1, 1), rng.vec3(0.01, 0.3), rng.vec3(-3, 3))), Status::ok);
     }
     const Vec3<double> x = rng.vec3(-1.5, 1.5);
     const ClearanceValue<double> c = s.clearance_gradient(x);

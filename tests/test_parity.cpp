@@ -200,7 +200,7 @@ Distribution run_robot(const char* name, const RobotD& robot, std::uint32_t seed
       goal[j] = rng.uniform(lo, hi);
     }
     TrajD pre;
-    pre.configure(start, goal, 15.0);
+    EXPECT_EQ(pre.configure(start, goal, 15.0), Status::ok);
     const double tc = rng.uniform(5.0, 10.0);
     const Vec3<double> x = tip_position(robot, pre.position(tc));
     const double r = rng.uniform(0.02, 0.06);
@@ -290,7 +290,7 @@ TEST(Parity, EverySeededScenarioPlansAndEveryOkIsFeasible) {
         goal[j] = rng.uniform(lo, hi);
       }
       TrajD pre;
-      pre.configure(start, goal, 15.0);
+      EXPECT_EQ(pre.configure(start, goal, 15.0), Status::ok);
       const double tc = rng.uniform(5.0, 10.0);
       const Vec3<double> x = tip_position(r.robot, pre.position(tc));
       const double radius = rng.uniform(0.02, 0.06);

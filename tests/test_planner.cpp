@@ -98,9 +98,10 @@ TEST(WindowPlacement, CentredOnEntryMergedAndEndPoints) {
   PlannerSettings<double> st;
   st.window_policy = WindowPolicy::on_entry;
   PlannerD entry;
-  entry.configure(melfa_rv1a<double, J>(), st);
-  entry.obstacles().add(Obstacle<double>::sphere(s.centre, s.radius));
-  entry.plan(s.start, s.goal, s.duration);
+  EXPECT_EQ(entry.configure(melfa_rv1a<double, J>(), st), Status::ok);
+  EXPECT_EQ(entry.obstacles().add(Obstacle<double>::sphere(s.centre, s.radius)), Status::ok);
+  // Only the placement is checked here (the paper's 4 s window does not solve paper_like).
+  (void)entry.plan(s.start, s.goal, s.duration);
   ASSERT_EQ(entry.placement().count, 1);
   EXPECT_NEAR(entry.placement().duration[0], 4.0, 1e-12);
   // Centred duration is 1.2 (t_e - t_s) = 5.148, so t_s = t_c - ...; on_entry starts at t_s < t_c.
@@ -109,10 +110,10 @@ TEST(WindowPlacement, CentredOnEntryMergedAndEndPoints) {
   // A second sphere next to the first: overlapping windows merge into one that covers both.
   PlannerD two = make_paper_planner(s);
   Trajectory<double, J, W> pre;
-  pre.configure(s.start, s.goal, s.duration);
+  EXPECT_EQ(pre.configure(s.start, s.goal, s.duration), Status::ok);
   const Vec3<double> x9 = tip_position(two.robot(), pre.position(12.0));
-  two.obstacles().add(Obstacle<double>::sphere(x9 + Vec3<double>(0, 0, 0.06), 0.01));
-  two.plan(s.start, s.goal, s.duration);
+  EXPECT_EQ(two.obstacles().add(Obstacle<double>::sphere(x9 + Vec3<double>(0, 0, 0.06), 0.01)), Status::ok);
+  (void)two.plan(s.start, s.goal, s.duration);  // the placement is what is checked
   ASSERT_EQ(two.placement().hazards, 2);
   ASSERT_EQ(two.placement().count, 1);
   EXPECT_LE(two.placement().start[0], P.start[0] + 1e-12);
@@ -120,7 +121,7 @@ TEST(WindowPlacement, CentredOnEntryMergedAndEndPoints) {
 
   // An obstacle at the start tip: no window can help.
   PlannerD blocked = make_paper_planner(s);
-  blocked.obstacles().add(Obstacle<double>::sphere(tip_position(blocked.robot(), s.start), 0.02));
+  EXPECT_EQ(blocked.obstacles().add(Obstacle<double>::sphere(tip_position(blocked.robot(), s.start), 0.02)), Status::ok);
   EXPECT_EQ(blocked.plan(s.start, s.goal, s.duration), Status::start_in_collision);
 }
 
@@ -173,14 +174,14 @@ TEST(Planner, RandomScenariosOnMelfaAreFeasibleWheneverOk) {
       goal[j] = rng.uniform(lo, hi);
     }
     Trajectory<double, J, W> pre;
-    pre.configure(start, goal, 15.0);
+    EXPECT_EQ(pre.configure(start, goal, 15.0), Status::ok);
     const double tc = rng.uniform(5.0, 10.0);
     const Vec3<double> x = tip_position(robot, pre.position(tc));
     const double r = rng.uniform(0.02, 0.06);
     const Vec3<double> centre = x + rng.vec3(-1, 1).normalized() * rng.uniform(0.0, 0.5 * (r + 0.1));
     PlannerD planner;
-    planner.configure(robot, PlannerSettings<double>{});
-    planner.obstacles().add(Obstacle<double>::sphere(centre, r));
+    EXPECT_EQ(planner.configure(robot, PlannerSettings<double>{}), Status::ok);
+    EXPECT_EQ(planner.obstacles().add(Obstacle<double>::sphere(centre, r)), Status::ok);
     const Status st = planner.plan(start, goal, 15.0);
     if (st == Status::start_in_collision || st == Status::goal_in_collision) continue;
     ++tried;
@@ -224,7 +225,7 @@ TEST(Planner, ReplanKeepsThePastAndPlacesNewWindowsLater) {
   const TrajD before = planner.trajectory();
 
   // The sphere is reported at t = 1.5 s; planning may take until 2.0 s.
-  planner.obstacles().add(Obstacle<double>::sphere(s.centre, s.radius));
+  EXPECT_EQ(planner.obstacles().add(Obstacle<double>::sphere(s.centre, s.radius)), Status::ok);
   ASSERT_EQ(planner.replan(2.0), Status::ok);
   ASSERT_EQ(planner.trajectory().window_count(), 1);
   EXPECT_GE(planner.trajectory().window(0).start, 2.0);
@@ -239,7 +240,7 @@ TEST(Planner, ReplanKeepsThePastAndPlacesNewWindowsLater) {
   // obstacle that causes no new hazard adds no window.
   const TrajD once = planner.trajectory();
   const double earliest = once.window(0).start + 0.5;
-  planner.obstacles().add(Obstacle<double>::sphere({2.0, 2.0, 2.0}, 0.1));
+  EXPECT_EQ(planner.obstacles().add(Obstacle<double>::sphere({2.0, 2.0, 2.0}, 0.1)), Status::ok);
   ASSERT_EQ(planner.replan(earliest), Status::ok);
   ASSERT_EQ(planner.trajectory().window_count(), 1);
   EXPECT_EQ(planner.trajectory().window(0).start, once.window(0).start);
@@ -249,11 +250,11 @@ TEST(Planner, ReplanKeepsThePastAndPlacesNewWindowsLater) {
   // A detection before the window starts: the window is not kept but placed again, now for
   // both obstacles (a second one just beside the first), still after the detection.
   PlannerD early;
-  early.configure(melfa_rv1a<double, J>(), PlannerSettings<double>{});
-  early.obstacles().add(Obstacle<double>::sphere(s.centre, s.radius));
+  EXPECT_EQ(early.configure(melfa_rv1a<double, J>(), PlannerSettings<double>{}), Status::ok);
+  EXPECT_EQ(early.obstacles().add(Obstacle<double>::sphere(s.centre, s.radius)), Status::ok);
   ASSERT_EQ(early.plan(s.start, s.goal, s.duration), Status::ok);
   const TrajD first = early.trajectory();
-  early.obstacles().add(Obstacle<double>::sphere(s.centre + Vec3<double>(0.0, 0.0, 0.05), 0.03));
+  EXPECT_EQ(early.obstacles().add(Obstacle<double>::sphere(s.centre + Vec3<double>(0.0, 0.0, 0.05), 0.03)), Status::ok);
   const Status st = early.replan(3.0);
   ASSERT_TRUE(st == Status::ok || st == Status::no_feasible_solution) << to_string(st);
   ASSERT_EQ(early.trajectory().window_count(), 1);
@@ -401,13 +402,25 @@ TEST(Planner, RefusedReplanLeavesTheRunningMotionForEveryStatus) {
   }
 }
 
+// A budget setting past its capacity is refused like every other bad value, not clamped.
+TEST(Planner, ConfigureRefusesSettingsPastTheirCapacity) {
+  PlannerD p;
+  PlannerSettings<double> s;
+  s.max_starts = PlannerD::Optimiser::kMaxStarts + 1;
+  EXPECT_EQ(p.configure(melfa_rv1a<double, J>(), s), Status::invalid_value);
+  s.max_starts = PlannerD::Optimiser::kMaxStarts;
+  EXPECT_EQ(p.configure(melfa_rv1a<double, J>(), s), Status::ok);
+  s.max_starts = 0;
+  EXPECT_EQ(p.configure(melfa_rv1a<double, J>(), s), Status::invalid_value);
+}
+
 TEST(Planner, ReplanTooLateSaysSoAndLeavesTheTrajectory) {
   const PaperLike s;
   PlannerD planner;
-  planner.configure(melfa_rv1a<double, J>(), PlannerSettings<double>{});
+  EXPECT_EQ(planner.configure(melfa_rv1a<double, J>(), PlannerSettings<double>{}), Status::ok);
   ASSERT_EQ(planner.plan(s.start, s.goal, s.duration), Status::ok);
   const TrajD before = planner.trajectory();
-  planner.obstacles().add(Obstacle<double>::sphere(s.centre, s.radius));
+  EXPECT_EQ(planner.obstacles().add(Obstacle<double>::sphere(s.centre, s.radius)), Status::ok);
   // The hazard starts near 5.5 s: a detection whose budget ends at 7 s is too late.
   EXPECT_EQ(planner.replan(7.0), Status::late_detection);
   EXPECT_EQ(planner.trajectory().window_count(), before.window_count());

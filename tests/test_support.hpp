@@ -47,7 +47,7 @@ inline RobotD random_robot(Rng& rng, DhConvention convention, int joints) {
     t[i].offset = rng.uniform(-3.0, 3.0);
   }
   RobotD r;
-  r.configure(convention, t, joints, rng.vec3(-0.2, 0.2));
+  EXPECT_EQ(r.configure(convention, t, joints, rng.vec3(-0.2, 0.2)), Status::ok);
   return r;
 }
 

@@ -59,8 +59,8 @@ TEST(Trajectory, IsC2AtWindowEdgesAndApexWithTheExpectedJerkJump) {
     const int n = rng.integer(1, J);
     TrajD traj;
     const double T = 15.0;
-    traj.configure(rng.vector(n, -2, 2), rng.vector(n, -2, 2), T,
-                   trial % 2 ? Amplitude::absolute : Amplitude::relative);
+    EXPECT_EQ(traj.configure(rng.vector(n, -2, 2), rng.vector(n, -2, 2), T,
+                   trial % 2 ? Amplitude::absolute : Amplitude::relative), Status::ok);
     const double tw = rng.uniform(0.5, 6.0), dur = rng.uniform(1.0, 8.0);
     ASSERT_EQ(traj.add_window(tw, dur, rng.vector(n, -2, 2)), Status::ok);
     const auto& win = traj.window(0);
@@ -88,10 +88,10 @@ TEST(Trajectory, RelativeAmplitudeScalesByDisplacementAbsoluteDoesNot) {
   goal << 1.0, 1.0, 0.0;  // joint 2 does not move
   rho << 0.5, 0.5, 0.5;
   TrajD rel, abs_;
-  rel.configure(start, goal, 10.0, Amplitude::relative);
-  abs_.configure(start, goal, 10.0, Amplitude::absolute);
-  rel.add_window(2.0, 4.0, rho);
-  abs_.add_window(2.0, 4.0, rho);
+  EXPECT_EQ(rel.configure(start, goal, 10.0, Amplitude::relative), Status::ok);
+  EXPECT_EQ(abs_.configure(start, goal, 10.0, Amplitude::absolute), Status::ok);
+  EXPECT_EQ(rel.add_window(2.0, 4.0, rho), Status::ok);
+  EXPECT_EQ(abs_.add_window(2.0, 4.0, rho), Status::ok);
   // At the apex (t = 4) B = 2 and S(0.4) is known.
   const double s = profile345(0.4).value;
   EXPECT_NEAR(rel.sample(4.0).q[0], 0.0 + 1.0 * s + 1.0 * 0.5 * 2, 1e-14);
@@ -142,10 +142,10 @@ TEST(Trajectory, FloatTracksDouble) {
   Rng rng(24);
   const TrajD d = random_trajectory(rng, 6, Amplitude::relative, 2);
   Trajectory<float, J, W> f;
-  f.configure(d.start().cast<float>(), d.goal().cast<float>(), static_cast<float>(d.duration()));
+  EXPECT_EQ(f.configure(d.start().cast<float>(), d.goal().cast<float>(), static_cast<float>(d.duration())), Status::ok);
   for (int w = 0; w < d.window_count(); ++w)
-    f.add_window(static_cast<float>(d.window(w).start), static_cast<float>(d.window(w).duration),
-                 d.window(w).rho.cast<float>());
+    EXPECT_EQ(f.add_window(static_cast<float>(d.window(w).start), static_cast<float>(d.window(w).duration),
+                 d.window(w).rho.cast<float>()), Status::ok);
   for (int k = 0; k <= 100; ++k) {
     const double t = d.duration() * k / 100.0;
     EXPECT_LT((f.sample(static_cast<float>(t)).q.cast<double>() - d.sample(t).q).cwiseAbs().maxCoeff(), 1e-5);

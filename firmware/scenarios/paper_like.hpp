@@ -67,7 +67,6 @@ inline constexpr sidestep::Amplitude kAmplitude = sidestep::Amplitude::relative;
 inline constexpr sidestep::WindowPolicy kWindowPolicy = sidestep::WindowPolicy::centred;
 inline constexpr sidestep::EllipsoidModel kEllipsoidModel = sidestep::EllipsoidModel::bounding_sphere;
 inline constexpr double kJointMotionWeight = 0.001;  // lambda (m/rad^2)
-inline constexpr bool kLinkCollisions = false;  // not used by the planner yet
 
 // Host reference results. Lengths: tip polyline over the N-sample grid; clearances: least
 // over the same grid. The *Float figures come from Planner<float> on the host.

@@ -74,7 +74,6 @@ Obstacle<Scalar> make_obstacle(const scenario::ObstacleRow& row) {
           ? Obstacle<Scalar>::sphere(vec3<Scalar>(row.center), to_scalar<Scalar>(row.semi_axes[0]))
           : Obstacle<Scalar>::ellipsoid(vec3<Scalar>(row.center), vec3<Scalar>(row.semi_axes),
                                         vec3<Scalar>(row.rpy));
-  o.detected_at = to_scalar<Scalar>(row.detected_at);
   return o;
 }
 

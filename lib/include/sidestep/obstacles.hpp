@@ -28,7 +28,6 @@ struct Obstacle {
   Vec3<Scalar> center = Vec3<Scalar>::Zero();
   Vec3<Scalar> semi_axes = Vec3<Scalar>::Zero();  // sphere: all three equal the radius
   Mat3<Scalar> rotation = Mat3<Scalar>::Identity();  // ellipsoid axes in the base frame
-  Scalar detected_at = Scalar(0);  // s; when a recorded sensor first reports it (replay)
 
   static Obstacle sphere(const Vec3<Scalar>& c, Scalar r) {
     Obstacle o;
@@ -59,7 +58,7 @@ struct Obstacle {
 
   bool valid() const {
     return center.allFinite() && semi_axes.allFinite() && rotation.allFinite() &&
-           semi_axes.minCoeff() >= Scalar(0) && std::isfinite(detected_at);
+           semi_axes.minCoeff() >= Scalar(0);
   }
 };
 

@@ -338,6 +338,7 @@ class WindowOptimiser {
                              int hazard_sample, const PlannerSettings<Scalar>& s,
                              Vector* starts, int& zero_start) {
     const int n = p.joints();
+    // configure() refuses max_starts outside [1, kMaxStarts]; the clamp only keeps the arrays safe.
     int max = s.max_starts < kMaxStarts ? s.max_starts : kMaxStarts;
     if (max < 1) max = 1;
     const Vector zero = Vector::Zero(n);

@@ -38,7 +38,8 @@ class Planner {
     if (!std::isfinite(s.clearance) || s.clearance < Scalar(0) || !std::isfinite(s.window) ||
         !(s.window > Scalar(0)) || !std::isfinite(s.rho_max) || !(s.rho_max > Scalar(0)) ||
         !std::isfinite(s.joint_motion_weight) || s.joint_motion_weight < Scalar(0) ||
-        s.samples < 2 || s.coarse_stride < 1 || s.max_starts < 1 || s.max_iterations < 0 ||
+        s.samples < 2 || s.coarse_stride < 1 || s.max_starts < 1 ||
+        s.max_starts > Optimiser::kMaxStarts || s.max_iterations < 0 ||
         s.probe_iterations < 0 || s.finalists < 0 ||
         s.max_evaluations < 0 || s.max_repairs < 0 || !(s.step_tolerance > Scalar(0)) ||
         !(s.objective_tolerance >= Scalar(0)))

@@ -16,6 +16,17 @@ template <typename Scalar>
 constexpr Scalar rad(double r) {
   return static_cast<Scalar>(r);
 }
+// A preset's table is a constant of this file: configuring it cannot fail (a test configures
+// every preset and checks the status), so the status is asserted rather than returned.
+template <typename Scalar, int MaxJoints>
+Robot<Scalar, MaxJoints> preset(DhConvention convention, const DhJoint<Scalar>* table, int count,
+                                const Vec3<Scalar>& tool = Vec3<Scalar>::Zero()) {
+  Robot<Scalar, MaxJoints> r;
+  const Status st = r.configure(convention, table, count, tool);
+  SIDESTEP_ASSERT(st == Status::ok);
+  (void)st;
+  return r;
+}
 }  // namespace detail
 
 // MELFA RV-1A reconstructed in Craig's convention (erratum E2). Tool: origin of frame 6.
@@ -41,9 +52,7 @@ Robot<Scalar, MaxJoints> melfa_rv1a() {
       {rad<Scalar>(-hp), rad<Scalar>(0), rad<Scalar>(0.072), rad<Scalar>(pi), deg<Scalar>(-200),
        deg<Scalar>(200)},
   };
-  Robot<Scalar, MaxJoints> r;
-  r.configure(DhConvention::modified, t, 6);
-  return r;
+  return detail::preset<Scalar, MaxJoints>(DhConvention::modified, t, 6);
 }
 
 // Table 1 of the paper exactly as printed (Craig convention, no offsets, no limits). All axes
@@ -62,9 +71,7 @@ Robot<Scalar, MaxJoints> melfa_rv1a_as_printed() {
     t[i].a = rad<Scalar>(a[i]);
     t[i].d = rad<Scalar>(d[i]);
   }
-  Robot<Scalar, MaxJoints> r;
-  r.configure(DhConvention::modified, t, 6);
-  return r;
+  return detail::preset<Scalar, MaxJoints>(DhConvention::modified, t, 6);
 }
 
 // Universal Robots UR5e, standard DH as published by the manufacturer (metres, radians).
@@ -86,9 +93,7 @@ Robot<Scalar, MaxJoints> ur5e() {
     t[i].lower = rad<Scalar>(-limit);
     t[i].upper = rad<Scalar>(limit);
   }
-  Robot<Scalar, MaxJoints> r;
-  r.configure(DhConvention::standard, t, 6);
-  return r;
+  return detail::preset<Scalar, MaxJoints>(DhConvention::standard, t, 6);
 }
 
 // Franka Emika Panda, modified DH as published by the manufacturer; tool = flange (d = 0.107).
@@ -110,9 +115,8 @@ Robot<Scalar, MaxJoints> panda() {
     t[i].lower = rad<Scalar>(lo[i]);
     t[i].upper = rad<Scalar>(hi[i]);
   }
-  Robot<Scalar, MaxJoints> r;
-  r.configure(DhConvention::modified, t, 7, Vec3<Scalar>(Scalar(0), Scalar(0), Scalar(0.107)));
-  return r;
+  return detail::preset<Scalar, MaxJoints>(DhConvention::modified, t, 7,
+                                           Vec3<Scalar>(Scalar(0), Scalar(0), Scalar(0.107)));
 }
 
 }  // namespace sidestep

@@ -5,7 +5,8 @@
 
 namespace sidestep {
 
-enum class Status : std::uint8_t {
+// [[nodiscard]]: a call whose status is dropped does not compile (warnings are errors).
+enum class [[nodiscard]] Status : std::uint8_t {
   ok = 0,
   // Bad input, detected before any work is done.
   invalid_joint_count,     // zero joints, or more than the compile-time capacity
