@@ -333,6 +333,9 @@ void print_summary(const host_sim::Scenario& s, const host_sim::RunResults& r,
   }
   print_length(r.replay ? "baseline (hindsight):" : "baseline:", r.path_length.uniform, r.min_clearance.uniform);
   print_length(r.replay ? "executed:" : "optimised:", r.path_length.optimised, r.min_clearance.optimised);
+  if (r.min_clearance.certified && std::isfinite(*r.min_clearance.certified))
+    std::printf("  %-13sleast tip clearance %.6f m at every instant, not only the samples\n",
+                "certified:", *r.min_clearance.certified);
   if (r.path_length.uniform && r.path_length.optimised && *r.path_length.uniform > 0.0)
     std::printf("  optimised / baseline = %.4f\n",
                 *r.path_length.optimised / *r.path_length.uniform);
@@ -632,6 +635,9 @@ int run_command(const RunOptions& opt, RunOutcome* outcome = nullptr) {
     if (!s.obstacles.empty())
       r.min_clearance.optimised =
           replay ? host_sim::least_clearance(executed).value : stats.min_clearance;
+    // The certificate is of the planner's last committed trajectory (in replay: the last
+    // successful replan's, which is what the robot executes from its switch time on).
+    if (!s.obstacles.empty()) r.min_clearance.certified = stats.certified_clearance;
     double ref = 0.0;
     if (reference_number(s, "optimised", ref) && ref > 0.0)
       r.reference_gap = (length - ref) / ref;
@@ -660,7 +666,7 @@ int run_command(const RunOptions& opt, RunOutcome* outcome = nullptr) {
         uniform_rho.push_back(row(b.rho));
       }
     }
-    if (feasible && baseline->feasible()) {
+    if (feasible && baseline->feasible_at_samples()) {  // the baseline is defined on samples
       double length = 0.0, clearance = 0.0;
       baseline->measure(length, clearance);
       r.path_length.uniform = length;

@@ -61,6 +61,7 @@ nlohmann::ordered_json report_json(const RunResults& r) {
   j["windows"] = windows;
   j["path_length"] = figures(r.path_length);
   j["min_clearance"] = figures(r.min_clearance);
+  j["min_clearance"]["certified"] = figure(r.min_clearance.certified);
   j["rho"] = rho_table(r.rho);
   j["uniform_rho"] = r.uniform_rho ? rho_table(*r.uniform_rho) : nlohmann::ordered_json();
   j["optimiser"] = {{"status", r.optimiser.status},

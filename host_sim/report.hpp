@@ -25,6 +25,9 @@ struct Figures {
   std::optional<double> predesigned;
   std::optional<double> uniform;    // the non-optimised baseline, where one is feasible
   std::optional<double> optimised;
+  // min_clearance only: the library's guaranteed lower bound over every instant of the planned
+  // trajectory (not only the samples); ok requires it >= a.
+  std::optional<double> certified;
 };
 
 struct WindowSpan {

@@ -257,7 +257,8 @@ NloptPlanResult solve_plan_nlopt(const PlannerD& planner, const NloptOptions& op
   }
   if (windows == 0) out.result = "NOT_RUN";
   copy->measure(out.path_length, out.min_clearance);
-  out.feasible = all_feasible && copy->feasible();
+  // The reference solves the sampled problem (its constraints are the samples): judged there.
+  out.feasible = all_feasible && copy->feasible_at_samples();
   return out;
 }
 

@@ -98,7 +98,7 @@ inline NloptResult solve_window_nlopt(const PlannerD& planner, int w, const Vect
 }
 
 struct NloptPlanResult {
-  bool feasible = false;      // every window feasible and the whole trajectory feasible()
+  bool feasible = false;      // every window feasible and the whole trajectory feasible_at_samples()
   std::string result;         // the windows' results ("XTOL_REACHED", or "A,B" when they differ;
                               // "NOT_RUN" when there is no window)
   std::vector<NloptResult> windows;  // the chosen result of each window

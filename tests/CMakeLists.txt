@@ -17,6 +17,7 @@ sidestep_test(test_kinematics test_kinematics.cpp)
 sidestep_test(test_obstacles test_obstacles.cpp)
 sidestep_test(test_box_qp test_box_qp.cpp)
 sidestep_test(test_planner test_planner.cpp)
+sidestep_test(test_certificate test_certificate.cpp)
 # Replaces the global allocator: a binary of its own (under AddressSanitizer it counts through
 # the sanitizer's allocation hooks instead, see heap_guard.cpp).
 sidestep_test(test_no_heap test_no_heap.cpp heap_guard.cpp)

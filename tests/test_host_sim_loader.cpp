@@ -451,6 +451,10 @@ TEST(host_sim_cli, run_paper_like_writes_report_and_trajectory) {
   const double optimised = report.at("path_length").at("optimised").get<double>();
   EXPECT_LE(optimised, reference.at("optimised").get<double>() * 1.01);
   EXPECT_GE(report.at("min_clearance").at("optimised").get<double>(), 0.1);
+  // The certified bound between samples: at least a, and never above the sampled least.
+  EXPECT_GE(report.at("min_clearance").at("certified").get<double>(), 0.1);
+  EXPECT_LE(report.at("min_clearance").at("certified").get<double>(),
+            report.at("min_clearance").at("optimised").get<double>());
   ASSERT_TRUE(report.at("path_length").at("uniform").is_number());
   EXPECT_GE(report.at("path_length").at("uniform").get<double>(), optimised);
   EXPECT_GE(report.at("min_clearance").at("uniform").get<double>(), 0.1);

@@ -238,8 +238,12 @@ Distribution run_robot(const char* name, const RobotD& robot, std::uint32_t seed
         const double ratio = library_length / best.path_length;
         d.parity.values.push_back(ratio);
         if (ratio > kParityRatio)
-          std::printf("    %s: library %.6f, NLopt %.6f (%s), ratio %.5f\n", id.c_str(),
-                      library_length, best.path_length, best.result.c_str(), ratio);
+          std::printf("    %s: library %.6f, NLopt %.6f (%s), ratio %.5f; library clearance %.6f "
+                      "(certified %.6f, %d certificate retries)\n",
+                      id.c_str(), library_length, best.path_length, best.result.c_str(), ratio,
+                      planner->statistics().min_clearance,
+                      planner->statistics().certified_clearance,
+                      planner->statistics().certificate_retries);
       } else {
         std::printf("    %s: NLopt infeasible from 0 and from the library's rho (%s)\n",
                     id.c_str(), best.result.c_str());

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <random>
 
+#include <gtest/gtest.h>
+
 #include <Eigen/Eigenvalues>  // definiteness in checks
 #include <Eigen/LU>  // determinants in checks
 

@@ -105,6 +105,24 @@ class WindowOptimiser {
     return best;
   }
 
+  // One descent to convergence from rho (a previous answer, e.g. after the problem's target was
+  // raised), then the full-grid check; the answer is rho itself when that stays best.
+  static Result refine(Problem& p, const PlannerSettings<Scalar>& s, Budget& budget,
+                       const Vector& from) {
+    Result best;
+    best.rho = from;
+    if (budget.evaluations_left <= 0) {
+      best.hit_evaluation_limit = true;
+      return best;
+    }
+    ++budget.starts;
+    p.clear_pins();
+    Vector rho = from;
+    descend(p, s, budget, rho, best, s.max_iterations, true, s.rho_max / Scalar(64));
+    finish(p, s, budget, rho, best);
+    return best;
+  }
+
   // Worst-case coarse evaluations of one window: known before plan() runs.
   static int worst_case_evaluations(const PlannerSettings<Scalar>& s) {
     // Each descent: one evaluation, then per iteration the line search plus one correction.
@@ -162,7 +180,7 @@ class WindowOptimiser {
   // the iteration cap or the evaluation budget.
   static Descent descend(const Problem& p, const PlannerSettings<Scalar>& s, Budget& budget,
                          Vector& rho, Result& best, int max_iterations,
-                         bool start_is_candidate = false) {
+                         bool start_is_candidate = false, Scalar initial_radius = Scalar(-1)) {
     using Matrix = typename Qp::Matrix;
     const int n = p.joints();
     Evaluation e, trial;
@@ -181,7 +199,9 @@ class WindowOptimiser {
     H.diagonal().array() += reg;
     const Matrix H0 = H;  // the metric to fall back to if BFGS updates ever break definiteness
     Scalar nu = Scalar(10);
-    Scalar radius = s.rho_max / Scalar(4);  // trust region on the step, rho units
+    // Trust region on the step, rho units: a quarter of the box for a fresh start; a caller
+    // that starts next to an answer asks for less, so the first step cannot leave its basin.
+    Scalar radius = initial_radius > Scalar(0) ? initial_radius : s.rho_max / Scalar(4);
     Scalar mu[kMaxActiveConstraints];
     Scalar b[kMaxActiveConstraints];
     int flat = 0;

@@ -125,23 +125,33 @@ class Planner {
   // Installs amplitudes for window w (e.g. the baseline's) and re-checks the whole trajectory.
   void set_window_rho(int w, const Vector& rho) { trajectory_.set_rho(w, rho); }
 
-  // Length, least clearance and joint-limit check of the current trajectory on the full grid.
+  // Length, least clearance (at the samples, and certified between them) and joint-limit check
+  // of the current trajectory on the full grid.
   struct Measurement {
     Scalar length = Scalar(0);
     Scalar min_clearance = Scalar(0);
+    Scalar certified_clearance = Scalar(0);  // <= the clearance at every instant
     bool within_limits = true;
   };
   Measurement measure() const { return measure(trajectory_); }
   Measurement measure(const TrajectoryType& traj) const {
     const SampleGrid<Scalar> grid{settings_.samples, traj.duration()};
+    const Vector reach = joint_reach(robot_);
     Measurement m;
     m.min_clearance = std::numeric_limits<Scalar>::infinity();
+    m.certified_clearance = std::numeric_limits<Scalar>::infinity();
     Vec3<Scalar> prev = Vec3<Scalar>::Zero();
     for (int k = 0; k < grid.samples; ++k) {
       const Vector q = traj.position(grid.time(k));
       m.within_limits = m.within_limits && robot_.within_limits(q);
       const Vec3<Scalar> x = tip_position(robot_, q);
-      if (k > 0) m.length += (x - prev).norm();
+      if (k > 0) {
+        m.length += (x - prev).norm();
+        const Scalar certified =
+            certify_interval(robot_, obstacles_, traj, reach, grid.time(k - 1), prev,
+                             grid.time(k), x, settings_.clearance, kCertificateDepth);
+        if (certified < m.certified_clearance) m.certified_clearance = certified;
+      }
       prev = x;
       const Scalar c = obstacles_.clearance(x);
       if (c < m.min_clearance) m.min_clearance = c;
@@ -154,10 +164,19 @@ class Planner {
     min_clearance = m.min_clearance;
   }
 
-  // True when every sample keeps the clearance and the joint limits.
-  bool feasible() const {
+  // True when every sample keeps the joint limits and the clearance: the discretised problem of
+  // docs/algorithm.md section 6, which the NLopt reference and the baseline solve.
+  bool feasible_at_samples() const {
     const Measurement m = measure();
     return m.within_limits && m.min_clearance >= settings_.clearance;
+  }
+
+  // True when every sample keeps the joint limits and every instant the clearance (certified):
+  // what an ok plan guarantees.
+  bool feasible() const {
+    const Measurement m = measure();
+    return m.within_limits && m.min_clearance >= settings_.clearance &&
+           m.certified_clearance >= settings_.clearance;
   }
 
   // The internal clearance target sits this far above a, so rounding cannot fail the final
@@ -179,10 +198,17 @@ class Planner {
     return place_and_optimise(trajectory_, placement_, stats_, Scalar(0), Scalar(0));
   }
 
-  void window_problem(const TrajectoryType& traj, int w, Problem& p, int stride) const {
-    p.setup(robot_, obstacles_, traj, w, settings_.samples, stride, settings_.clearance, margin(),
-            settings_.rho_max, settings_.joint_motion_weight);
+  // raise: how far the optimiser's clearance target sits above a besides margin(), when the
+  // certificate between samples asked for more.
+  void window_problem(const TrajectoryType& traj, int w, Problem& p, int stride,
+                      Scalar raise = Scalar(0)) const {
+    p.setup(robot_, obstacles_, traj, w, settings_.samples, stride, settings_.clearance,
+            margin() + raise, settings_.rho_max, settings_.joint_motion_weight);
   }
+
+  // Re-optimisations with a raised target when the samples keep a but the certificate between
+  // them does not (each shares the plan's evaluation budget, so the worst case is unchanged).
+  static constexpr int kCertificateRetries = 2;
 
   // Places windows for the hazards of traj (see place_windows) and optimises the new ones;
   // windows already in traj stay as they are. Writes only its three arguments.
@@ -197,6 +223,7 @@ class Planner {
     stats.predesigned_min_clearance = placement.min_clearance;
     stats.optimised_length = placement.path_length;
     stats.min_clearance = placement.min_clearance;
+    stats.certified_clearance = placement.certified_clearance;
     if (placement.status != Status::ok) return placement.status;
     stats.windows = kept + placement.count;
     if (placement.count == 0) return Status::ok;  // nothing in the way
@@ -210,19 +237,38 @@ class Planner {
     budget.evaluations_left = settings_.max_evaluations;
     bool all_feasible = true;
     bool iteration_limit = false, evaluation_limit = false;
-    for (int i = 0; i < placement.count; ++i) {
-      const int w = kept + i;
-      Problem p;
-      window_problem(traj, w, p, settings_.coarse_stride);
-      const typename Optimiser::Result r =
-          Optimiser::run(p, obstacles_, placement.closest[i], settings_, budget);
-      iteration_limit = iteration_limit || r.hit_iteration_limit;
-      evaluation_limit = evaluation_limit || r.hit_evaluation_limit;
-      if (r.feasible) {
-        traj.set_rho(w, r.rho);
-      } else {
-        all_feasible = false;
+    Measurement m;
+    Scalar raise = Scalar(0);
+    for (int attempt = 0;; ++attempt) {
+      all_feasible = true;
+      for (int i = 0; i < placement.count; ++i) {
+        const int w = kept + i;
+        Problem p;
+        window_problem(traj, w, p, settings_.coarse_stride, raise);
+        // A retry starts from the answer it raises: the basin is already chosen.
+        const typename Optimiser::Result r =
+            attempt == 0 ? Optimiser::run(p, obstacles_, placement.closest[i], settings_, budget)
+                         : Optimiser::refine(p, settings_, budget, traj.window(w).rho);
+        iteration_limit = iteration_limit || r.hit_iteration_limit;
+        evaluation_limit = evaluation_limit || r.hit_evaluation_limit;
+        if (r.feasible) {
+          traj.set_rho(w, r.rho);
+        } else {
+          all_feasible = false;
+        }
       }
+      // The last word: the whole trajectory, every sample and, certified, every instant
+      // between them; the user's clearance and the limits.
+      m = measure(traj);
+      const Scalar deficit = settings_.clearance - m.certified_clearance;
+      const bool samples_ok = all_feasible && m.within_limits && m.min_clearance >= settings_.clearance;
+      if (!samples_ok || !(deficit > Scalar(0)) || attempt >= kCertificateRetries ||
+          budget.evaluations_left <= 0)
+        break;
+      // The samples hold but an interval may dip below a: aim higher by what was missing, with
+      // room for the curvature the new bumps add.
+      raise += Scalar(1.5) * deficit + margin();
+      ++stats.certificate_retries;
     }
     stats.iterations = budget.iterations;
     stats.evaluations = budget.evaluations;
@@ -232,12 +278,12 @@ class Planner {
     stats.optimiser = evaluation_limit  ? OptimiserStatus::evaluation_limit
                        : iteration_limit ? OptimiserStatus::iteration_limit
                                          : OptimiserStatus::converged;
-    // The last word: the whole trajectory, every sample, the user's clearance and the limits.
-    const Measurement m = measure(traj);
     stats.optimised_length = m.length;
     stats.min_clearance = m.min_clearance;
+    stats.certified_clearance = m.certified_clearance;
     if (!all_feasible) return Status::no_feasible_solution;
-    if (!m.within_limits || !(m.min_clearance >= settings_.clearance))
+    if (!m.within_limits || !(m.min_clearance >= settings_.clearance) ||
+        !(m.certified_clearance >= settings_.clearance))
       return Status::no_feasible_solution;
     return Status::ok;
   }

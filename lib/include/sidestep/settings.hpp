@@ -69,6 +69,10 @@ struct PlanStatistics {
   Scalar optimised_length = Scalar(0);
   Scalar predesigned_min_clearance = Scalar(0);
   Scalar min_clearance = Scalar(0);  // of the returned trajectory, over every sample
+  // A lower bound on the clearance at every instant of the returned trajectory, not only at the
+  // samples (certificate.hpp); ok requires it >= a.
+  Scalar certified_clearance = Scalar(0);
+  int certificate_retries = 0;  // re-optimisations with a raised target the certificate asked for
 };
 
 }  // namespace sidestep

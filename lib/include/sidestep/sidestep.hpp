@@ -3,6 +3,7 @@
 
 #include "sidestep/baseline.hpp"
 #include "sidestep/bump.hpp"
+#include "sidestep/certificate.hpp"
 #include "sidestep/kinematics.hpp"
 #include "sidestep/obstacles.hpp"
 #include "sidestep/planner.hpp"

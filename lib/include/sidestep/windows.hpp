@@ -9,6 +9,7 @@
 // makes the problem infeasible: no window moves q(0) or q(T).
 #pragma once
 
+#include "sidestep/certificate.hpp"
 #include "sidestep/kinematics.hpp"
 #include "sidestep/obstacles.hpp"
 #include "sidestep/sample_grid.hpp"
@@ -34,6 +35,7 @@ struct WindowPlacement {
   Scalar closest_clearance[static_cast<std::size_t>(MaxWindows)] = {};
   int hazards = 0;                    // hazard intervals found (before merging)
   Scalar min_clearance = Scalar(0);   // of the pre-designed path
+  Scalar certified_clearance = Scalar(0);  // its lower bound between the samples too
   Scalar path_length = Scalar(0);     // of the pre-designed path (it is scanned anyway)
 };
 
@@ -64,7 +66,8 @@ void window_for_hazard(const SampleGrid<Scalar>& grid, const HazardInterval<Scal
 }  // namespace detail
 
 // Scans the motion of traj as it stands (with the windows it already has) and places windows
-// for its hazards. Replanning passes earliest > 0: a hazard sample before it cannot be helped
+// for its hazards. A sample interval whose two ends keep the clearance but whose certified
+// clearance in between (certificate.hpp) does not is a hazard too, at its later sample. Replanning passes earliest > 0: a hazard sample before it cannot be helped
 // (late_detection), and no new window starts before min_start (>= earliest, after every window
 // kept); a window that would is shifted later, never earlier.
 template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
@@ -76,20 +79,33 @@ WindowPlacement<Scalar, MaxWindows> place_windows(
   const SampleGrid<Scalar> grid{s.samples, traj.duration()};
   const Scalar a = s.clearance;
   out.min_clearance = std::numeric_limits<Scalar>::infinity();
+  out.certified_clearance = std::numeric_limits<Scalar>::infinity();
+  const JointVector<Scalar, MaxJoints> reach = joint_reach(robot);
   HazardInterval<Scalar> h;
   bool in_hazard = false;
   Scalar hazard_min = Scalar(0);
   Vec3<Scalar> prev = Vec3<Scalar>::Zero();
+  Scalar c_prev = Scalar(0);
   for (int k = 0; k < grid.samples; ++k) {
     const Scalar t = grid.time(k);
     const Vec3<Scalar> x = tip_position(robot, traj.position(t));
-    if (k > 0) out.path_length += (x - prev).norm();
+    const Scalar sampled = obstacles.clearance(x);
+    Scalar c = sampled;  // what the hazard test sees
+    if (k > 0) {
+      out.path_length += (x - prev).norm();
+      const Scalar certified = certify_interval(robot, obstacles, traj, reach, grid.time(k - 1),
+                                                prev, t, x, a, kCertificateDepth);
+      if (certified < out.certified_clearance) out.certified_clearance = certified;
+      if (!(certified >= a) && !(c_prev < a) && !(sampled < a)) c = certified;
+    }
     prev = x;
-    const Scalar c = obstacles.clearance(x);
-    if (c < out.min_clearance) out.min_clearance = c;
+    c_prev = sampled;
+    if (sampled < out.min_clearance) out.min_clearance = sampled;
     if (c < a) {
-      if (k == 0 && out.status == Status::ok) out.status = Status::start_in_collision;
-      if (k == grid.samples - 1 && out.status == Status::ok) out.status = Status::goal_in_collision;
+      // The end points themselves: no window moves them (a bad last interval still can be).
+      if (k == 0 && sampled < a && out.status == Status::ok) out.status = Status::start_in_collision;
+      if (k == grid.samples - 1 && sampled < a && out.status == Status::ok)
+        out.status = Status::goal_in_collision;
       if (earliest > Scalar(0) && t < earliest && out.status == Status::ok)
         out.status = Status::late_detection;
       if (!in_hazard) {

@@ -1,0 +1,199 @@
+// Clearance between the samples (docs/algorithm.md section 11): a rigorous lower bound on the
+// tip's clearance over every instant of a sample interval, from the clearances at its two ends
+// and analytic bounds on how fast the tip can move and turn in between.
+//
+// For one obstacle m with centre c and (model) radius R, d(t) = |x(t) - c| - R is smooth while
+// x != c, with
+//     |d''| <= |x''| + |x'|^2 / |x - c|.
+// If |d''| <= M on [t0, t1] (dt = t1 - t0), then d lies above the chord through its ends less
+// M (t - t0)(t1 - t) / 2, so
+//     d(t) >= min(d(t0), d(t1)) - M dt^2 / 8        for every t in [t0, t1],
+// and the clearance min_m d_m obeys the same bound obstacle by obstacle.
+//
+// The tip bounds come from the joints'. For revolute joints the tip's lever arm about joint j
+// is at most reach_j, the summed lengths of the links after it plus the tool offset, and
+// |d^2 x / dq_i dq_j| <= reach_max(i, j) (the later joint's, the smaller), so
+//     |x'|  <= sum_j reach_j |q'_j|
+//     |x''| <= sum_j reach_j |q''_j| + sum_i sum_j reach_max(i,j) |q'_i| |q'_j|.
+// The joints' bounds over [t0, t1] are analytic: D_j S'(tau) / T is unimodal in tau, its
+// second derivative has known extrema, and a window's bump adds |A_j| (4 / T_w) max|B'| to the
+// speed and |A_j| (4 / T_w)^2 max|B''| to the acceleration, both maxima over the interval's
+// phases (|B'| = 1 - cos(pi u), |B''| = pi |sin(pi u)| on the rise and the fall alike).
+// Over [t0, t1] the tip stays within |x'|max dt / 2 of one of the two ends, which bounds
+// |x - c| from below.
+//
+// Bounded work: O(joints x (windows + 1) + obstacles) per interval, no allocation; where the
+// bound alone cannot certify an interval it is halved (certify_interval), a fixed number of
+// levels at most.
+#pragma once
+
+#include <cmath>
+#include <limits>
+
+#include "sidestep/kinematics.hpp"
+#include "sidestep/obstacles.hpp"
+#include "sidestep/robot.hpp"
+#include "sidestep/trajectory.hpp"
+
+namespace sidestep {
+
+// The lever arm of each joint: an upper bound on the distance from a point on its axis to the
+// tool point, over every configuration.
+template <typename Scalar, int MaxJoints>
+JointVector<Scalar, MaxJoints> joint_reach(const Robot<Scalar, MaxJoints>& robot) {
+  const int n = robot.joints();
+  JointVector<Scalar, MaxJoints> reach(n);
+  // Link k (as stored in joint k) moves the frame by a along one axis and d along a
+  // perpendicular one: sqrt(a^2 + d^2). Modified DH: joint i's axis passes through frame i's
+  // origin, after link i; standard DH: through frame i-1's origin, before link i.
+  Scalar sum = robot.tool().norm();
+  for (int k = n - 1; k >= 0; --k) {
+    const Scalar link = std::sqrt(robot.joint(k).a * robot.joint(k).a +
+                                  robot.joint(k).d * robot.joint(k).d);
+    if (robot.convention() == DhConvention::standard) sum += link;
+    reach[k] = sum;
+    if (robot.convention() == DhConvention::modified) sum += link;
+  }
+  return reach;
+}
+
+namespace detail {
+
+// max of S'(tau) = 30 tau^2 (1 - tau)^2 over [a, b] within [0, 1]: unimodal, peak at 1/2.
+template <typename Scalar>
+Scalar max_profile_d1(Scalar a, Scalar b) {
+  const Scalar m = a > Scalar(0.5) ? a : (b < Scalar(0.5) ? b : Scalar(0.5));
+  return profile345(m).d1;
+}
+
+// max of |S''(tau)| = |60 tau (1 - tau)(1 - 2 tau)| over [a, b]: at an end or at an extremum
+// tau = 1/2 -+ sqrt(3)/6.
+template <typename Scalar>
+Scalar max_profile_d2(Scalar a, Scalar b) {
+  Scalar m = std::abs(profile345(a).d2);
+  const Scalar e = std::abs(profile345(b).d2);
+  if (e > m) m = e;
+  const Scalar r = Scalar(0.28867513459481287);  // sqrt(3) / 6
+  for (const Scalar c : {Scalar(0.5) - r, Scalar(0.5) + r})
+    if (c > a && c < b) {
+      const Scalar v = std::abs(profile345(c).d2);
+      if (v > m) m = v;
+    }
+  return m;
+}
+
+// max of |B'(u)| = 1 - cos(pi u) and of |B''(u)| = pi |sin(pi u)| over [u0, u1] within [0, 4]
+// (the same expressions on the rise and the fall): at an end, or 2 at an odd u, pi at a
+// half-integer u inside the interval.
+template <typename Scalar>
+void max_bump_derivatives(Scalar u0, Scalar u1, Scalar& d1, Scalar& d2) {
+  const Scalar pi = Scalar(3.14159265358979323846);
+  u0 = u0 < Scalar(0) ? Scalar(0) : u0;
+  u1 = u1 > Scalar(4) ? Scalar(4) : u1;
+  Scalar s0, c0, s1, c1;
+  sincos(pi * u0, s0, c0);
+  sincos(pi * u1, s1, c1);
+  d1 = Scalar(1) - (c0 < c1 ? c0 : c1);
+  d2 = pi * (std::abs(s0) > std::abs(s1) ? std::abs(s0) : std::abs(s1));
+  // An extremum inside: the floor of the scaled end differs from the start's.
+  if (std::floor((u0 - Scalar(1)) / Scalar(2)) != std::floor((u1 - Scalar(1)) / Scalar(2))) d1 = Scalar(2);
+  if (std::floor(u0 - Scalar(0.5)) != std::floor(u1 - Scalar(0.5))) d2 = pi;
+}
+
+}  // namespace detail
+
+// Bounds on the tip's speed and acceleration over [t0, t1] of a trajectory.
+template <typename Scalar>
+struct TipBounds {
+  Scalar speed = Scalar(0);         // >= |x'(t)|
+  Scalar acceleration = Scalar(0);  // >= |x''(t)|
+};
+
+template <typename Scalar, int MaxJoints, int MaxWindows>
+TipBounds<Scalar> tip_bounds(const Trajectory<Scalar, MaxJoints, MaxWindows>& traj,
+                             const JointVector<Scalar, MaxJoints>& reach, Scalar t0, Scalar t1) {
+  const int n = traj.joints();
+  const Scalar T = traj.duration();
+  Scalar a = t0 / T, b = t1 / T;
+  a = a < Scalar(0) ? Scalar(0) : (a > Scalar(1) ? Scalar(1) : a);
+  b = b < Scalar(0) ? Scalar(0) : (b > Scalar(1) ? Scalar(1) : b);
+  const Scalar s1 = detail::max_profile_d1(a, b) / T;
+  const Scalar s2 = detail::max_profile_d2(a, b) / (T * T);
+  TipBounds<Scalar> out;
+  // Each window's bump: the largest |B'| and |B''| over the interval's phases.
+  Scalar bump_d1[static_cast<std::size_t>(MaxWindows)], bump_d2[static_cast<std::size_t>(MaxWindows)];
+  for (int w = 0; w < traj.window_count(); ++w) {
+    const Window<Scalar, MaxJoints>& win = traj.window(w);
+    bump_d1[w] = bump_d2[w] = Scalar(0);
+    if (t1 <= win.start || t0 >= win.end()) continue;
+    detail::max_bump_derivatives(win.phase(t0), win.phase(t1), bump_d1[w], bump_d2[w]);
+  }
+  Scalar before = Scalar(0);  // sum of the speed bounds of the joints before j
+  for (int j = 0; j < n; ++j) {
+    const Scalar dj = std::abs(traj.delta()[j]);
+    Scalar v = dj * s1, acc = dj * s2;
+    for (int w = 0; w < traj.window_count(); ++w) {
+      const Window<Scalar, MaxJoints>& win = traj.window(w);
+      if (t1 <= win.start || t0 >= win.end()) continue;  // B and its derivatives vanish there
+      const Scalar rate = Scalar(4) / win.duration;
+      const Scalar amp = std::abs(win.amplitude[j]);
+      v += bump_d1[w] * amp * rate;
+      acc += bump_d2[w] * amp * rate * rate;
+    }
+    out.speed += reach[j] * v;
+    // Second-order term: reach_max(i,j) = reach_j for i <= j (reach decreases along the chain,
+    // but the bound takes the later joint's either way).
+    out.acceleration += reach[j] * (acc + v * (v + Scalar(2) * before));
+    before += v;
+  }
+  return out;
+}
+
+// The certified clearance over [t0, t1] (length dt) from the two end points x0, x1: at most
+// min over obstacles of min(d(t0), d(t1)) - M dt^2 / 8 (see the top of this file). -infinity
+// when an obstacle's centre may be reached within the interval (no curvature bound there).
+template <typename Scalar, int MaxObstacles>
+Scalar certified_interval_clearance(const ObstacleSet<Scalar, MaxObstacles>& obstacles,
+                                    const Vec3<Scalar>& x0, const Vec3<Scalar>& x1, Scalar dt,
+                                    const TipBounds<Scalar>& b) {
+  Scalar out = std::numeric_limits<Scalar>::infinity();
+  const Scalar drift = Scalar(0.5) * b.speed * dt;  // the tip is this close to an end
+  for (int m = 0; m < obstacles.size(); ++m) {
+    const Vec3<Scalar>& c = obstacles[m].center;
+    const Scalar r0 = (x0 - c).norm(), r1 = (x1 - c).norm();
+    const Scalar radius = obstacles[m].bounding_radius();
+    const Scalar low = (r0 < r1 ? r0 : r1) - drift;  // <= |x(t) - c| on the interval
+    if (!(low > Scalar(0))) return -std::numeric_limits<Scalar>::infinity();
+    const Scalar M = b.acceleration + b.speed * b.speed / low;
+    const Scalar v = (r0 < r1 ? r0 : r1) - radius - M * dt * dt / Scalar(8);
+    if (v < out) out = v;
+  }
+  return out;
+}
+
+// The certified clearance over [t0, t1] with the interval split in halves (one more FK per
+// split) wherever the bound alone is below `target`, at most `depth` levels deep: the bound's
+// slack shrinks four-fold per level, so an interval whose true clearance clears the target by
+// a little is still certified, at a cost only where the motion passes close to an obstacle.
+// Bounded: at most 2^depth - 1 extra FK per interval.
+template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
+Scalar certify_interval(const Robot<Scalar, MaxJoints>& robot,
+                        const ObstacleSet<Scalar, MaxObstacles>& obstacles,
+                        const Trajectory<Scalar, MaxJoints, MaxWindows>& traj,
+                        const JointVector<Scalar, MaxJoints>& reach, Scalar t0,
+                        const Vec3<Scalar>& x0, Scalar t1, const Vec3<Scalar>& x1, Scalar target,
+                        int depth) {
+  const Scalar c =
+      certified_interval_clearance(obstacles, x0, x1, t1 - t0, tip_bounds(traj, reach, t0, t1));
+  if (c >= target || depth <= 0) return c;
+  const Scalar tm = Scalar(0.5) * (t0 + t1);
+  const Vec3<Scalar> xm = tip_position(robot, traj.position(tm));
+  const Scalar left = certify_interval(robot, obstacles, traj, reach, t0, x0, tm, xm, target, depth - 1);
+  const Scalar right = certify_interval(robot, obstacles, traj, reach, tm, xm, t1, x1, target, depth - 1);
+  return left < right ? left : right;
+}
+
+// Levels of halving certify_interval may use (16 sub-intervals: the bound's slack / 256).
+inline constexpr int kCertificateDepth = 4;
+
+}  // namespace sidestep

@@ -1,0 +1,166 @@
+// Clearance between the samples (certificate.hpp, docs/algorithm.md section 11): the tip speed
+// and acceleration bounds against finite differences of dense forward kinematics, the interval
+// certificate against dense evaluation on random intervals of random trajectories, and random
+// plans at N = 101, 401 and 1501 re-evaluated on a 50x finer grid.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+#include "test_support.hpp"
+
+namespace sidestep::test {
+namespace {
+
+RobotD preset(int i) {
+  switch (i % 3) {
+    case 0: return melfa_rv1a<double, J>();
+    case 1: return panda<double, J>();
+    default: return ur5e<double, J>();
+  }
+}
+
+// A random motion of a preset with one to three random windows and amplitudes.
+TrajD random_trajectory(Rng& rng, const RobotD& robot) {
+  const int n = robot.joints();
+  TrajD traj;
+  Vec start(n), goal(n);
+  for (int j = 0; j < n; ++j) {
+    start[j] = rng.uniform(-1.5, 1.5);
+    goal[j] = rng.uniform(-1.5, 1.5);
+  }
+  EXPECT_EQ(traj.configure(start, goal, 15.0), Status::ok);
+  const int windows = rng.integer(1, 3);
+  double t = 0.5;
+  for (int w = 0; w < windows; ++w) {
+    const double d = rng.uniform(2.0, 4.0);
+    if (t + d > 15.0) break;
+    EXPECT_EQ(traj.add_window(t, d, rng.vector(n, -1.0, 1.0)), Status::ok);
+    t += d + rng.uniform(0.0, 1.0);
+  }
+  return traj;
+}
+
+TEST(Certificate, TipBoundsHoldAgainstDenseFiniteDifferences) {
+  Rng rng(1501);
+  double worst_speed_ratio = 0.0, worst_acc_ratio = 0.0;
+  std::vector<double> speed_looseness;
+  for (int trial = 0; trial < 60; ++trial) {
+    const RobotD robot = preset(trial);
+    const TrajD traj = random_trajectory(rng, robot);
+    const Vec reach = joint_reach(robot);
+    const double t0 = rng.uniform(0.0, 14.5), dt = rng.uniform(0.005, 0.15);
+    const TipBounds<double> b = tip_bounds(traj, reach, t0, t0 + dt);
+    const double h = 1e-4;
+    double max_speed = 0.0, max_acc = 0.0;
+    for (int i = 0; i <= 40; ++i) {
+      const double t = t0 + dt * i / 40.0;
+      const Vec3<double> xm = tip_position(robot, traj.position(t - h));
+      const Vec3<double> x0 = tip_position(robot, traj.position(t));
+      const Vec3<double> xp = tip_position(robot, traj.position(t + h));
+      max_speed = std::max(max_speed, ((xp - xm) / (2 * h)).norm());
+      max_acc = std::max(max_acc, ((xp - 2 * x0 + xm) / (h * h)).norm());
+    }
+    // Bounds over [t0, t0 + dt]; the differences reach h beyond it, hence the small allowance.
+    worst_speed_ratio = std::max(worst_speed_ratio, max_speed / (b.speed * 1.001 + 1e-6));
+    worst_acc_ratio = std::max(worst_acc_ratio, max_acc / (b.acceleration * 1.001 + 1e-3));
+    EXPECT_LE(max_speed, b.speed * 1.001 + 1e-6) << "trial " << trial;
+    EXPECT_LE(max_acc, b.acceleration * 1.001 + 1e-3) << "trial " << trial;
+    if (max_speed > 1e-3) speed_looseness.push_back(b.speed / max_speed);
+  }
+  std::sort(speed_looseness.begin(), speed_looseness.end());
+  ASSERT_FALSE(speed_looseness.empty());
+  const double median = speed_looseness[speed_looseness.size() / 2];
+  std::printf("tip speed bound / dense maximum: median %.2f, max %.2f\n", median,
+              speed_looseness.back());
+  // Not loose by more than a stated factor: the triangle inequality over the joints costs a
+  // few times the true speed, not orders of magnitude.
+  EXPECT_LT(median, 6.0);
+}
+
+TEST(Certificate, IntervalBoundNeverAboveTheDenseClearance) {
+  Rng rng(1502);
+  int certified_below_both_ends = 0, tried = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const RobotD robot = preset(trial);
+    const TrajD traj = random_trajectory(rng, robot);
+    const Vec reach = joint_reach(robot);
+    const int samples = std::vector<int>{101, 401, 1501, 3001}[static_cast<std::size_t>(trial % 4)];
+    const double dt = 15.0 / (samples - 1);
+    const double t0 = rng.uniform(0.0, 15.0 - dt), t1 = t0 + dt;
+    const Vec3<double> x0 = tip_position(robot, traj.position(t0));
+    const Vec3<double> x1 = tip_position(robot, traj.position(t1));
+    // A sphere beside the interval's midpoint, at a distance where the dip matters.
+    const Vec3<double> xm = tip_position(robot, traj.position(0.5 * (t0 + t1)));
+    ObstacleSet<double, O> obstacles;
+    const double radius = rng.uniform(0.01, 0.08);
+    EXPECT_EQ(obstacles.add(Obstacle<double>::sphere(
+                  xm + rng.vec3(-1, 1).normalized() * (radius + rng.uniform(0.0, 0.05)), radius)),
+              Status::ok);
+    double dense = std::numeric_limits<double>::infinity();
+    for (int i = 0; i <= 200; ++i)
+      dense = std::min(dense, obstacles.clearance(tip_position(robot, traj.position(t0 + dt * i / 200.0))));
+    const double bound =
+        certified_interval_clearance(obstacles, x0, x1, dt, tip_bounds(traj, reach, t0, t1));
+    const double halved =
+        certify_interval(robot, obstacles, traj, reach, t0, x0, t1, x1, 1e9, kCertificateDepth);
+    ++tried;
+    EXPECT_LE(bound, dense + 1e-12) << "trial " << trial;
+    EXPECT_LE(halved, dense + 1e-12) << "trial " << trial;
+    EXPECT_GE(halved, bound - 1e-12);  // halving only tightens
+    if (bound < std::min(obstacles.clearance(x0), obstacles.clearance(x1))) ++certified_below_both_ends;
+  }
+  EXPECT_EQ(tried, 400);
+  EXPECT_GT(certified_below_both_ends, 0);  // the cases that matter were exercised
+}
+
+// Random plans at low and high sample counts: every ok plan keeps a on a grid 50x finer than
+// its own, and its certified clearance is below that dense minimum and at least a.
+TEST(Certificate, OkPlansKeepTheClearanceOnAFiftyTimesFinerGrid) {
+  Rng rng(1503);
+  for (const int samples : {101, 401, 1501}) {
+    int ok = 0, planned = 0;
+    double least_dense = std::numeric_limits<double>::infinity();
+    for (int trial = 0; trial < 12; ++trial) {
+      const RobotD robot = preset(trial);
+      const int n = robot.joints();
+      PlannerSettings<double> settings;
+      settings.samples = samples;
+      auto planner = std::make_unique<Planner<double>>();
+      ASSERT_EQ(planner->configure(robot, settings), Status::ok);
+      Vec start(n), goal(n);
+      for (int j = 0; j < n; ++j) {
+        start[j] = rng.uniform(robot.joint(j).lower + 0.1, robot.joint(j).upper - 0.1);
+        goal[j] = rng.uniform(robot.joint(j).lower + 0.1, robot.joint(j).upper - 0.1);
+      }
+      TrajD pre;
+      ASSERT_EQ(pre.configure(start, goal, 15.0), Status::ok);
+      const Vec3<double> x = tip_position(robot, pre.position(rng.uniform(5.0, 10.0)));
+      ASSERT_EQ(planner->obstacles().add(Obstacle<double>::sphere(
+                    x + rng.vec3(-1, 1).normalized() * rng.uniform(0.0, 0.05), rng.uniform(0.02, 0.06))),
+                Status::ok);
+      const Status st = planner->plan(start, goal, 15.0);
+      ++planned;
+      if (st != Status::ok) continue;
+      ++ok;
+      const int fine = 50 * (samples - 1) + 1;
+      double dense = std::numeric_limits<double>::infinity();
+      for (int k = 0; k < fine; ++k)
+        dense = std::min(dense, planner->obstacles().clearance(tip_position(
+                                    robot, planner->trajectory().position(15.0 * k / (fine - 1)))));
+      least_dense = std::min(least_dense, dense);
+      EXPECT_GE(dense, settings.clearance) << "N " << samples << " trial " << trial;
+      EXPECT_GE(planner->statistics().certified_clearance, settings.clearance);
+      EXPECT_LE(planner->statistics().certified_clearance, dense + 1e-12);
+    }
+    EXPECT_GT(ok, 0) << "N " << samples;
+    std::printf("N %d: %d of %d ok, least clearance on the 50x grid %.7f m\n", samples, ok, planned,
+                least_dense);
+  }
+}
+
+}  // namespace
+}  // namespace sidestep::test
