@@ -346,8 +346,8 @@ int run_with() {
   print("least clearance          (N = %d): %.16e m  host %.16e  diff %+.2e (required >= %s)\n",
         scenario::kSamples, clearance, host::kMinClearance, clearance - host::kMinClearance,
         kFloat ? "a - 0.5 mm" : "a");
-  print("at %.0f Hz (%d ticks): path length %.10e m, least clearance %.10e m\n", rate, ticks + 1,
-        dbl(length_servo), dbl(clearance_servo));
+  print("at %.0f Hz (%d ticks): path length %.10e m, least clearance %.10e m (certified >= %.10e m)\n",
+        rate, ticks + 1, dbl(length_servo), dbl(clearance_servo), dbl(stats.certified_clearance));
   print("plan(): %.0f %s (one reading, +-%lu), %.0f per coarse evaluation\n", plan_units,
         counter.unit, ul(counter.units_per_tick),
         stats.evaluations > 0 ? plan_units / stats.evaluations : 0.0);
@@ -429,9 +429,11 @@ int run_with() {
     fail("optimised path length differs from the host's");
   const double slack = kFloat ? tolerance::kClearanceSlackFloat : 0.0;
   if (!(clearance >= a - slack)) fail("least clearance on the N-sample grid is below a");
-  // Between grid samples the clearance may dip a little; 0.5 mm is far more than it does.
-  if (!(dbl(clearance_servo) >= a - tolerance::kClearanceSlackFloat))
-    fail("least clearance at the servo rate is more than 0.5 mm below a");
+  // The plan is certified between its samples (docs/algorithm.md section 11): every servo tick
+  // keeps a (in float, less the float plan's rounding slack), and so does the certificate.
+  if (!(dbl(clearance_servo) >= a - slack)) fail("least clearance at a servo tick is below a");
+  if (!(dbl(stats.certified_clearance) >= a - slack))
+    fail("certified clearance between the samples is below a");
   // The servo-rate polyline is finer than the N-sample one: as long or longer, and close.
   if (!(dbl(length_servo) >= opt - 1e-4 && dbl(length_servo) - opt <= 1e-3 * opt))
     fail("servo-rate path length disagrees with the N-sample one");

@@ -186,6 +186,9 @@ Scalar certify_interval(const Robot<Scalar, MaxJoints>& robot,
   const Scalar c =
       certified_interval_clearance(obstacles, x0, x1, t1 - t0, tip_bounds(traj, reach, t0, t1));
   if (c >= target || depth <= 0) return c;
+  // An end already below the target cannot be certified by halving: no work spent on it.
+  const Scalar c0 = obstacles.clearance(x0), c1 = obstacles.clearance(x1);
+  if (!(c0 >= target) || !(c1 >= target)) return c;
   const Scalar tm = Scalar(0.5) * (t0 + t1);
   const Vec3<Scalar> xm = tip_position(robot, traj.position(tm));
   const Scalar left = certify_interval(robot, obstacles, traj, reach, t0, x0, tm, xm, target, depth - 1);
@@ -195,5 +198,36 @@ Scalar certify_interval(const Robot<Scalar, MaxJoints>& robot,
 
 // Levels of halving certify_interval may use (16 sub-intervals: the bound's slack / 256).
 inline constexpr int kCertificateDepth = 4;
+
+// The scan of a whole trajectory, interval by interval. Most intervals pass far from every
+// obstacle: there the first-order bound c(t) >= min(c0, c1) - |x'|max dt / 2, with one speed
+// bound for the whole motion, already clears the target, and the interval costs nothing more.
+template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
+class TrajectoryCertifier {
+ public:
+  using Traj = Trajectory<Scalar, MaxJoints, MaxWindows>;
+  TrajectoryCertifier(const Robot<Scalar, MaxJoints>& robot,
+                      const ObstacleSet<Scalar, MaxObstacles>& obstacles, const Traj& traj,
+                      Scalar target)
+      : robot_(robot), obstacles_(obstacles), traj_(traj), reach_(joint_reach(robot)),
+        target_(target), speed_(tip_bounds(traj, reach_, Scalar(0), traj.duration()).speed) {}
+
+  // [t0, t1] with its ends x0, x1 and their clearances c0, c1.
+  Scalar interval(Scalar t0, const Vec3<Scalar>& x0, Scalar c0, Scalar t1, const Vec3<Scalar>& x1,
+                  Scalar c1) const {
+    const Scalar first_order = (c0 < c1 ? c0 : c1) - Scalar(0.5) * speed_ * (t1 - t0);
+    if (first_order >= target_) return first_order;
+    return certify_interval(robot_, obstacles_, traj_, reach_, t0, x0, t1, x1, target_,
+                            kCertificateDepth);
+  }
+
+ private:
+  const Robot<Scalar, MaxJoints>& robot_;
+  const ObstacleSet<Scalar, MaxObstacles>& obstacles_;
+  const Traj& traj_;
+  JointVector<Scalar, MaxJoints> reach_;
+  Scalar target_;
+  Scalar speed_;  // >= |x'| over the whole motion
+};
 
 }  // namespace sidestep

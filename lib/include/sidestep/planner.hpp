@@ -136,24 +136,25 @@ class Planner {
   Measurement measure() const { return measure(trajectory_); }
   Measurement measure(const TrajectoryType& traj) const {
     const SampleGrid<Scalar> grid{settings_.samples, traj.duration()};
-    const Vector reach = joint_reach(robot_);
+    const TrajectoryCertifier<Scalar, MaxJoints, MaxWindows, MaxObstacles> certifier(
+        robot_, obstacles_, traj, settings_.clearance);
     Measurement m;
     m.min_clearance = std::numeric_limits<Scalar>::infinity();
     m.certified_clearance = std::numeric_limits<Scalar>::infinity();
     Vec3<Scalar> prev = Vec3<Scalar>::Zero();
+    Scalar c_prev = Scalar(0);
     for (int k = 0; k < grid.samples; ++k) {
       const Vector q = traj.position(grid.time(k));
       m.within_limits = m.within_limits && robot_.within_limits(q);
       const Vec3<Scalar> x = tip_position(robot_, q);
+      const Scalar c = obstacles_.clearance(x);
       if (k > 0) {
         m.length += (x - prev).norm();
-        const Scalar certified =
-            certify_interval(robot_, obstacles_, traj, reach, grid.time(k - 1), prev,
-                             grid.time(k), x, settings_.clearance, kCertificateDepth);
+        const Scalar certified = certifier.interval(grid.time(k - 1), prev, c_prev, grid.time(k), x, c);
         if (certified < m.certified_clearance) m.certified_clearance = certified;
       }
       prev = x;
-      const Scalar c = obstacles_.clearance(x);
+      c_prev = c;
       if (c < m.min_clearance) m.min_clearance = c;
     }
     return m;

@@ -80,7 +80,8 @@ WindowPlacement<Scalar, MaxWindows> place_windows(
   const Scalar a = s.clearance;
   out.min_clearance = std::numeric_limits<Scalar>::infinity();
   out.certified_clearance = std::numeric_limits<Scalar>::infinity();
-  const JointVector<Scalar, MaxJoints> reach = joint_reach(robot);
+  const TrajectoryCertifier<Scalar, MaxJoints, MaxWindows, MaxObstacles> certifier(robot, obstacles,
+                                                                                 traj, a);
   HazardInterval<Scalar> h;
   bool in_hazard = false;
   Scalar hazard_min = Scalar(0);
@@ -93,10 +94,16 @@ WindowPlacement<Scalar, MaxWindows> place_windows(
     Scalar c = sampled;  // what the hazard test sees
     if (k > 0) {
       out.path_length += (x - prev).norm();
-      const Scalar certified = certify_interval(robot, obstacles, traj, reach, grid.time(k - 1),
-                                                prev, t, x, a, kCertificateDepth);
-      if (certified < out.certified_clearance) out.certified_clearance = certified;
-      if (!(certified >= a) && !(c_prev < a) && !(sampled < a)) c = certified;
+      // Only an interval whose ends both keep a needs its certificate: one with an end below
+      // a is a hazard already (and certified below a: its end is).
+      if (c_prev >= a && sampled >= a) {
+        const Scalar certified = certifier.interval(grid.time(k - 1), prev, c_prev, t, x, sampled);
+        if (certified < out.certified_clearance) out.certified_clearance = certified;
+        if (!(certified >= a)) c = certified;
+      } else {
+        const Scalar end = c_prev < sampled ? c_prev : sampled;
+        if (end < out.certified_clearance) out.certified_clearance = end;
+      }
     }
     prev = x;
     c_prev = sampled;
