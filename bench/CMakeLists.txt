@@ -1,4 +1,6 @@
 find_package(benchmark REQUIRED)
+# The paper_like numbers live once, in tests/paper_like_fixture.hpp.
+include_directories(${PROJECT_SOURCE_DIR}/tests)
 add_executable(bench_core bench_core.cpp)
 target_link_libraries(bench_core PRIVATE sidestep::sidestep benchmark::benchmark)
 target_compile_options(bench_core PRIVATE ${SIDESTEP_WARNINGS} -Wno-useless-cast)

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "paper_like_fixture.hpp"
 #include "sidestep/sidestep.hpp"
 
 namespace bench {
@@ -17,15 +18,11 @@ inline void require_ok(sidestep::Status s) {
 
 using Vec = sidestep::JointVector<double, sidestep::kMaxJoints>;
 
-inline Vec joints6(double a, double b, double c, double d, double e, double f) {
-  Vec q(6);
-  q << a, b, c, d, e, f;
-  return q;
-}
-inline const Vec kStart = joints6(1.521, 0.227, 2.3258, 1.6777, -0.2054, 1.0823);
-inline const Vec kGoal = joints6(-0.4935, -0.2382, 1.9635, -1.6169, 0.3592, 1.3599);
-inline const sidestep::Vec3<double> kCentre{0.1957, 0.1401, 0.5738};
-constexpr double kRadius = 0.0561;
-constexpr double kDuration = 15.0;
+// The tests' fixture (tests/paper_like_fixture.hpp) is the one copy of the numbers.
+inline const Vec kStart = sidestep::fixture::PaperLike().start;
+inline const Vec kGoal = sidestep::fixture::PaperLike().goal;
+inline const sidestep::Vec3<double> kCentre = sidestep::fixture::PaperLike().centre;
+inline const double kRadius = sidestep::fixture::PaperLike().radius;
+inline const double kDuration = sidestep::fixture::PaperLike().duration;
 
 }  // namespace bench

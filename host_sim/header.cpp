@@ -103,20 +103,6 @@ std::string comment_block(const std::string& text, const std::string& prefix) {
   return out;
 }
 
-template <typename Scalar>
-sidestep::PlannerSettings<Scalar> cast_settings(const sidestep::PlannerSettings<double>& d) {
-  sidestep::PlannerSettings<Scalar> p;
-  p.clearance = to<Scalar>(d.clearance);
-  p.window = to<Scalar>(d.window);
-  p.samples = d.samples;
-  p.rho_max = to<Scalar>(d.rho_max);
-  p.amplitude = d.amplitude;
-  p.window_policy = d.window_policy;
-  p.ellipsoid_model = d.ellipsoid_model;
-  p.joint_motion_weight = to<Scalar>(d.joint_motion_weight);
-  return p;
-}
-
 // One plan of the scenario in Scalar, everything converted from the loaded doubles the way the
 // firmware converts the header's (static_cast).
 template <typename Scalar>
@@ -131,31 +117,17 @@ Outcome<Scalar> plan_in(const Scenario& s, sidestep::EllipsoidModel model) {
   using P = sidestep::Planner<Scalar>;
   Outcome<Scalar> out;
   out.planner = std::make_unique<P>();
-  const RobotD& rd = s.robot.robot;
-  sidestep::DhJoint<Scalar> rows[kMaxJoints];
-  for (int i = 0; i < rd.joints(); ++i) {
-    const sidestep::DhJoint<double>& j = rd.joint(i);
-    rows[i] = {to<Scalar>(j.alpha), to<Scalar>(j.a),
-               to<Scalar>(j.d),     to<Scalar>(j.offset),
-               to<Scalar>(j.lower), to<Scalar>(j.upper)};
-  }
   typename P::RobotType robot;
-  out.status = robot.configure(rd.convention(), rows, rd.joints(), rd.tool().cast<Scalar>());
+  out.status = s.robot.robot.cast_into(robot);
   out.stage = "robot";
   if (out.status != sidestep::Status::ok) return out;
-  out.status = out.planner->configure(robot, cast_settings<Scalar>(planner_settings(s, model)));
+  out.status = out.planner->configure(robot, planner_settings(s, model).cast<Scalar>());
   out.stage = "avoidance";
   if (out.status != sidestep::Status::ok) return out;
   out.stage = "obstacles";
   for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
-    const ObstacleD& o = s.obstacles[i];
-    const sidestep::Vec3<Scalar> c = o.center.cast<Scalar>();
-    sidestep::Obstacle<Scalar> ob =
-        o.shape == sidestep::ObstacleShape::sphere
-            ? sidestep::Obstacle<Scalar>::sphere(c, to<Scalar>(o.semi_axes[0]))
-            : sidestep::Obstacle<Scalar>::ellipsoid(c, o.semi_axes.cast<Scalar>(),
-                                                    s.obstacle_rpy[i].cast<Scalar>());
-    out.status = out.planner->obstacles().add(ob);
+    // Built in double from the file (rotation included), then converted: as the firmware does.
+    out.status = out.planner->obstacles().add(s.obstacles[i].template cast<Scalar>());
     if (out.status != sidestep::Status::ok) return out;
   }
   const typename P::Vector start = s.motion.start.cast<Scalar>();

@@ -618,16 +618,8 @@ sidestep::Status make_trajectory(const Scenario& s, TrajectoryD& out) {
 
 sidestep::PlannerSettings<double> planner_settings(const Scenario& s,
                                                    sidestep::EllipsoidModel model) {
-  sidestep::PlannerSettings<double> p;
-  const Avoidance& a = s.avoidance;
-  p.clearance = a.clearance;
-  p.window = a.window;
-  p.samples = a.samples;
-  p.rho_max = a.rho_max;
-  p.amplitude = a.amplitude;
-  p.window_policy = a.window_policy;
+  sidestep::PlannerSettings<double> p(s.avoidance);  // the budget: the library's defaults
   p.ellipsoid_model = model;
-  p.joint_motion_weight = a.joint_motion_weight;
   return p;
 }
 

@@ -53,17 +53,9 @@ struct Motion {
 };
 
 
-// Every key optional; defaults of docs/scenario-format.md.
-struct Avoidance {
-  double clearance = 0.1;  // a (m)
-  double window = 4.0;     // T_w (s)
-  int samples = 1501;      // N
-  double rho_max = 2.0;
-  sidestep::Amplitude amplitude = sidestep::Amplitude::relative;
-  sidestep::WindowPolicy window_policy = sidestep::WindowPolicy::centred;
-  sidestep::EllipsoidModel ellipsoid_model = sidestep::EllipsoidModel::bounding_sphere;
-  double joint_motion_weight = 0.001;  // lambda (m/rad^2)
-};
+// The avoidance block is the library's problem settings (every key optional; the defaults of
+// docs/scenario-format.md are the library's): one home for the fields and their defaults.
+using Avoidance = sidestep::ProblemSettings<double>;
 
 // What the run must show (each key optional; absent means "not checked"). See README.md.
 struct Expect {

@@ -4,6 +4,7 @@
 // uninitialised value and any leak.
 #include <cstdio>
 
+#include "paper_like_fixture.hpp"
 #include "sidestep/sidestep.hpp"
 
 namespace {
@@ -29,11 +30,9 @@ int plan_and_sample(const char* name, const PlannerD::RobotType& robot, const Ve
 }  // namespace
 
 int main() {
-  Vec s6(6), g6(6);
-  s6 << 1.521, 0.227, 2.3258, 1.6777, -0.2054, 1.0823;
-  g6 << -0.4935, -0.2382, 1.9635, -1.6169, 0.3592, 1.3599;
+  const sidestep::fixture::PaperLike paper;
   int failures = plan_and_sample("paper_like", sidestep::melfa_rv1a<double, sidestep::kMaxJoints>(),
-                                 s6, g6, sidestep::Obstacle<double>::sphere({0.1957, 0.1401, 0.5738}, 0.0561));
+                                 paper.start, paper.goal, paper.sphere());
   Vec s7(7), g7(7);  // host_sim/scenarios/panda_sphere.json
   s7 << 1.7263, -0.483, -0.2344, -1.1529, -0.2839, 0.9251, 0.3808;
   g7 << 1.6555, 0.6192, -0.9834, -2.0324, 0.9634, 2.0453, -1.1923;

@@ -139,6 +139,24 @@ TEST(Kinematics, EveryPresetConfigures) {
   EXPECT_EQ((panda<double, J>().convention()), DhConvention::modified);
 }
 
+// Robot::cast_into converts the table and configures it again: the float arm puts the tip where
+// the double one does, to float precision, for every preset.
+TEST(Kinematics, CastRobotAgreesWithTheOriginal) {
+  Rng rng(77);
+  for (const RobotD& r : {melfa_rv1a<double, J>(), ur5e<double, J>(), panda<double, J>()}) {
+    Robot<float, J> f;
+    ASSERT_EQ(r.cast_into(f), Status::ok);
+    ASSERT_EQ(f.joints(), r.joints());
+    EXPECT_EQ(f.convention(), r.convention());
+    for (int trial = 0; trial < 20; ++trial) {
+      const Vec q = rng.vector(r.joints(), -2.0, 2.0);
+      const Vec3<double> xd = tip_position(r, q);
+      const Vec3<float> xf = tip_position(f, JointVector<float, J>(q.cast<float>()));
+      EXPECT_LT((xf.cast<double>() - xd).norm(), 1e-5);
+    }
+  }
+}
+
 TEST(Kinematics, RobotRejectsBadTables) {
   RobotD r;
   DhJoint<double> t[J + 1];

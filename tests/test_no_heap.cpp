@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "heap_guard.hpp"
+#include "paper_like_fixture.hpp"
 #include "test_support.hpp"
 
 namespace sidestep::test {
@@ -58,14 +59,13 @@ TEST(NoHeap, SamplingKinematicsAndClearance) {
 
 TEST(NoHeap, PlanningAndTheBaseline) {
   // paper_like: one window, the whole optimiser, the full-grid checks and the baseline.
-  Vec start(6), goal(6);
-  start << 1.521, 0.227, 2.3258, 1.6777, -0.2054, 1.0823;
-  goal << -0.4935, -0.2382, 1.9635, -1.6169, 0.3592, 1.3599;
+  const fixture::PaperLike s;
+  const Vec start = s.start, goal = s.goal;
   Planner<double> planner;
   EXPECT_EQ(planner.configure(melfa_rv1a<double, J>(), PlannerSettings<double>{}), Status::ok);
-  EXPECT_EQ(planner.obstacles().add(Obstacle<double>::sphere({0.1957, 0.1401, 0.5738}, 0.0561)), Status::ok);
+  EXPECT_EQ(planner.obstacles().add(s.sphere()), Status::ok);
   HeapCounter::start();
-  const Status st = planner.plan(start, goal, 15.0);
+  const Status st = planner.plan(start, goal, s.duration);
   Planner<double>::Problem p;
   planner.window_problem(0, p);
   const auto base = uniform_baseline(p, 2.0);
@@ -76,9 +76,10 @@ TEST(NoHeap, PlanningAndTheBaseline) {
 
   Planner<float> pf;
   EXPECT_EQ(pf.configure(melfa_rv1a<float, J>(), PlannerSettings<float>{}), Status::ok);
-  EXPECT_EQ(pf.obstacles().add(Obstacle<float>::sphere({0.1957f, 0.1401f, 0.5738f}, 0.0561f)), Status::ok);
+  EXPECT_EQ(pf.obstacles().add(Obstacle<float>::sphere(s.centre.cast<float>(), static_cast<float>(s.radius))),
+            Status::ok);
   HeapCounter::start();
-  EXPECT_EQ(pf.plan(start.cast<float>(), goal.cast<float>(), 15.0f), Status::ok);
+  EXPECT_EQ(pf.plan(start.cast<float>(), goal.cast<float>(), static_cast<float>(s.duration)), Status::ok);
   EXPECT_EQ(HeapCounter::stop(), 0u);
 }
 

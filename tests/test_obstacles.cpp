@@ -35,6 +35,17 @@ TEST(Obstacles, EllipsoidUsesItsBoundingSphereByDefault) {
   EXPECT_NEAR(R(0, 0), std::cos(0.8) * std::cos(-0.2), 1e-15);
 }
 
+// Obstacle::cast converts the geometry (the rotation is converted, not recomputed).
+TEST(Obstacles, CastKeepsTheGeometry) {
+  const Obstacle<double> e = Obstacle<double>::ellipsoid({0.1, 0.2, 0.3}, {0.05, 0.03, 0.02}, {0.1, 0.2, 0.5});
+  const Obstacle<float> f = e.cast<float>();
+  EXPECT_EQ(f.shape, ObstacleShape::ellipsoid);
+  EXPECT_EQ(f.center, e.center.cast<float>());
+  EXPECT_EQ(f.semi_axes, e.semi_axes.cast<float>());
+  EXPECT_EQ(f.rotation, e.rotation.cast<float>());
+  EXPECT_FLOAT_EQ(f.bounding_radius(), 0.05f);
+}
+
 TEST(Obstacles, ClearanceGradientMatchesFiniteDifferences) {
   Rng rng(41);
   for (int trial = 0; trial < 200; ++trial) {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "nlopt_reference.hpp"
+#include "paper_like_fixture.hpp"
 #include "test_support.hpp"
 
 namespace sidestep::test {
@@ -39,21 +40,13 @@ constexpr double kWorstRatio = 1.05;     // never worse than this
 // Share of scenarios where NLopt finds a feasible path and the library does not.
 constexpr double kMaxLibraryOnlyFailures = 0.05;
 
-Vec v6(double a, double b, double c, double d, double e, double f) {
-  Vec q(6);
-  q << a, b, c, d, e, f;
-  return q;
-}
-
-// host_sim/scenarios/paper_like.json
+// host_sim/scenarios/paper_like.json, planned.
 std::unique_ptr<PlannerD> paper_like_planner() {
+  const fixture::PaperLike s;
   auto p = std::make_unique<PlannerD>();
   EXPECT_EQ(p->configure(melfa_rv1a<double, J>(), PlannerSettings<double>{}), Status::ok);
-  EXPECT_EQ(p->obstacles().add(Obstacle<double>::sphere({0.1957, 0.1401, 0.5738}, 0.0561)),
-            Status::ok);
-  EXPECT_EQ(p->plan(v6(1.521, 0.227, 2.3258, 1.6777, -0.2054, 1.0823),
-                    v6(-0.4935, -0.2382, 1.9635, -1.6169, 0.3592, 1.3599), 15.0),
-            Status::ok);
+  EXPECT_EQ(p->obstacles().add(s.sphere()), Status::ok);
+  EXPECT_EQ(p->plan(s.start, s.goal, s.duration), Status::ok);
   return p;
 }
 

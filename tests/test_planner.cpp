@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 
+#include "paper_like_fixture.hpp"
 #include "test_support.hpp"
 
 namespace sidestep::test {
@@ -16,20 +17,7 @@ namespace {
 using PlannerD = Planner<double>;
 using ProblemD = PlannerD::Problem;
 
-Vec v6(double a, double b, double c, double d, double e, double f) {
-  Vec q(6);
-  q << a, b, c, d, e, f;
-  return q;
-}
-
-// paper_like from host_sim/scenarios/paper_like.json and its reference block.
-struct PaperLike {
-  Vec start = v6(1.521, 0.227, 2.3258, 1.6777, -0.2054, 1.0823);
-  Vec goal = v6(-0.4935, -0.2382, 1.9635, -1.6169, 0.3592, 1.3599);
-  double duration = 15.0;
-  Vec3<double> centre{0.1957, 0.1401, 0.5738};
-  double radius = 0.0561;
-};
+using fixture::PaperLike;
 
 PlannerD make_paper_planner(const PaperLike& s) {
   PlannerD p;
@@ -400,6 +388,29 @@ TEST(Planner, RefusedReplanLeavesTheRunningMotionForEveryStatus) {
     EXPECT_EQ(p.plan(outside, s.goal, s.duration), Status::start_outside_limits);
     EXPECT_EQ(p.replan(1.0), Status::not_planned);
   }
+}
+
+// The settings split into the problem and the budget; cast<T>() converts both, field by field,
+// and the flat spelling reads the same fields.
+TEST(Planner, SettingsSplitAndCast) {
+  PlannerSettings<double> s;
+  s.clearance = 0.07;
+  s.samples = 401;
+  s.window_policy = WindowPolicy::on_entry;
+  s.max_starts = 3;
+  s.step_tolerance = 1e-6;
+  EXPECT_EQ(s.problem().clearance, 0.07);
+  EXPECT_EQ(s.budget().max_starts, 3);
+  const PlannerSettings<float> f = s.cast<float>();
+  EXPECT_EQ(f.clearance, 0.07f);
+  EXPECT_EQ(f.samples, 401);
+  EXPECT_EQ(f.window_policy, WindowPolicy::on_entry);
+  EXPECT_EQ(f.max_starts, 3);
+  EXPECT_EQ(f.step_tolerance, 1e-6f);
+  EXPECT_EQ(f.rho_max, 2.0f);  // defaults travel too
+  const PlannerSettings<double> only_problem(s.problem());
+  EXPECT_EQ(only_problem.clearance, 0.07);
+  EXPECT_EQ(only_problem.max_starts, OptimiserBudget<double>{}.max_starts);
 }
 
 // A budget setting past its capacity is refused like every other bad value, not clamped.

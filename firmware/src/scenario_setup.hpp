@@ -39,42 +39,40 @@ JointVector<Scalar, MaxJoints> joints(const double (&v)[scenario::kJoints]) {
   return q;
 }
 
+// The robot, settings and obstacles are built in double from the header (as host_sim loads
+// them) and converted with the library's cast: the host's float reference does the same.
 template <typename Scalar, int MaxJoints>
 Status make_robot(Robot<Scalar, MaxJoints>& robot) {
   static_assert(scenario::kJoints <= MaxJoints, "the scenario has more joints than the capacity");
-  DhJoint<Scalar> rows[scenario::kJoints];
+  DhJoint<double> rows[scenario::kJoints];
   for (int i = 0; i < scenario::kJoints; ++i) {
     const scenario::DhRow& r = scenario::kDh[i];
-    rows[i] = {to_scalar<Scalar>(r.alpha),  to_scalar<Scalar>(r.a),
-               to_scalar<Scalar>(r.d),      to_scalar<Scalar>(r.offset),
-               to_scalar<Scalar>(r.lower),  to_scalar<Scalar>(r.upper)};
+    rows[i] = {r.alpha, r.a, r.d, r.offset, r.lower, r.upper};
   }
-  return robot.configure(scenario::kConvention, rows, scenario::kJoints,
-                         vec3<Scalar>(scenario::kTool));
+  Robot<double, MaxJoints> table;
+  const Status s = table.configure(scenario::kConvention, rows, scenario::kJoints,
+                                   vec3<double>(scenario::kTool));
+  if (s != Status::ok) return s;
+  return table.cast_into(robot);
 }
 
 template <typename Scalar>
 PlannerSettings<Scalar> make_settings() {
-  PlannerSettings<Scalar> s;  // budget: the library's defaults, as on the host
-  s.clearance = to_scalar<Scalar>(scenario::kClearance);
-  s.window = to_scalar<Scalar>(scenario::kWindow);
-  s.samples = scenario::kSamples;
-  s.rho_max = to_scalar<Scalar>(scenario::kRhoMax);
-  s.amplitude = scenario::kAmplitude;
-  s.window_policy = scenario::kWindowPolicy;
-  s.ellipsoid_model = scenario::kEllipsoidModel;
-  s.joint_motion_weight = to_scalar<Scalar>(scenario::kJointMotionWeight);
-  return s;
+  const ProblemSettings<double> problem{scenario::kClearance,     scenario::kWindow,
+                                        scenario::kSamples,       scenario::kRhoMax,
+                                        scenario::kAmplitude,     scenario::kWindowPolicy,
+                                        scenario::kEllipsoidModel, scenario::kJointMotionWeight};
+  return PlannerSettings<Scalar>(problem.cast<Scalar>());  // budget: the library's defaults
 }
 
 template <typename Scalar>
 Obstacle<Scalar> make_obstacle(const scenario::ObstacleRow& row) {
-  Obstacle<Scalar> o =
+  const Obstacle<double> o =
       row.shape == ObstacleShape::sphere
-          ? Obstacle<Scalar>::sphere(vec3<Scalar>(row.center), to_scalar<Scalar>(row.semi_axes[0]))
-          : Obstacle<Scalar>::ellipsoid(vec3<Scalar>(row.center), vec3<Scalar>(row.semi_axes),
-                                        vec3<Scalar>(row.rpy));
-  return o;
+          ? Obstacle<double>::sphere(vec3<double>(row.center), row.semi_axes[0])
+          : Obstacle<double>::ellipsoid(vec3<double>(row.center), vec3<double>(row.semi_axes),
+                                        vec3<double>(row.rpy));
+  return o.cast<Scalar>();
 }
 
 // Configures the planner with the scenario's robot, settings and obstacles (every obstacle known

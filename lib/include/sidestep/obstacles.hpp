@@ -53,6 +53,17 @@ struct Obstacle {
     return o;
   }
 
+  // The same obstacle in another scalar type (the rotation converted, not recomputed).
+  template <typename T>
+  Obstacle<T> cast() const {
+    Obstacle<T> o;
+    o.shape = shape;
+    o.center = center.template cast<T>();
+    o.semi_axes = semi_axes.template cast<T>();
+    o.rotation = rotation.template cast<T>();
+    return o;
+  }
+
   // Radius of the sphere that stands in for this obstacle (the bounding-sphere model).
   Scalar bounding_radius() const { return semi_axes.maxCoeff(); }
 

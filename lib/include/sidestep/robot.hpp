@@ -86,6 +86,19 @@ class Robot {
     return true;
   }
 
+  // The same robot in another scalar type: the DH table converted, then configured again (a
+  // table that configured in one type configures in the other; the status says if not).
+  template <typename T>
+  Status cast_into(Robot<T, MaxJoints>& out) const {
+    DhJoint<T> rows[static_cast<std::size_t>(MaxJoints)];
+    for (int i = 0; i < count_; ++i) {
+      const DhJoint<Scalar>& j = joints_[i];
+      rows[i] = {convert<T>(j.alpha), convert<T>(j.a),     convert<T>(j.d),
+                 convert<T>(j.offset), convert<T>(j.lower), convert<T>(j.upper)};
+    }
+    return out.configure(convention_, rows, count_, tool_.template cast<T>());
+  }
+
   Vector lower() const {
     Vector v(count_);
     for (int i = 0; i < count_; ++i) v[i] = joints_[i].lower;

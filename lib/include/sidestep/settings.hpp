@@ -13,9 +13,10 @@ constexpr const char* to_string(WindowPolicy p) {
   return p == WindowPolicy::centred ? "centred" : "on_entry";
 }
 
+// What defines the problem (docs/algorithm.md 6-7; docs/scenario-format.md "avoidance"
+// defaults): change one of these and the answer changes.
 template <typename Scalar>
-struct PlannerSettings {
-  // The problem (docs/algorithm.md 6-7; docs/scenario-format.md "avoidance" defaults).
+struct ProblemSettings {
   Scalar clearance = Scalar(0.1);             // a (m)
   Scalar window = Scalar(4.0);                // T_w (s)
   int samples = 1501;                         // N
@@ -25,8 +26,18 @@ struct PlannerSettings {
   EllipsoidModel ellipsoid_model = EllipsoidModel::bounding_sphere;
   Scalar joint_motion_weight = Scalar(0.001);  // lambda (m/rad^2)
 
-  // The optimiser's budget. Worst case = max_starts x max_iterations evaluations of the coarse
-  // window problem, plus max_starts x (1 + max_repairs) full-grid verifications per window.
+  template <typename T>
+  ProblemSettings<T> cast() const {
+    return {convert<T>(clearance), convert<T>(window), samples, convert<T>(rho_max), amplitude,
+            window_policy, ellipsoid_model, convert<T>(joint_motion_weight)};
+  }
+};
+
+// The optimiser's budget: how hard it may work on the problem, and so its worst case. Worst case
+// = max_starts x max_iterations evaluations of the coarse window problem, plus max_starts x
+// (1 + max_repairs) full-grid verifications per window.
+template <typename Scalar>
+struct OptimiserBudget {
   int coarse_stride = 8;      // optimise on every stride-th window sample (1 = the full grid)
   int max_starts = 10;        // starting points per window (the problem has several minima)
   int probe_iterations = 4;   // iterations every start gets before the most promising go on
@@ -36,6 +47,32 @@ struct PlannerSettings {
   int max_repairs = 2;        // re-optimisations after a full-grid check finds a violation
   Scalar step_tolerance = Scalar(1e-7);       // stop when the step is this small (rho units)
   Scalar objective_tolerance = Scalar(1e-6);  // ... or the path gains less than this (m)
+
+  template <typename T>
+  OptimiserBudget<T> cast() const {
+    return {coarse_stride, max_starts, probe_iterations, finalists, max_iterations,
+            max_evaluations, max_repairs, convert<T>(step_tolerance),
+            convert<T>(objective_tolerance)};
+  }
+};
+
+// Everything configure() takes: the problem and the budget, each a type of its own so that a
+// firmware engineer sees which is which (settings.clearance and settings.max_starts still read
+// as one flat struct).
+template <typename Scalar>
+struct PlannerSettings : ProblemSettings<Scalar>, OptimiserBudget<Scalar> {
+  PlannerSettings() = default;
+  PlannerSettings(const ProblemSettings<Scalar>& problem,  // NOLINT: implicit on purpose
+                  const OptimiserBudget<Scalar>& budget = {})
+      : ProblemSettings<Scalar>(problem), OptimiserBudget<Scalar>(budget) {}
+
+  const ProblemSettings<Scalar>& problem() const { return *this; }
+  const OptimiserBudget<Scalar>& budget() const { return *this; }
+
+  template <typename T>
+  PlannerSettings<T> cast() const {
+    return PlannerSettings<T>(problem().template cast<T>(), budget().template cast<T>());
+  }
 };
 
 // How the optimiser of one plan ended.

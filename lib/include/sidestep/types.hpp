@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstddef>
+#include <type_traits>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross products
@@ -24,6 +25,18 @@ using JointVector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1, Eigen::ColMajor, Ma
 // Position Jacobian of the tip: 3 rows, one column per joint.
 template <typename Scalar, int MaxJoints>
 using PositionJacobian = Eigen::Matrix<Scalar, 3, Eigen::Dynamic, Eigen::ColMajor, 3, MaxJoints>;
+
+// static_cast between scalar types that is no cast at all when they agree (-Wuseless-cast): the
+// cast<T>() of settings, robots and obstacles use it, so float on a target converts exactly
+// what the host used.
+template <typename To, typename From>
+constexpr To convert(From v) {
+  if constexpr (std::is_same_v<To, From>) {
+    return v;
+  } else {
+    return static_cast<To>(v);
+  }
+}
 
 template <typename Scalar>
 inline constexpr Scalar kPi = Scalar(3.141592653589793238462643383279502884L);
