@@ -172,10 +172,11 @@ Scalar certified_interval_clearance(const ObstacleSet<Scalar, MaxObstacles>& obs
 }
 
 // The certified clearance over [t0, t1] with the interval split in halves (one more FK per
-// split) wherever the bound alone is below `target`, at most `depth` levels deep: the bound's
-// slack shrinks four-fold per level, so an interval whose true clearance clears the target by
-// a little is still certified, at a cost only where the motion passes close to an obstacle.
-// Bounded: at most 2^depth - 1 extra FK per interval.
+// split) wherever the bound alone is below `target`, at most `depth` levels deep: the curvature
+// term M dt^2 / 8 shrinks four-fold per level, so an interval whose true clearance clears the
+// target by a little is still certified, at a cost only where the motion passes close to an
+// obstacle. No work is spent where it cannot succeed (an end below the target). Bounded: at
+// most 2^depth - 1 extra FK per interval.
 template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
 Scalar certify_interval(const Robot<Scalar, MaxJoints>& robot,
                         const ObstacleSet<Scalar, MaxObstacles>& obstacles,
@@ -186,17 +187,18 @@ Scalar certify_interval(const Robot<Scalar, MaxJoints>& robot,
   const Scalar c =
       certified_interval_clearance(obstacles, x0, x1, t1 - t0, tip_bounds(traj, reach, t0, t1));
   if (c >= target || depth <= 0) return c;
-  // An end already below the target cannot be certified by halving: no work spent on it.
   const Scalar c0 = obstacles.clearance(x0), c1 = obstacles.clearance(x1);
-  if (!(c0 >= target) || !(c1 >= target)) return c;
+  const Scalar ends = c0 < c1 ? c0 : c1;
+  if (!(ends > target)) return c;
   const Scalar tm = Scalar(0.5) * (t0 + t1);
   const Vec3<Scalar> xm = tip_position(robot, traj.position(tm));
   const Scalar left = certify_interval(robot, obstacles, traj, reach, t0, x0, tm, xm, target, depth - 1);
   const Scalar right = certify_interval(robot, obstacles, traj, reach, tm, xm, t1, x1, target, depth - 1);
-  return left < right ? left : right;
+  const Scalar split = left < right ? left : right;
+  return split > c ? split : c;  // both are lower bounds: the larger is the better one
 }
 
-// Levels of halving certify_interval may use (16 sub-intervals: the bound's slack / 256).
+// Levels of halving certify_interval may use (16 pieces: the curvature term / 256).
 inline constexpr int kCertificateDepth = 4;
 
 // The scan of a whole trajectory, interval by interval. Most intervals pass far from every
