@@ -90,6 +90,7 @@ Figures survey(int samples, int per_robot, unsigned seed, bool with_baseline) {
       Trajectory<double, kMaxJoints, kMaxWindows> pre;
       require_ok(pre.configure(start, goal, 15.0));
       require_ok(planner->configure(robot, settings));
+      planner->obstacles().clear();  // configure keeps the obstacles: this is a new scenario
       const int obstacles = 1 + static_cast<int>(rng() % 3);
       for (int i = 0; i < obstacles; ++i) {
         const Vec3<double> x = tip_position(robot, pre.position(uniform(4.0, 11.0)));
