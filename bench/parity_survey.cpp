@@ -5,7 +5,8 @@
 //
 //   parity_survey [--scenarios K] [--samples N,N,...] [--seed S] [--baseline]
 //
-// SURVEY_MAX_STARTS, SURVEY_PROBE_ITERATIONS, SURVEY_FINALISTS, SURVEY_COARSE_STRIDE and
+// SURVEY_MAX_STARTS, SURVEY_PROBE_ITERATIONS, SURVEY_FINALISTS, SURVEY_COARSE_STRIDE,
+// SURVEY_MIN_COARSE_SAMPLES and
 // SURVEY_MAX_ITERATIONS in the environment override the optimiser's budget settings.
 // --baseline also counts plans longer than the one-common-rho baseline (slow: 2^n subsets).
 //
@@ -74,6 +75,7 @@ Figures survey(int samples, int per_robot, unsigned seed, bool with_baseline) {
   env("SURVEY_PROBE_ITERATIONS", settings.probe_iterations);
   env("SURVEY_FINALISTS", settings.finalists);
   env("SURVEY_COARSE_STRIDE", settings.coarse_stride);
+  env("SURVEY_MIN_COARSE_SAMPLES", settings.min_coarse_samples);
   env("SURVEY_MAX_ITERATIONS", settings.max_iterations);
   auto planner = std::make_unique<PlannerD>();
   for (int r = 0; r < 3; ++r) {

@@ -399,6 +399,7 @@ TEST(Planner, SettingsSplitAndCast) {
   s.window_policy = WindowPolicy::on_entry;
   s.max_starts = 3;
   s.step_tolerance = 1e-6;
+  s.min_coarse_samples = 20;
   EXPECT_EQ(s.problem().clearance, 0.07);
   EXPECT_EQ(s.budget().max_starts, 3);
   const PlannerSettings<float> f = s.cast<float>();
@@ -407,6 +408,7 @@ TEST(Planner, SettingsSplitAndCast) {
   EXPECT_EQ(f.window_policy, WindowPolicy::on_entry);
   EXPECT_EQ(f.max_starts, 3);
   EXPECT_EQ(f.step_tolerance, 1e-6f);
+  EXPECT_EQ(f.min_coarse_samples, 20);
   EXPECT_EQ(f.rho_max, 2.0f);  // defaults travel too
   const PlannerSettings<double> only_problem(s.problem());
   EXPECT_EQ(only_problem.clearance, 0.07);
@@ -422,6 +424,9 @@ TEST(Planner, ConfigureRefusesSettingsPastTheirCapacity) {
   s.max_starts = PlannerD::Optimiser::kMaxStarts;
   EXPECT_EQ(p.configure(melfa_rv1a<double, J>(), s), Status::ok);
   s.max_starts = 0;
+  EXPECT_EQ(p.configure(melfa_rv1a<double, J>(), s), Status::invalid_value);
+  s.max_starts = 1;
+  s.min_coarse_samples = 0;
   EXPECT_EQ(p.configure(melfa_rv1a<double, J>(), s), Status::invalid_value);
 }
 

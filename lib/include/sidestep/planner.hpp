@@ -38,7 +38,7 @@ class Planner {
     if (!std::isfinite(s.clearance) || s.clearance < Scalar(0) || !std::isfinite(s.window) ||
         !(s.window > Scalar(0)) || !std::isfinite(s.rho_max) || !(s.rho_max > Scalar(0)) ||
         !std::isfinite(s.joint_motion_weight) || s.joint_motion_weight < Scalar(0) ||
-        s.samples < 2 || s.coarse_stride < 1 || s.max_starts < 1 ||
+        s.samples < 2 || s.coarse_stride < 1 || s.min_coarse_samples < 1 || s.max_starts < 1 ||
         s.max_starts > Optimiser::kMaxStarts || s.max_iterations < 0 ||
         s.probe_iterations < 0 || s.finalists < 0 ||
         s.max_evaluations < 0 || s.max_repairs < 0 || !(s.step_tolerance > Scalar(0)) ||
@@ -207,6 +207,17 @@ class Planner {
             margin() + raise, settings_.rho_max, settings_.joint_motion_weight);
   }
 
+  // The coarse grid of window w: every coarse_stride-th sample, but at least min_coarse_samples
+  // of them, so that a short window or a small N still gives the optimiser the shape of the
+  // path (with a stride of 8, a 4 s window at N = 401 would have 13).
+  int coarse_stride(const TrajectoryType& traj, int w) const {
+    const SampleGrid<Scalar> grid{settings_.samples, traj.duration()};
+    const int window_samples = static_cast<int>(traj.window(w).duration / grid.step());
+    int stride = window_samples / settings_.min_coarse_samples;
+    if (stride > settings_.coarse_stride) stride = settings_.coarse_stride;
+    return stride < 1 ? 1 : stride;
+  }
+
   // Re-optimisations with a raised target when the samples keep a but the certificate between
   // them does not (each shares the plan's evaluation budget, so the worst case is unchanged).
   static constexpr int kCertificateRetries = 2;
@@ -245,7 +256,7 @@ class Planner {
       for (int i = 0; i < placement.count; ++i) {
         const int w = kept + i;
         Problem p;
-        window_problem(traj, w, p, settings_.coarse_stride, raise);
+        window_problem(traj, w, p, coarse_stride(traj, w), raise);
         // A retry starts from the answer it raises: the basin is already chosen.
         const typename Optimiser::Result r =
             attempt == 0 ? Optimiser::run(p, obstacles_, placement.closest[i], settings_, budget)

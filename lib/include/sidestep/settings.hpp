@@ -38,7 +38,9 @@ struct ProblemSettings {
 // (1 + max_repairs) full-grid verifications per window.
 template <typename Scalar>
 struct OptimiserBudget {
-  int coarse_stride = 8;      // optimise on every stride-th window sample (1 = the full grid)
+  int coarse_stride = 8;        // optimise on every stride-th window sample (1 = the full grid)
+  int min_coarse_samples = 32;  // ... but a shorter stride where the window would have fewer
+                                // coarse samples than this (short windows, small N)
   int max_starts = 10;        // starting points per window (the problem has several minima)
   int probe_iterations = 4;   // iterations every start gets before the most promising go on
   int finalists = 2;          // probed starts run to convergence (besides the rho = 0 start)
@@ -50,7 +52,8 @@ struct OptimiserBudget {
 
   template <typename T>
   OptimiserBudget<T> cast() const {
-    return {coarse_stride, max_starts, probe_iterations, finalists, max_iterations,
+    return {coarse_stride, min_coarse_samples, max_starts, probe_iterations, finalists,
+            max_iterations,
             max_evaluations, max_repairs, convert<T>(step_tolerance),
             convert<T>(objective_tolerance)};
   }
