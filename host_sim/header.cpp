@@ -15,23 +15,12 @@
 #include <memory>
 #include <sstream>
 #include <string>
-#include <type_traits>
 
 #include "scenario.hpp"
 #include "sidestep/planner.hpp"
 
 namespace host_sim {
 namespace {
-
-// static_cast that is no cast at all when the types agree (-Wuseless-cast).
-template <typename To, typename From>
-To to(From v) {
-  if constexpr (std::is_same_v<To, From>) {
-    return v;
-  } else {
-    return static_cast<To>(v);
-  }
-}
 
 // Shortest decimal that reads back as v (%.17g at most); "kInf" / "-kInf" for infinities.
 std::string num(double v) {
@@ -133,7 +122,7 @@ Outcome<Scalar> plan_in(const Scenario& s, sidestep::EllipsoidModel model) {
   const typename P::Vector start = s.motion.start.cast<Scalar>();
   const typename P::Vector goal = s.motion.goal.cast<Scalar>();
   out.stage = "plan";
-  out.status = out.planner->plan(start, goal, to<Scalar>(s.motion.duration));
+  out.status = out.planner->plan(start, goal, sidestep::convert<Scalar>(s.motion.duration));
   return out;
 }
 
@@ -153,13 +142,13 @@ void print_results(std::ostream& h, const char* suffix, const Outcome<Scalar>& r
   h << "inline constexpr sidestep::Status kStatus" << suffix << " = " << status_name(r.status)
     << ";\n";
   h << "inline constexpr double kPredesignedLength" << suffix << " = "
-    << num(to<double>(st.predesigned_length)) << ";  // m\n";
+    << num(sidestep::convert<double>(st.predesigned_length)) << ";  // m\n";
   h << "inline constexpr double kPredesignedMinClearance" << suffix << " = "
-    << num(to<double>(st.predesigned_min_clearance)) << ";  // m\n";
+    << num(sidestep::convert<double>(st.predesigned_min_clearance)) << ";  // m\n";
   h << "inline constexpr double kOptimisedLength" << suffix << " = "
-    << num(to<double>(st.optimised_length)) << ";  // m\n";
+    << num(sidestep::convert<double>(st.optimised_length)) << ";  // m\n";
   h << "inline constexpr double kMinClearance" << suffix << " = "
-    << num(to<double>(st.min_clearance)) << ";  // m\n";
+    << num(sidestep::convert<double>(st.min_clearance)) << ";  // m\n";
   h << "inline constexpr int kWindowCount" << suffix << " = "
     << r.planner->trajectory().window_count() << ";\n";
   h << "inline constexpr int kEvaluations" << suffix << " = " << st.evaluations << ";\n";

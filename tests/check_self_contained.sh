@@ -6,7 +6,8 @@
 # Scans every tracked text file (git ls-files; binary files are skipped) for
 #   - the sibling folders of a checkout that once held the specification and the recorded
 #     scenarios: ../shared (and ../spec, ../paper, ../scenarios, ../notes);
-#   - machine-specific absolute paths: /work/, /home/, /root/, /tmp/;
+#   - machine-specific absolute paths: the work, home, root and temporary directories (the
+#     pattern `forbidden` below spells them);
 #   - any other absolute path, except under the two system trees the project really uses:
 #     /usr (#!/usr/bin/env shebangs, /usr/bin/python3 for the plots, the -I/usr/include/eigen3
 #     fallback of firmware/host_reference.sh) and /dev (redirections to /dev/null).

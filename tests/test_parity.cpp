@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -104,9 +103,9 @@ TEST(NloptReference, PaperLikeFromThePredesignedPoint) {
   EXPECT_GE(plan.path_length, 0.581477 - 1e-5);
   EXPECT_LE(plan.path_length, 0.60);
   std::printf("paper_like NLopt LD_SLSQP from rho = 0: %s, length %.6f, clearance %.6f, "
-              "%d evaluations, %.0f us; library %.6f\n",
+              "%d evaluations; library %.6f\n",
               plan.result.c_str(), plan.path_length, plan.min_clearance, plan.evaluations,
-              plan.time_us, planner->statistics().optimised_length);
+              planner->statistics().optimised_length);
 }
 
 // Nearest-rank quantiles and shares of a set of ratios.
@@ -178,7 +177,6 @@ Distribution run_robot(const char* name, const RobotD& robot, std::uint32_t seed
   const int n = robot.joints();
   const PlannerSettings<double> settings{};
   const double a = settings.clearance;
-  double library_us = 0.0, nlopt_us = 0.0;
   int nlopt_evaluations = 0, attempts = 0, planned = 0;
   reference::NloptOptions random_options;
   random_options.random_starts = kRandomStarts;
@@ -201,9 +199,7 @@ Distribution run_robot(const char* name, const RobotD& robot, std::uint32_t seed
     auto planner = std::make_unique<PlannerD>();
     EXPECT_EQ(planner->configure(robot, settings), Status::ok);
     EXPECT_EQ(planner->obstacles().add(Obstacle<double>::sphere(centre, r)), Status::ok);
-    const auto t0 = std::chrono::steady_clock::now();
     const Status st = planner->plan(start, goal, 15.0);
-    library_us += std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
     ++planned;
     if (st == Status::start_in_collision || st == Status::goal_in_collision) continue;
     ++d.scenarios;
@@ -220,7 +216,6 @@ Distribution run_robot(const char* name, const RobotD& robot, std::uint32_t seed
     for (int w = 0; w < planner->trajectory().window_count(); ++w)
       library_rho.push_back(planner->trajectory().window(w).rho);
     const NloptPlanResult zero = reference::solve_plan_nlopt(*planner);
-    nlopt_us += zero.time_us;
     nlopt_evaluations += zero.evaluations;
     if (library_ok) {
       const NloptPlanResult best = reference::solve_plan_nlopt(*planner, 2000, &library_rho);
@@ -258,10 +253,10 @@ Distribution run_robot(const char* name, const RobotD& robot, std::uint32_t seed
     }
   }
   EXPECT_EQ(d.scenarios, wanted) << name << ": too many scenarios in collision";
-  std::printf("  %-10s library %.0f us per plan; NLopt from rho = 0 %.0f us and %.0f "
-              "evaluations per scenario\n",
-              name, library_us / std::max(1, planned), nlopt_us / std::max(1, d.scenarios),
-              static_cast<double>(nlopt_evaluations) / std::max(1, d.scenarios));
+  // No wall-clock figures here (a test does not read the clock): bench/parity_survey times
+  // the library against NLopt side by side.
+  std::printf("  %-10s %d plans; NLopt from rho = 0: %.0f evaluations per scenario\n", name,
+              planned, static_cast<double>(nlopt_evaluations) / std::max(1, d.scenarios));
   return d;
 }
 

@@ -313,24 +313,20 @@ TEST(Planner, RefusedReplanLeavesTheRunningMotionForEveryStatus) {
       c.expect_unchanged(p, "invalid earliest");
     }
   }
-  {
-    // A small sphere at the tip's position at the goal: goal_in_collision.
+  // A small sphere (1 cm) at the planned tip's position at time `at`, replanned from `earliest`.
+  const auto refused_by_sphere_at = [&](double at, double earliest, Status expected) {
     Small p;
     fresh(p);
     const Committed<Small> c(p);
-    ASSERT_EQ(p.obstacles().add(Obstacle<double>::sphere(tip_at(p, s.duration), 0.01)), Status::ok);
-    EXPECT_EQ(p.replan(2.0), Status::goal_in_collision);
-    EXPECT_EQ(p.attempt().status, Status::goal_in_collision);
-    c.expect_unchanged(p, "goal_in_collision");
-  }
-  {
-    Small p;
-    fresh(p);
-    const Committed<Small> c(p);
-    ASSERT_EQ(p.obstacles().add(Obstacle<double>::sphere(tip_at(p, 0.0), 0.01)), Status::ok);
-    EXPECT_EQ(p.replan(2.0), Status::start_in_collision);
-    c.expect_unchanged(p, "start_in_collision");
-  }
+    ASSERT_EQ(p.obstacles().add(Obstacle<double>::sphere(tip_at(p, at), 0.01)), Status::ok);
+    EXPECT_EQ(p.replan(earliest), expected);
+    EXPECT_EQ(p.attempt().status, expected);
+    c.expect_unchanged(p, to_string(expected));
+  };
+  refused_by_sphere_at(s.duration, 2.0, Status::goal_in_collision);
+  refused_by_sphere_at(0.0, 2.0, Status::start_in_collision);
+  // Detected when the first window has already started and the new hazard is under way.
+  refused_by_sphere_at(8.0, 8.0, Status::late_detection);
   {
     // Two short hazards 3 s apart (tiny spheres on the path at 6 s and 9 s, a = 2 cm, 1 s
     // windows): each needs a window of its own, and there is capacity for one.
@@ -366,15 +362,6 @@ TEST(Planner, RefusedReplanLeavesTheRunningMotionForEveryStatus) {
     const Status st = p.replan(2.0);
     EXPECT_EQ(st, Status::no_feasible_solution) << to_string(st);
     c.expect_unchanged(p, "no_feasible_solution");
-  }
-  {
-    // Detected when the first window has already started and the new hazard is under way.
-    Small p;
-    fresh(p);
-    const Committed<Small> c(p);
-    ASSERT_EQ(p.obstacles().add(Obstacle<double>::sphere(tip_at(p, 8.0), 0.01)), Status::ok);
-    EXPECT_EQ(p.replan(8.0), Status::late_detection);
-    c.expect_unchanged(p, "late_detection");
   }
   {
     // Before any successful plan there is nothing to replan.

@@ -259,7 +259,7 @@ int run_with() {
   using Vector = PlannerType::Vector;
   const Vector start = joints<Scalar, kMaxJoints>(scenario::kStart);
   const Vector goal = joints<Scalar, kMaxJoints>(scenario::kGoal);
-  Scalar duration = to_scalar<Scalar>(scenario::kDuration);
+  Scalar duration = convert<Scalar>(scenario::kDuration);
   print("worst case: %d coarse evaluations\n", planner.worst_case_evaluations());
 
   // Everything from here to the end of the servo loop must not touch the heap.
@@ -293,7 +293,7 @@ int run_with() {
   Scalar clearance_servo = std::numeric_limits<Scalar>::infinity();
   bool all_finite = true;
   for (int k = 0; k <= ticks; ++k) {
-    Scalar t = to_scalar<Scalar>(static_cast<double>(k) / rate);
+    Scalar t = convert<Scalar>(static_cast<double>(k) / rate);
     std::uint64_t t0 = port::now();
     opaque(t);
     traj.sample(t, state);

@@ -4,7 +4,6 @@
 // Planner<float> run, so float builds start from the same numbers as the host's float figures.
 #pragma once
 
-#include <type_traits>
 
 #include "sidestep/planner.hpp"
 
@@ -17,25 +16,15 @@ namespace sidestep::firmware {
 
 namespace scenario = ::sidestep_scenario;
 
-// static_cast that is no cast when the types agree (-Wuseless-cast in the double build).
-template <typename Scalar>
-constexpr Scalar to_scalar(double v) {
-  if constexpr (std::is_same_v<Scalar, double>) {
-    return v;
-  } else {
-    return static_cast<Scalar>(v);
-  }
-}
-
 template <typename Scalar>
 Vec3<Scalar> vec3(const double (&v)[3]) {
-  return Vec3<Scalar>(to_scalar<Scalar>(v[0]), to_scalar<Scalar>(v[1]), to_scalar<Scalar>(v[2]));
+  return Vec3<Scalar>(convert<Scalar>(v[0]), convert<Scalar>(v[1]), convert<Scalar>(v[2]));
 }
 
 template <typename Scalar, int MaxJoints>
 JointVector<Scalar, MaxJoints> joints(const double (&v)[scenario::kJoints]) {
   JointVector<Scalar, MaxJoints> q(scenario::kJoints);
-  for (int i = 0; i < scenario::kJoints; ++i) q[i] = to_scalar<Scalar>(v[i]);
+  for (int i = 0; i < scenario::kJoints; ++i) q[i] = convert<Scalar>(v[i]);
   return q;
 }
 

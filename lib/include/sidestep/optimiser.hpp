@@ -1,7 +1,7 @@
 // The rho optimiser of one window (docs/algorithm.md section 9): projected gradient in a
-// second-order metric, i.e. each step is the gradient step projected, in the metric of the Gauss-Newton
-// curvature, onto the box and the clearance linearised at its local minima (a small QP, box_qp),
-// followed by a backtracking line search on the l1 merit  f + nu * sum(violation).
+// second-order metric, i.e. each step is the gradient step projected, in the metric of the
+// Gauss-Newton curvature, onto the box and the clearance linearised at its local minima (a small
+// QP, box_qp), followed by a backtracking line search on the l1 merit f + nu * sum(violation).
 //
 // Guarantees, all by construction:
 // - bounded: at most max_iterations iterations per start, each at most kLineSearch evaluations,
@@ -105,8 +105,9 @@ class WindowOptimiser {
     return best;
   }
 
-  // One descent to convergence from rho (a previous answer, e.g. after the problem's target was
-  // raised), then the full-grid check; the answer is rho itself when that stays best.
+  // One descent to convergence from `from` (a previous answer, e.g. after the problem's target
+  // was raised) with a small first trust region, then the full-grid check. Not feasible when no
+  // point it reaches passes that check.
   static Result refine(Problem& p, const PlannerSettings<Scalar>& s, Budget& budget,
                        const Vector& from) {
     Result best;

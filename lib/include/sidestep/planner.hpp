@@ -167,18 +167,11 @@ class Planner {
 
   // True when every sample keeps the joint limits and the clearance: the discretised problem of
   // docs/algorithm.md section 6, which the NLopt reference and the baseline solve.
-  bool feasible_at_samples() const {
-    const Measurement m = measure();
-    return m.within_limits && m.min_clearance >= settings_.clearance;
-  }
+  bool feasible_at_samples() const { return at_samples(measure()); }
 
   // True when every sample keeps the joint limits and every instant the clearance (certified):
   // what an ok plan guarantees.
-  bool feasible() const {
-    const Measurement m = measure();
-    return m.within_limits && m.min_clearance >= settings_.clearance &&
-           m.certified_clearance >= settings_.clearance;
-  }
+  bool feasible() const { return certified(measure()); }
 
   // The internal clearance target sits this far above a, so rounding cannot fail the final
   // check; it is far below any length the user can see.
@@ -197,6 +190,13 @@ class Planner {
     if (!robot_.within_limits(start)) return Status::start_outside_limits;
     if (!robot_.within_limits(goal)) return Status::goal_outside_limits;
     return place_and_optimise(trajectory_, placement_, stats_, Scalar(0), Scalar(0));
+  }
+
+  bool at_samples(const Measurement& m) const {
+    return m.within_limits && m.min_clearance >= settings_.clearance;
+  }
+  bool certified(const Measurement& m) const {
+    return at_samples(m) && m.certified_clearance >= settings_.clearance;
   }
 
   // raise: how far the optimiser's clearance target sits above a besides margin(), when the
@@ -273,9 +273,8 @@ class Planner {
       // between them; the user's clearance and the limits.
       m = measure(traj);
       const Scalar deficit = settings_.clearance - m.certified_clearance;
-      const bool samples_ok = all_feasible && m.within_limits && m.min_clearance >= settings_.clearance;
-      if (!samples_ok || !(deficit > Scalar(0)) || attempt >= kCertificateRetries ||
-          budget.evaluations_left <= 0)
+      if (!all_feasible || !at_samples(m) || !(deficit > Scalar(0)) ||
+          attempt >= kCertificateRetries || budget.evaluations_left <= 0)
         break;
       // The samples hold but an interval may dip below a: aim higher by what was missing, with
       // room for the curvature the new bumps add.
@@ -293,11 +292,7 @@ class Planner {
     stats.optimised_length = m.length;
     stats.min_clearance = m.min_clearance;
     stats.certified_clearance = m.certified_clearance;
-    if (!all_feasible) return Status::no_feasible_solution;
-    if (!m.within_limits || !(m.min_clearance >= settings_.clearance) ||
-        !(m.certified_clearance >= settings_.clearance))
-      return Status::no_feasible_solution;
-    return Status::ok;
+    return all_feasible && certified(m) ? Status::ok : Status::no_feasible_solution;
   }
 
   RobotType robot_;

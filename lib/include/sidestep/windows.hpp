@@ -67,7 +67,8 @@ void window_for_hazard(const SampleGrid<Scalar>& grid, const HazardInterval<Scal
 
 // Scans the motion of traj as it stands (with the windows it already has) and places windows
 // for its hazards. A sample interval whose two ends keep the clearance but whose certified
-// clearance in between (certificate.hpp) does not is a hazard too, at its later sample. Replanning passes earliest > 0: a hazard sample before it cannot be helped
+// clearance in between (certificate.hpp) does not is a hazard too, at its later sample.
+// Replanning passes earliest > 0: a hazard sample before it cannot be helped
 // (late_detection), and no new window starts before min_start (>= earliest, after every window
 // kept); a window that would is shifted later, never earlier.
 template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
