@@ -81,7 +81,7 @@ void BM_WindowEvaluation(benchmark::State& state) {
   }
   state.counters["samples"] = static_cast<double>((p.last_sample() - p.first_sample()) / state.range(0) + 1);
 }
-BENCHMARK(BM_WindowEvaluation)->Args({8, 0})->Args({8, 1})->Args({1, 0})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WindowEvaluation)->Args({40, 0})->Args({40, 1})->Args({0, 0})->Unit(benchmark::kMicrosecond);
 
 void BM_WindowVerify(benchmark::State& state) {
   Planner<double> planner = make_planner<double>(1501, 0);

@@ -5,9 +5,9 @@
 //
 //   parity_survey [--scenarios K] [--samples N,N,...] [--seed S] [--baseline]
 //
-// SURVEY_MAX_STARTS, SURVEY_PROBE_ITERATIONS, SURVEY_FINALISTS, SURVEY_COARSE_STRIDE,
-// SURVEY_MIN_COARSE_SAMPLES and
-// SURVEY_MAX_ITERATIONS in the environment override the optimiser's budget settings.
+// SURVEY_MAX_STARTS, SURVEY_PROBE_ITERATIONS, SURVEY_FINALISTS, SURVEY_COARSE_SAMPLES,
+// SURVEY_MAX_ITERATIONS and SURVEY_OBJECTIVE_TOLERANCE in the
+// environment override the optimiser's budget settings.
 // --baseline also counts plans longer than the one-common-rho baseline (slow: 2^n subsets).
 //
 // Scenarios: melfa_rv1a, panda and ur5e in turn; random start and goal inside the limits, T =
@@ -74,9 +74,10 @@ Figures survey(int samples, int per_robot, unsigned seed, bool with_baseline) {
   env("SURVEY_MAX_STARTS", settings.max_starts);
   env("SURVEY_PROBE_ITERATIONS", settings.probe_iterations);
   env("SURVEY_FINALISTS", settings.finalists);
-  env("SURVEY_COARSE_STRIDE", settings.coarse_stride);
-  env("SURVEY_MIN_COARSE_SAMPLES", settings.min_coarse_samples);
+  env("SURVEY_COARSE_SAMPLES", settings.coarse_samples);
+  env("SURVEY_PROBE_SAMPLES", settings.probe_samples);
   env("SURVEY_MAX_ITERATIONS", settings.max_iterations);
+  if (const char* v = std::getenv("SURVEY_OBJECTIVE_TOLERANCE")) settings.objective_tolerance = std::atof(v);
   auto planner = std::make_unique<PlannerD>();
   for (int r = 0; r < 3; ++r) {
     const Robot<double, kMaxJoints>& robot = robots[r];
@@ -103,6 +104,16 @@ Figures survey(int samples, int per_robot, unsigned seed, bool with_baseline) {
       }
       Status st = Status::ok;
       const double us = median_time_us(*planner, start, goal, st);
+      if (const char* dump = std::getenv("SURVEY_DUMP")) {  // "robot:scenario": its numbers
+        if (std::atoi(dump) == r && std::atoi(std::strchr(dump, ':') + 1) == made) {
+          std::printf("dump robot %d samples %d\n", r, samples);
+          for (int j = 0; j < n; ++j) std::printf("%.17g %.17g\n", start[j], goal[j]);
+          for (int i = 0; i < planner->obstacles().size(); ++i)
+            std::printf("sphere %.17g %.17g %.17g %.17g\n", planner->obstacles()[i].center.x(),
+                        planner->obstacles()[i].center.y(), planner->obstacles()[i].center.z(),
+                        planner->obstacles()[i].bounding_radius());
+        }
+      }
       if (st == Status::start_in_collision || st == Status::goal_in_collision ||
           planner->statistics().windows == 0)
         continue;
@@ -113,6 +124,10 @@ Figures survey(int samples, int per_robot, unsigned seed, bool with_baseline) {
       if (ok && nl.feasible) {
         ++f.both_ok;
         f.length_ratio.push_back(planner->statistics().optimised_length / nl.path_length);
+        if (std::getenv("SURVEY_VERBOSE") && f.length_ratio.back() > 1.005)
+          std::printf("  N %d robot %d scenario %d: length ratio %.5f, %d evaluations, %d windows\n",
+                      samples, r, made - 1, f.length_ratio.back(), planner->statistics().evaluations,
+                      planner->statistics().windows);
         f.time_ratio.push_back(us / nl.time_us);
         f.plan_us.push_back(us);
         f.nlopt_us.push_back(nl.time_us);

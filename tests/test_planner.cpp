@@ -31,9 +31,9 @@ TEST(WindowProblem, GradientsMatchFiniteDifferences) {
   PlannerD planner = make_paper_planner(s);
   ASSERT_EQ(planner.plan(s.start, s.goal, s.duration), Status::ok);
   Rng rng(61);
-  for (int stride : {1, 8}) {
+  for (int coarse : {0, 40}) {
     ProblemD p;
-    planner.window_problem(0, p, stride);
+    planner.window_problem(0, p, coarse);
     for (int trial = 0; trial < 5; ++trial) {
       const Vec rho = rng.vector(6, -0.6, 0.6);
       ProblemD::Evaluation e;
@@ -46,7 +46,7 @@ TEST(WindowProblem, GradientsMatchFiniteDifferences) {
         ProblemD::Evaluation ep, em;
         p.evaluate(rp, ep);
         p.evaluate(rm, em);
-        EXPECT_NEAR(e.gradient[j], (ep.objective - em.objective) / (2 * h), 1e-6) << "stride " << stride << " j " << j;
+        EXPECT_NEAR(e.gradient[j], (ep.objective - em.objective) / (2 * h), 1e-6) << "coarse " << coarse << " j " << j;
         // Each constraint is the smooth dip (parabolic vertex of one obstacle's distance over
         // three samples): its gradient against differences of the dip value itself, and the
         // dip against the plain distance at its samples (the vertex is never above them).
@@ -193,6 +193,52 @@ TEST(Planner, RandomScenariosOnMelfaAreFeasibleWheneverOk) {
   // here only: most plans succeed, and every success is safe.
   EXPECT_GE(ok, tried / 2);
   std::printf("random melfa: %d of %d ok\n", ok, tried);
+}
+
+// worst_case_evaluations() is a true bound, and the cap is honoured to the evaluation: a plan
+// with no feasible answer (a sphere on the middle of the path and amplitudes capped far below
+// what it takes to pass it) spends everything it may. With max_iterations and the tolerances set so that no descent
+// converges, every start runs its probe, its descent and every repair; the count must stay within
+// the bound for one window (probe + (1 + repairs) descents per start, plus the certificate's
+// retries), and a smaller cap must stop it at exactly the cap.
+TEST(Planner, WorstCaseEvaluationsIsATrueBoundAndTheCapIsExact) {
+  const PaperLike s;
+  PlannerSettings<double> settings;
+  settings.max_starts = 3;
+  settings.probe_iterations = 2;
+  settings.max_iterations = 3;
+  settings.max_repairs = 1;
+  settings.step_tolerance = 1e-300;
+  settings.objective_tolerance = 0;
+  settings.max_evaluations = 1000000;
+  settings.rho_max = 0.01;
+  PlannerD planner;
+  ASSERT_EQ(planner.configure(melfa_rv1a<double, J>(), settings), Status::ok);
+  Trajectory<double, J, W> pre;
+  ASSERT_EQ(pre.configure(s.start, s.goal, s.duration), Status::ok);
+  ASSERT_EQ(planner.obstacles().add(Obstacle<double>::sphere(tip_position(planner.robot(), pre.position(7.5)), 0.05)),
+            Status::ok);
+  ASSERT_EQ(planner.plan(s.start, s.goal, s.duration), Status::no_feasible_solution);
+  const auto& st = planner.statistics();
+  ASSERT_EQ(st.windows, 1);
+  const long long one_window = PlannerD::Optimiser::worst_case_evaluations(settings) +
+                               2 * PlannerD::Optimiser::worst_case_refine_evaluations(settings);
+  EXPECT_LE(st.evaluations, one_window);
+  EXPECT_LE(st.evaluations, planner.worst_case_evaluations());
+  // Every start was probed and then descended (nothing feasible was ever found).
+  EXPECT_EQ(st.starts, settings.max_starts);
+  EXPECT_GE(st.iterations, settings.max_starts * (settings.probe_iterations + settings.max_iterations));
+  const int used = st.evaluations;
+  std::printf("worst case: %d evaluations used, bound for one window %lld, for the plan %d\n", used,
+              one_window, planner.worst_case_evaluations());
+
+  // A cap below what the search wants stops it at exactly the cap.
+  settings.max_evaluations = used / 2;
+  ASSERT_EQ(planner.configure(melfa_rv1a<double, J>(), settings), Status::ok);
+  ASSERT_EQ(planner.plan(s.start, s.goal, s.duration), Status::no_feasible_solution);
+  EXPECT_EQ(planner.statistics().evaluations, used / 2);
+  EXPECT_EQ(planner.statistics().optimiser, OptimiserStatus::evaluation_limit);
+  EXPECT_EQ(planner.worst_case_evaluations(), used / 2);
 }
 
 }  // namespace
@@ -386,7 +432,7 @@ TEST(Planner, SettingsSplitAndCast) {
   s.window_policy = WindowPolicy::on_entry;
   s.max_starts = 3;
   s.step_tolerance = 1e-6;
-  s.min_coarse_samples = 20;
+  s.coarse_samples = 20;
   EXPECT_EQ(s.problem().clearance, 0.07);
   EXPECT_EQ(s.budget().max_starts, 3);
   const PlannerSettings<float> f = s.cast<float>();
@@ -395,7 +441,7 @@ TEST(Planner, SettingsSplitAndCast) {
   EXPECT_EQ(f.window_policy, WindowPolicy::on_entry);
   EXPECT_EQ(f.max_starts, 3);
   EXPECT_EQ(f.step_tolerance, 1e-6f);
-  EXPECT_EQ(f.min_coarse_samples, 20);
+  EXPECT_EQ(f.coarse_samples, 20);
   EXPECT_EQ(f.rho_max, 2.0f);  // defaults travel too
   const PlannerSettings<double> only_problem(s.problem());
   EXPECT_EQ(only_problem.clearance, 0.07);
@@ -413,7 +459,7 @@ TEST(Planner, ConfigureRefusesSettingsPastTheirCapacity) {
   s.max_starts = 0;
   EXPECT_EQ(p.configure(melfa_rv1a<double, J>(), s), Status::invalid_value);
   s.max_starts = 1;
-  s.min_coarse_samples = 0;
+  s.coarse_samples = 2;  // a coarse grid needs its two ends and one sample between
   EXPECT_EQ(p.configure(melfa_rv1a<double, J>(), s), Status::invalid_value);
 }
 

@@ -74,31 +74,31 @@ namespace host {
 inline constexpr sidestep::Status kStatus = sidestep::Status::ok;
 inline constexpr double kPredesignedLength = 0.532605258389126;  // m
 inline constexpr double kPredesignedMinClearance = 0.025395405126174705;  // m
-inline constexpr double kOptimisedLength = 0.5814792432754732;  // m
-inline constexpr double kMinClearance = 0.10000020316737442;  // m
+inline constexpr double kOptimisedLength = 0.581479352715632;  // m
+inline constexpr double kMinClearance = 0.10000021099980382;  // m
 inline constexpr int kWindowCount = 1;
-inline constexpr int kEvaluations = 171;
-inline constexpr int kIterations = 93;
+inline constexpr int kEvaluations = 141;
+inline constexpr int kIterations = 71;
 inline constexpr int kStarts = 10;
-inline constexpr int kVerifications = 3;
+inline constexpr int kVerifications = 2;
 inline constexpr int kWorstCaseEvaluations = 600;
 struct WindowRow {
   double start, duration;  // s
   double rho[kJoints];
 };
 inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
-    {4.926, 5.148, {0.06126542380957281, 0.019416312379753903, -0.7624879406102959, -0.28807260930587597, 0.8612136081501147, 0.0}},
+    {4.926, 5.148, {0.061262274950001964, 0.019434503565288613, -0.7624879885275674, -0.2880521190977475, 0.8612542304229699, -4.320144281567094e-06}},
 };
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 0.5326065421104431;  // m
 inline constexpr double kPredesignedMinClearanceFloat = 0.02539537474513054;  // m
-inline constexpr double kOptimisedLengthFloat = 0.5820298194885254;  // m
-inline constexpr double kMinClearanceFloat = 0.10000759363174438;  // m
+inline constexpr double kOptimisedLengthFloat = 0.582006573677063;  // m
+inline constexpr double kMinClearanceFloat = 0.10000760853290558;  // m
 inline constexpr int kWindowCountFloat = 1;
-inline constexpr int kEvaluationsFloat = 171;
-inline constexpr int kIterationsFloat = 76;
+inline constexpr int kEvaluationsFloat = 170;
+inline constexpr int kIterationsFloat = 67;
 inline constexpr int kStartsFloat = 10;
-inline constexpr int kVerificationsFloat = 3;
+inline constexpr int kVerificationsFloat = 2;
 }  // namespace host
 
 }  // namespace sidestep_scenario

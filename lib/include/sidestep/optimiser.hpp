@@ -64,6 +64,9 @@ class WindowOptimiser {
     bool finished[kMaxStarts] = {};
     int zero_start = 0;
     const int count = starting_points(p, obstacles, hazard_sample, s, rho, zero_start);
+    // Probes rank basins, they need not find the minimum: a sparser grid does that for less.
+    const int coarse = p.coarse_samples();
+    p.set_coarse_samples(s.probe_samples);
     for (int i = 0; i < count; ++i) {
       if (budget.evaluations_left <= 0) {
         best.hit_evaluation_limit = true;
@@ -73,11 +76,8 @@ class WindowOptimiser {
       p.clear_pins();
       const Descent d = descend(p, s, budget, rho[i], best, s.probe_iterations, true);
       score[i] = d.objective + Scalar(100) * d.violation;
-      if (d.converged) {  // already at its minimum: check it now (anytime-feasible)
-        finish(p, s, budget, rho[i], best);
-        finished[i] = true;
-      }
     }
+    p.set_coarse_samples(coarse);
     // The finalists; then, while nothing feasible is known, the remaining starts in order of
     // promise (a feasible answer beats a short infeasible one), as far as the budget allows.
     for (int f = 0; f < count; ++f) {
@@ -124,13 +124,19 @@ class WindowOptimiser {
     return best;
   }
 
-  // Worst-case coarse evaluations of one window: known before plan() runs.
-  static int worst_case_evaluations(const PlannerSettings<Scalar>& s) {
+  // Worst-case coarse evaluations of run() on one window: known before plan() runs. Every start
+  // is probed; while nothing feasible is known every start may go on to a full descent and its
+  // repairs.
+  // In long long: the caps are ints a caller may set large, and the products must not overflow.
+  static long long worst_case_evaluations(const PlannerSettings<Scalar>& s) {
+    const long long probe = 1 + static_cast<long long>(s.probe_iterations) * (kLineSearch + 1);
+    return s.max_starts * (probe + worst_case_refine_evaluations(s));
+  }
+  // ... and of refine(): one descent and its repairs.
+  static long long worst_case_refine_evaluations(const PlannerSettings<Scalar>& s) {
     // Each descent: one evaluation, then per iteration the line search plus one correction.
-    const int descent = 1 + s.max_iterations * (kLineSearch + 1);
-    const int probe = 1 + s.probe_iterations * (kLineSearch + 1);
-    return s.max_starts * (probe + s.max_repairs * descent) +
-           s.finalists * (1 + s.max_repairs) * descent;
+    const long long descent = 1 + static_cast<long long>(s.max_iterations) * (kLineSearch + 1);
+    return (1 + s.max_repairs) * descent;
   }
 
   static constexpr int kMaxStarts = 16;

@@ -38,7 +38,7 @@ class Planner {
     if (!std::isfinite(s.clearance) || s.clearance < Scalar(0) || !std::isfinite(s.window) ||
         !(s.window > Scalar(0)) || !std::isfinite(s.rho_max) || !(s.rho_max > Scalar(0)) ||
         !std::isfinite(s.joint_motion_weight) || s.joint_motion_weight < Scalar(0) ||
-        s.samples < 2 || s.coarse_stride < 1 || s.min_coarse_samples < 1 || s.max_starts < 1 ||
+        s.samples < 2 || s.coarse_samples < 3 || s.probe_samples < 3 || s.max_starts < 1 ||
         s.max_starts > Optimiser::kMaxStarts || s.max_iterations < 0 ||
         s.probe_iterations < 0 || s.finalists < 0 ||
         s.max_evaluations < 0 || s.max_repairs < 0 || !(s.step_tolerance > Scalar(0)) ||
@@ -62,8 +62,12 @@ class Planner {
 
   // The cap on coarse evaluations a plan can use, known before plan() runs.
   int worst_case_evaluations() const {
-    const int per_window = Optimiser::worst_case_evaluations(settings_) * MaxWindows;
-    return per_window < settings_.max_evaluations ? per_window : settings_.max_evaluations;
+    const long long per_plan =
+        (Optimiser::worst_case_evaluations(settings_) +
+         kCertificateRetries * Optimiser::worst_case_refine_evaluations(settings_)) *
+        MaxWindows;
+    return per_plan < settings_.max_evaluations ? static_cast<int>(per_plan)
+                                                : settings_.max_evaluations;
   }
 
   Status plan(const Vector& start, const Vector& goal, Scalar duration) {
@@ -117,9 +121,10 @@ class Planner {
   const Attempt& attempt() const { return attempt_; }
 
   // The problem of window w of the last plan, set up for outside evaluation (the baseline, the
-  // NLopt reference and the tests solve exactly this problem).
-  void window_problem(int w, Problem& p, int stride = 1) const {
-    window_problem(trajectory_, w, p, stride);
+  // NLopt reference and the tests solve exactly this problem). coarse_samples: what evaluate()
+  // works on; 0 = the full grid.
+  void window_problem(int w, Problem& p, int coarse_samples = 0) const {
+    window_problem(trajectory_, w, p, coarse_samples);
   }
 
   // Installs amplitudes for window w (e.g. the baseline's) and re-checks the whole trajectory.
@@ -201,21 +206,10 @@ class Planner {
 
   // raise: how far the optimiser's clearance target sits above a besides margin(), when the
   // certificate between samples asked for more.
-  void window_problem(const TrajectoryType& traj, int w, Problem& p, int stride,
+  void window_problem(const TrajectoryType& traj, int w, Problem& p, int coarse_samples,
                       Scalar raise = Scalar(0)) const {
-    p.setup(robot_, obstacles_, traj, w, settings_.samples, stride, settings_.clearance,
+    p.setup(robot_, obstacles_, traj, w, settings_.samples, coarse_samples, settings_.clearance,
             margin() + raise, settings_.rho_max, settings_.joint_motion_weight);
-  }
-
-  // The coarse grid of window w: every coarse_stride-th sample, but at least min_coarse_samples
-  // of them, so that a short window or a small N still gives the optimiser the shape of the
-  // path (with a stride of 8, a 4 s window at N = 401 would have 13).
-  int coarse_stride(const TrajectoryType& traj, int w) const {
-    const SampleGrid<Scalar> grid{settings_.samples, traj.duration()};
-    const int window_samples = static_cast<int>(traj.window(w).duration / grid.step());
-    int stride = window_samples / settings_.min_coarse_samples;
-    if (stride > settings_.coarse_stride) stride = settings_.coarse_stride;
-    return stride < 1 ? 1 : stride;
   }
 
   // Re-optimisations with a raised target when the samples keep a but the certificate between
@@ -256,7 +250,7 @@ class Planner {
       for (int i = 0; i < placement.count; ++i) {
         const int w = kept + i;
         Problem p;
-        window_problem(traj, w, p, coarse_stride(traj, w), raise);
+        window_problem(traj, w, p, settings_.coarse_samples, raise);
         // A retry starts from the answer it raises: the basin is already chosen.
         const typename Optimiser::Result r =
             attempt == 0 ? Optimiser::run(p, obstacles_, placement.closest[i], settings_, budget)

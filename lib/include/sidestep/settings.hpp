@@ -38,12 +38,13 @@ struct ProblemSettings {
 // (1 + max_repairs) full-grid verifications per window.
 template <typename Scalar>
 struct OptimiserBudget {
-  int coarse_stride = 8;        // optimise on every stride-th window sample (1 = the full grid)
-  int min_coarse_samples = 32;  // ... but a shorter stride where the window would have fewer
-                                // coarse samples than this (short windows, small N)
+  // Window samples the optimiser works on, evenly spread over the window, whatever N is (the
+  // full grid where the window has fewer); the full grid checks every answer.
+  int coarse_samples = 40;
   int max_starts = 10;        // starting points per window (the problem has several minima)
   int probe_iterations = 4;   // iterations every start gets before the most promising go on
-  int finalists = 2;          // probed starts run to convergence (besides the rho = 0 start)
+  int probe_samples = 24;     // coarse samples of the probes' grid (sparser than the descents')
+  int finalists = 1;          // probed starts run to convergence (besides the rho = 0 start)
   int max_iterations = 40;    // SQP iterations of one descent to convergence
   int max_evaluations = 600;  // cap on coarse evaluations for the whole plan
   int max_repairs = 2;        // re-optimisations after a full-grid check finds a violation
@@ -52,7 +53,7 @@ struct OptimiserBudget {
 
   template <typename T>
   OptimiserBudget<T> cast() const {
-    return {coarse_stride, min_coarse_samples, max_starts, probe_iterations, finalists,
+    return {coarse_samples, max_starts, probe_iterations, probe_samples, finalists,
             max_iterations,
             max_evaluations, max_repairs, convert<T>(step_tolerance),
             convert<T>(objective_tolerance)};

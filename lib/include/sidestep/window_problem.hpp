@@ -12,7 +12,8 @@
 // The joint limits are an exact box because q_j(t_k) = q0_j(t_k) + scale_j rho_j B(u_k) with
 // B in [0, 2] depends on rho_j alone.
 //
-// evaluate() works on a coarse sub-grid (every stride-th window sample) and returns f, its
+// evaluate() works on a coarse sub-grid (a fixed number of window samples, evenly spread, so the
+// work per evaluation does not grow with N) and returns f, its
 // gradient, a Gauss-Newton curvature estimate of the path length, and the clearance linearised at
 // the local minima of clearance, each refined on the full grid. verify() checks the full grid.
 #pragma once
@@ -73,7 +74,7 @@ class WindowProblem {
   // are, so windows solved earlier are seen at their solution.
   void setup(const Robot<Scalar, MaxJoints>& robot,
              const ObstacleSet<Scalar, MaxObstacles>& obstacles, const Traj& traj, int w,
-             int samples, int stride, Scalar clearance, Scalar margin, Scalar rho_max,
+             int samples, int coarse_samples, Scalar clearance, Scalar margin, Scalar rho_max,
              Scalar lambda) {
     robot_ = &robot;
     obstacles_ = &obstacles;
@@ -83,7 +84,6 @@ class WindowProblem {
     const Window<Scalar, MaxJoints>& win = traj.window(w);
     first_ = grid_.first_after(win.start);
     last_ = grid_.last_before(win.end());
-    stride_ = stride < 1 ? 1 : stride;
     clearance_ = clearance;
     target_ = clearance + margin;
     lambda_ = lambda;
@@ -95,9 +95,21 @@ class WindowProblem {
     after_ = tip_position(robot, traj.position(grid_.time(last_ + 1 >= samples ? samples - 1
                                                                                 : last_ + 1)));
     build_box(rho_max);
-    base_length_ = Scalar(0);
-    base_length_ = coarse_length(Vector::Zero(n));
+    set_coarse_samples(coarse_samples);
   }
+
+  // Switches the coarse grid evaluate() works on (the optimiser probes its starting points on a
+  // sparser one): coarse_samples <= 0 or at least the window's sample count is the full grid.
+  void set_coarse_samples(int coarse_samples) {
+    const int window_samples = last_ - first_ + 1;
+    coarse_ = coarse_samples <= 0 || coarse_samples > window_samples ? window_samples
+                                                                      : coarse_samples;
+    if (coarse_ < 2) coarse_ = window_samples;
+    spacing_ = coarse_ > 1 ? Scalar(last_ - first_) / Scalar(coarse_ - 1) : Scalar(1);
+    base_length_ = Scalar(0);
+    base_length_ = coarse_length(Vector::Zero(joints()));
+  }
+  int coarse_samples() const { return coarse_; }
 
   bool empty() const { return last_ < first_; }
   int first_sample() const { return first_; }
@@ -208,8 +220,8 @@ class WindowProblem {
     for (int m = 0; m < m_count; ++m) c_prev2[m] = c_prev[m] = std::numeric_limits<Scalar>::infinity();
     int k_prev = -1;
     Candidates cand;
-    for (int k = first_;; k += stride_) {
-      if (k > last_) k = last_;
+    for (int i = 0; i < coarse_; ++i) {
+      const int k = coarse_index(i);
       tip_at(k, rho, x, &g);
       accumulate_segment(x - prev_x, g - prev_g, length, e, with_curvature);
       prev_x = x;
@@ -222,10 +234,9 @@ class WindowProblem {
         c_prev[m] = c;
       }
       k_prev = k;
-      if (k == last_) break;
     }
     // The last coarse sample is a candidate when clearance still falls towards the window end.
-    for (int m = 0; m < m_count; ++m)
+    for (int m = 0; m < m_count && k_prev >= 0; ++m)
       if (c_prev[m] <= c_prev2[m])
         cand.add(k_prev, m, c_prev[m], c_prev2[m], std::numeric_limits<Scalar>::infinity());
     accumulate_segment(after_ - prev_x, -prev_g, length, e, with_curvature);
@@ -312,11 +323,18 @@ class WindowProblem {
     e.curvature.noalias() += side.transpose() * side / len;
   }
 
+  // Full-grid index of coarse sample i (0 and coarse_ - 1 are the window's end samples).
+  int coarse_index(int i) const {
+    if (coarse_ == last_ - first_ + 1) return first_ + i;
+    return first_ + static_cast<int>(std::lround(Scalar(i) * spacing_));
+  }
+
   // Full-grid sample nearest the least distance around coarse candidate i: the vertex of the
-  // parabola through the candidate and its coarse neighbours.
+  // parabola through the candidate and its coarse neighbours (their spacing differs by one
+  // sample at most, so the even-spacing vertex is close enough to aim the dip model).
   int refine(const Candidates& cand, int i) const {
     const int k = cand.sample[i];
-    if (stride_ == 1) return k;
+    if (coarse_ == last_ - first_ + 1) return k;
     Scalar shift = Scalar(0);
     const Scalar l = cand.left[i], c = cand.c[i], r = cand.right[i];
     if (std::isfinite(l) && std::isfinite(r)) {
@@ -329,11 +347,44 @@ class WindowProblem {
     }
     // The dip model then looks at this sample and its two neighbours; the full-grid check
     // after convergence catches a dip that slipped between coarse samples.
-    const int centre = k + static_cast<int>(std::lround(shift * Scalar(stride_)));
+    const int centre = k + static_cast<int>(std::lround(shift * spacing_));
     return centre < first_ ? first_ : (centre > last_ ? last_ : centre);
   }
 
+  // Obstacle m's distance at full-grid sample k (tip only).
+  Scalar distance_at(int k, int m, const Vector& rho) const {
+    Vec3<Scalar> x;
+    tip_at(k, rho, x, nullptr);
+    return obstacles_->distance_to(m, x);
+  }
+
+  // The full-grid local minimum of obstacle m's distance next to sample k: the coarse vertex
+  // aims within a few samples of it, and the dip model (three neighbouring samples) only
+  // follows the minimum when it brackets it. Walks downhill, at most about one coarse spacing.
+  int settle(int k, int m, const Vector& rho) const {
+    if (coarse_ == last_ - first_ + 1) return k;
+    Scalar ck = distance_at(k, m, rho);
+    int dir = 0;
+    Scalar cn = Scalar(0);
+    if (k < last_ && (cn = distance_at(k + 1, m, rho)) < ck) {
+      dir = 1;
+    } else if (k > first_ && (cn = distance_at(k - 1, m, rho)) < ck) {
+      dir = -1;
+    }
+    const int limit = static_cast<int>(spacing_) + 1;
+    for (int step = 0; dir != 0 && step < limit; ++step) {
+      k += dir;
+      ck = cn;
+      const int next = k + dir;
+      if (next < first_ || next > last_) break;
+      cn = distance_at(next, m, rho);
+      if (!(cn < ck)) break;
+    }
+    return k;
+  }
+
   void add_constraint(int k, int m, const Vector& rho, Evaluation& e) const {
+    k = settle(k, m, rho);
     for (int i = 0; i < e.constraints; ++i)
       if (e.sample[i] == k && e.obstacle[i] == m) return;
     if (e.constraints >= kMaxActiveConstraints) return;
@@ -346,12 +397,10 @@ class WindowProblem {
   Scalar coarse_length(const Vector& rho) const {
     Scalar length = Scalar(0);
     Vec3<Scalar> prev = before_, x;
-    for (int k = first_;; k += stride_) {
-      if (k > last_) k = last_;
-      tip_at(k, rho, x, nullptr);
+    for (int i = 0; i < coarse_; ++i) {
+      tip_at(coarse_index(i), rho, x, nullptr);
       length += (x - prev).norm();
       prev = x;
-      if (k == last_) break;
     }
     return length + (after_ - prev).norm();
   }
@@ -391,7 +440,9 @@ class WindowProblem {
   const Traj* traj_ = nullptr;
   int window_ = 0;
   SampleGrid<Scalar> grid_;
-  int first_ = 0, last_ = -1, stride_ = 1;
+  int first_ = 0, last_ = -1;
+  int coarse_ = 0;             // coarse samples of the window
+  Scalar spacing_ = Scalar(1);  // full-grid samples between coarse ones (not an integer)
   Scalar clearance_ = Scalar(0), target_ = Scalar(0), lambda_ = Scalar(0);
   Scalar base_length_ = Scalar(0);
   Vector scale_, lower_, upper_;
