@@ -2,7 +2,8 @@
 //
 // One walk along the chain keeps the running rotation as three column vectors and applies each
 // elementary rotation as two column mixes, with the twist's cos/sin precomputed in Robot: a joint
-// costs one sin/cos pair and a handful of 3-vector operations, no 4x4 products.
+// costs one sin/cos pair and a handful of 3-vector operations, no 4x4 products. The twists of
+// real arms (0, +-pi/2, pi) are column swaps, and zero lengths are skipped.
 // Jacobian column i is z_i x (p_tip - p_i), where z_i is joint i's axis and p_i a point on it.
 #pragma once
 
@@ -26,6 +27,23 @@ struct Frames {
 
 namespace detail {
 
+// RotX(alpha) applied to the frame axes (u, v) = (y, z): u' = ca u + sa v, v' = ca v - sa u. For
+// the twists of real arms it is a swap with a sign.
+template <typename Scalar, int MaxJoints>
+SIDESTEP_ALWAYS_INLINE void rotate_x(const Robot<Scalar, MaxJoints>& robot, int i, const Vec3<Scalar>& u,
+              const Vec3<Scalar>& v, Vec3<Scalar>& u_out, Vec3<Scalar>& v_out) {
+  switch (robot.twist(i)) {
+    case Twist::zero: u_out = u; v_out = v; return;
+    case Twist::plus_half_pi: u_out = v; v_out = -u; return;
+    case Twist::minus_half_pi: u_out = -v; v_out = u; return;
+    case Twist::pi: u_out = -u; v_out = -v; return;
+    case Twist::general: break;
+  }
+  const Scalar ca = robot.cos_alpha(i), sa = robot.sin_alpha(i);
+  u_out = ca * u + sa * v;
+  v_out = ca * v - sa * u;
+}
+
 // Walks the chain. visit(i, axis, point_on_axis, frame_origin_after_joint) is called per joint;
 // returns the tip. R and p end as the last frame's rotation and origin.
 template <typename Scalar, int MaxJoints, typename Visit>
@@ -39,15 +57,13 @@ Vec3<Scalar> walk_chain(const Robot<Scalar, MaxJoints>& robot,
   if (robot.convention() == DhConvention::modified) {
     for (int i = 0; i < n; ++i) {
       const DhJoint<Scalar>& jt = robot.joint(i);
-      const Scalar ca = robot.cos_alpha(i);
-      const Scalar sa = robot.sin_alpha(i);
       const Scalar th = q[i] + jt.offset;
       Scalar st, ct;
       sincos(th, st, ct);
-      p += jt.a * c0;                                // TransX(a_{i-1}) along the old x
-      const Vec3<Scalar> y = ca * c1 + sa * c2;      // RotX(alpha_{i-1})
-      const Vec3<Scalar> z = ca * c2 - sa * c1;
-      p += jt.d * z;                                 // TransZ(d_i) along the new z
+      if (jt.a != Scalar(0)) p += jt.a * c0;         // TransX(a_{i-1}) along the old x
+      Vec3<Scalar> y, z;
+      rotate_x(robot, i, c1, c2, y, z);              // RotX(alpha_{i-1})
+      if (jt.d != Scalar(0)) p += jt.d * z;          // TransZ(d_i) along the new z
       const Vec3<Scalar> x = ct * c0 + st * y;       // RotZ(theta_i)
       c1 = ct * y - st * c0;
       c0 = x;
@@ -57,8 +73,6 @@ Vec3<Scalar> walk_chain(const Robot<Scalar, MaxJoints>& robot,
   } else {
     for (int i = 0; i < n; ++i) {
       const DhJoint<Scalar>& jt = robot.joint(i);
-      const Scalar ca = robot.cos_alpha(i);
-      const Scalar sa = robot.sin_alpha(i);
       const Scalar th = q[i] + jt.offset;
       Scalar st, ct;
       sincos(th, st, ct);
@@ -66,10 +80,11 @@ Vec3<Scalar> walk_chain(const Robot<Scalar, MaxJoints>& robot,
       const Vec3<Scalar> on_axis = p;                // ... through origin_{i-1}
       const Vec3<Scalar> x = ct * c0 + st * c1;      // RotZ(theta_i)
       const Vec3<Scalar> y = ct * c1 - st * c0;
-      p += jt.d * c2 + jt.a * x;                     // TransZ(d_i), TransX(a_i)
-      c0 = x;                                        // RotX(alpha_i)
-      c1 = ca * y + sa * c2;
-      c2 = ca * c2 - sa * y;
+      if (jt.d != Scalar(0)) p += jt.d * c2;         // TransZ(d_i)
+      if (jt.a != Scalar(0)) p += jt.a * x;          // TransX(a_i)
+      c0 = x;
+      const Vec3<Scalar> z = c2;
+      rotate_x(robot, i, y, z, c1, c2);              // RotX(alpha_i)
       visit(i, axis, on_axis, p);
     }
   }

@@ -21,6 +21,16 @@
 // target compute the same numbers (the firmware test compares a Cortex-M7 plan with the host's
 // to 1e-9). -DSIDESTEP_POLYNOMIAL_SINCOS=0 uses the C library's instead: on glibc that is ~10 %
 // faster (FMA-dispatched, merged into sincos by GCC); on newlib it is much slower.
+// Small helpers of the kinematics' inner loop that GCC would otherwise call out of line (a call
+// costs more than the few moves they are).
+#ifndef SIDESTEP_ALWAYS_INLINE
+#  if defined(__GNUC__) || defined(__clang__)
+#    define SIDESTEP_ALWAYS_INLINE inline __attribute__((always_inline))
+#  else
+#    define SIDESTEP_ALWAYS_INLINE inline
+#  endif
+#endif
+
 #ifndef SIDESTEP_POLYNOMIAL_SINCOS
 #  define SIDESTEP_POLYNOMIAL_SINCOS 1
 #endif

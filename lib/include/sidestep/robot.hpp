@@ -17,6 +17,10 @@ namespace sidestep {
 
 enum class DhConvention : std::uint8_t { modified, standard };
 
+// The twists real arms have: 0, +-pi/2 and pi make RotX a swap of two axes (with a sign), which
+// kinematics applies without arithmetic.
+enum class Twist : std::uint8_t { general, zero, plus_half_pi, minus_half_pi, pi };
+
 constexpr const char* to_string(DhConvention c) {
   return c == DhConvention::modified ? "modified" : "standard";
 }
@@ -64,6 +68,13 @@ class Robot {
         cos_alpha_[i] = Scalar(0);
       if (std::abs(sin_alpha_[i]) < Scalar(8) * std::numeric_limits<Scalar>::epsilon())
         sin_alpha_[i] = Scalar(0);
+      const Scalar ca = cos_alpha_[i], sa = sin_alpha_[i];
+      const Scalar tol = Scalar(8) * std::numeric_limits<Scalar>::epsilon();
+      twist_[i] = sa == Scalar(0) && std::abs(ca - Scalar(1)) < tol   ? Twist::zero
+                  : sa == Scalar(0) && std::abs(ca + Scalar(1)) < tol ? Twist::pi
+                  : ca == Scalar(0) && std::abs(sa - Scalar(1)) < tol ? Twist::plus_half_pi
+                  : ca == Scalar(0) && std::abs(sa + Scalar(1)) < tol ? Twist::minus_half_pi
+                                                                      : Twist::general;
     }
     return Status::ok;
   }
@@ -74,6 +85,7 @@ class Robot {
   const Vec3<Scalar>& tool() const { return tool_; }
   Scalar cos_alpha(int i) const { return cos_alpha_[i]; }
   Scalar sin_alpha(int i) const { return sin_alpha_[i]; }
+  Twist twist(int i) const { return twist_[i]; }
 
   bool has_limits(int i) const {
     return std::isfinite(joints_[i].lower) || std::isfinite(joints_[i].upper);
@@ -116,6 +128,7 @@ class Robot {
   DhJoint<Scalar> joints_[static_cast<std::size_t>(MaxJoints)] = {};
   Scalar cos_alpha_[static_cast<std::size_t>(MaxJoints)] = {};
   Scalar sin_alpha_[static_cast<std::size_t>(MaxJoints)] = {};
+  Twist twist_[static_cast<std::size_t>(MaxJoints)] = {};
   Vec3<Scalar> tool_ = Vec3<Scalar>::Zero();
 };
 
