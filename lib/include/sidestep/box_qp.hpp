@@ -29,18 +29,32 @@ struct BoxQp {
   // not_positive_definite: H (or an active set's projected matrix) could not be factored; d = 0.
   enum class Outcome : std::uint8_t { solved, infeasible, step_limit, not_positive_definite };
 
+  // The solver's matrices (about 2.4 KB for double, 7 joints): the caller keeps them, so that a
+  // firmware caller's stack holds none of them (the planner keeps one inside itself).
+  struct Workspace {
+    Cholesky<Scalar, MaxN> chol, mk;
+    Matrix Hinv, N, HN, M;
+  };
+
   // mu[i] receives the multiplier of general constraint i (0 when inactive).
   [[nodiscard]] static Outcome solve(const Matrix& H, const Vector& g, const Vector& lo, const Vector& hi,
                        const Vector* a, const Scalar* b, int m, Vector& d, Scalar* mu) {
+    Workspace w;
+    return solve(H, g, lo, hi, a, b, m, d, mu, w);
+  }
+
+  [[nodiscard]] static Outcome solve(const Matrix& H, const Vector& g, const Vector& lo, const Vector& hi,
+                       const Vector* a, const Scalar* b, int m, Vector& d, Scalar* mu,
+                       Workspace& w) {
     const int n = static_cast<int>(g.size());
     const int rows = m + 2 * n;
     for (int i = 0; i < m; ++i) mu[i] = Scalar(0);
-    Cholesky<Scalar, MaxN> chol;
-    if (!chol.factor(H)) {
+    if (!w.chol.factor(H)) {
       d = Vector::Zero(n);
       return Outcome::not_positive_definite;
     }
-    const Matrix Hinv = chol.inverse();
+    w.Hinv = w.chol.inverse();
+    const Matrix& Hinv = w.Hinv;
     d = -(Hinv * g);
     int active[static_cast<std::size_t>(MaxN)];
     Scalar u[static_cast<std::size_t>(MaxN) + 1];
@@ -77,20 +91,20 @@ struct BoxQp {
         Vector r = Vector::Zero(k);
         Vector z = hp;
         if (k > 0) {
-          Matrix N(n, k);
+          Matrix& N = w.N;
+          N.resize(n, k);
           for (int i = 0; i < k; ++i) N.col(i) = normal(active[i], a, m, n);
-          const Matrix HN = Hinv * N;
-          const Matrix M = N.transpose() * HN;
+          w.HN.noalias() = Hinv * N;
+          w.M.noalias() = N.transpose() * w.HN;
           // N has independent columns, so M is positive definite; rounding can still break that
           // for a nearly dependent set, and then the step is not defined.
-          Cholesky<Scalar, MaxN> mk;
-          if (!mk.factor(M)) {
+          if (!w.mk.factor(w.M)) {
             outcome = Outcome::not_positive_definite;
             step = max_steps;
             break;
           }
-          r = mk.solve(N.transpose() * hp);
-          z = hp - HN * r;
+          r = w.mk.solve(N.transpose() * hp);
+          z = hp - w.HN * r;
         }
         // n independent active constraints span the space: no primal move is left, only a
         // change of active set (rounding could otherwise leave a tiny z and overflow the set).

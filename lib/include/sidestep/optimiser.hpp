@@ -9,7 +9,8 @@
 // - deterministic: no randomness, fixed iteration order;
 // - anytime-feasible: a point is returned only after a full-grid check says it is feasible, and
 //   the best such point over every start is kept (a feasible start is a candidate itself);
-// - allocation-free: every buffer is a fixed-capacity Eigen object on the stack.
+// - allocation-free: every buffer is a fixed-capacity Eigen object, the large ones in the
+//   caller's Workspace (the planner keeps one inside itself), so the stack holds a few vectors.
 #pragma once
 
 #include "sidestep/box_qp.hpp"
@@ -38,6 +39,20 @@ class WindowOptimiser {
     bool hit_evaluation_limit = false;
   };
 
+  static constexpr int kMaxStarts = 16;
+
+  // The optimiser's working arrays: the starting points, the two evaluations a descent compares,
+  // its metric and the QP's matrices (about 6.6 KB for double, 7 joints).
+  struct Workspace {
+    using Matrix = typename Qp::Matrix;
+    Vector starts[kMaxStarts];
+    Scalar score[kMaxStarts] = {};
+    bool finished[kMaxStarts] = {};
+    Evaluation e, trial;
+    Matrix H, H0;
+    typename Qp::Workspace qp;
+  };
+
   // Budget shared by every window of one plan.
   struct Budget {
     int evaluations_left = 0;
@@ -55,13 +70,15 @@ class WindowOptimiser {
   // promising ones (lowest objective plus violation) are then run to convergence. Local minima
   // differ by up to ~10 % here, and which basin a start is in shows after a handful of steps.
   static Result run(Problem& p, const ObstacleSet<Scalar, MaxObstacles>& obstacles,
-                    int hazard_sample, const PlannerSettings<Scalar>& s, Budget& budget) {
+                    int hazard_sample, const PlannerSettings<Scalar>& s, Budget& budget,
+                    Workspace& ws) {
     Result best;
     const int n = p.joints();
     best.rho = Vector::Zero(n);
-    Vector rho[kMaxStarts];
-    Scalar score[kMaxStarts];
-    bool finished[kMaxStarts] = {};
+    Vector* rho = ws.starts;
+    Scalar* score = ws.score;
+    bool* finished = ws.finished;
+    for (int i = 0; i < kMaxStarts; ++i) finished[i] = false;
     int zero_start = 0;
     const int count = starting_points(p, obstacles, hazard_sample, s, rho, zero_start);
     // Probes rank basins, they need not find the minimum: a sparser grid does that for less.
@@ -74,7 +91,7 @@ class WindowOptimiser {
       }
       ++budget.starts;
       p.clear_pins();
-      const Descent d = descend(p, s, budget, rho[i], best, s.probe_iterations, true);
+      const Descent d = descend(p, s, budget, ws, rho[i], best, s.probe_iterations, true);
       score[i] = d.objective + Scalar(100) * d.violation;
     }
     p.set_coarse_samples(coarse);
@@ -99,8 +116,8 @@ class WindowOptimiser {
         break;
       }
       p.clear_pins();
-      descend(p, s, budget, rho[pick], best, s.max_iterations);
-      finish(p, s, budget, rho[pick], best);
+      descend(p, s, budget, ws, rho[pick], best, s.max_iterations);
+      finish(p, s, budget, ws, rho[pick], best);
     }
     return best;
   }
@@ -109,7 +126,7 @@ class WindowOptimiser {
   // was raised) with a small first trust region, then the full-grid check. Not feasible when no
   // point it reaches passes that check.
   static Result refine(Problem& p, const PlannerSettings<Scalar>& s, Budget& budget,
-                       const Vector& from) {
+                       const Vector& from, Workspace& ws) {
     Result best;
     best.rho = from;
     if (budget.evaluations_left <= 0) {
@@ -119,8 +136,8 @@ class WindowOptimiser {
     ++budget.starts;
     p.clear_pins();
     Vector rho = from;
-    descend(p, s, budget, rho, best, s.max_iterations, true, s.rho_max / Scalar(64));
-    finish(p, s, budget, rho, best);
+    descend(p, s, budget, ws, rho, best, s.max_iterations, true, s.rho_max / Scalar(64));
+    finish(p, s, budget, ws, rho, best);
     return best;
   }
 
@@ -139,8 +156,6 @@ class WindowOptimiser {
     return (1 + s.max_repairs) * descent;
   }
 
-  static constexpr int kMaxStarts = 16;
-
  private:
   static void consider(const Problem& p, const PlannerSettings<Scalar>& s, const Vector& rho,
                        const WindowCheck<Scalar>& check, Result& best) {
@@ -156,8 +171,8 @@ class WindowOptimiser {
 
   // Full-grid check of a converged point; a violation the coarse grid missed is pinned as a
   // permanent constraint and the descent repeated, at most max_repairs times.
-  static void finish(Problem& p, const PlannerSettings<Scalar>& s, Budget& budget, Vector& rho,
-                     Result& best) {
+  static void finish(Problem& p, const PlannerSettings<Scalar>& s, Budget& budget,
+                     Workspace& ws, Vector& rho, Result& best) {
     const bool feasible_before = best.feasible;
     for (int repair = 0;; ++repair) {
       const WindowCheck<Scalar> check = p.verify(rho);
@@ -167,7 +182,7 @@ class WindowOptimiser {
         break;
       }
       if (repair >= s.max_repairs || !p.pin(check.worst_sample, check.worst_obstacle)) break;
-      descend(p, s, budget, rho, best, s.max_iterations);
+      descend(p, s, budget, ws, rho, best, s.max_iterations);
     }
     if (best.feasible && !feasible_before) ++budget.feasible_starts;
   }
@@ -186,11 +201,11 @@ class WindowOptimiser {
   // clearance constraints that bends the path around the obstacle. Stops on the step tolerance,
   // the iteration cap or the evaluation budget.
   static Descent descend(const Problem& p, const PlannerSettings<Scalar>& s, Budget& budget,
-                         Vector& rho, Result& best, int max_iterations,
+                         Workspace& ws, Vector& rho, Result& best, int max_iterations,
                          bool start_is_candidate = false, Scalar initial_radius = Scalar(-1)) {
-    using Matrix = typename Qp::Matrix;
     const int n = p.joints();
-    Evaluation e, trial;
+    Evaluation& e = ws.e;
+    Evaluation& trial = ws.trial;
     rho = p.clamp(rho);
     Descent out;
     if (!spend(budget)) return out;
@@ -201,10 +216,11 @@ class WindowOptimiser {
       ++budget.verifications;
       if (check.feasible) consider(p, s, rho, check, best);
     }
-    Matrix H = e.curvature;
+    auto& H = ws.H;
+    H = e.curvature;
     const Scalar reg = Scalar(1e-6) * (H.trace() / Scalar(n)) + Scalar(1e-12);
     H.diagonal().array() += reg;
-    const Matrix H0 = H;  // the metric to fall back to if BFGS updates ever break definiteness
+    ws.H0 = H;  // the metric to fall back to if BFGS updates ever break definiteness
     Scalar nu = Scalar(10);
     // Trust region on the step, rho units: a quarter of the box for a fresh start; a caller
     // that starts next to an answer asks for less, so the first step cannot leave its basin.
@@ -224,10 +240,11 @@ class WindowOptimiser {
       // merit line search decides whether it helps. An indefinite metric gives no step at all:
       // restart from the initial one, and give up on this descent if even that fails.
       typename Qp::Outcome qo =
-          Qp::solve(H, e.gradient, lo, hi, e.constraint_gradient, b, e.constraints, d, mu);
+          Qp::solve(H, e.gradient, lo, hi, e.constraint_gradient, b, e.constraints, d, mu, ws.qp);
       if (qo == Qp::Outcome::not_positive_definite) {
-        H = H0;
-        qo = Qp::solve(H, e.gradient, lo, hi, e.constraint_gradient, b, e.constraints, d, mu);
+        H = ws.H0;
+        qo = Qp::solve(H, e.gradient, lo, hi, e.constraint_gradient, b, e.constraints, d, mu,
+                       ws.qp);
         if (qo == Qp::Outcome::not_positive_definite) return done(e, false);
       }
       Scalar mu_max = Scalar(0);
@@ -261,7 +278,7 @@ class WindowOptimiser {
           Vector dc;
           Scalar mu_c[kMaxActiveConstraints];
           if (Qp::solve(H, e.gradient, lo, hi, e.constraint_gradient, b, e.constraints, dc,
-                        mu_c) == Qp::Outcome::not_positive_definite) {
+                        mu_c, ws.qp) == Qp::Outcome::not_positive_definite) {
             alpha *= Scalar(0.5);
             continue;
           }

@@ -7,8 +7,9 @@
 //   if (planner.plan(start, goal, 15.0f) == sidestep::Status::ok)
 //     state = planner.trajectory().sample(t);       // every tick
 //
-// All working memory is inside the object (sizeof(Planner) is the whole footprint) or on the
-// stack of plan(); nothing is allocated. plan() never returns ok for a trajectory that violates a
+// All working memory is inside the object (sizeof(Planner) is the whole footprint: the window
+// problem, the optimiser's and the QP's matrices live here, so plan() needs little stack);
+// nothing is allocated. plan() never returns ok for a trajectory that violates a
 // constraint: it checks the returned trajectory on every sample of the N-sample grid.
 #pragma once
 
@@ -217,9 +218,10 @@ class Planner {
   static constexpr int kCertificateRetries = 2;
 
   // Places windows for the hazards of traj (see place_windows) and optimises the new ones;
-  // windows already in traj stay as they are. Writes only its three arguments.
+  // windows already in traj stay as they are. Writes its three arguments and the scratch
+  // members (problem_, workspace_).
   Status place_and_optimise(TrajectoryType& traj, Placement& placement, Statistics& stats,
-                            Scalar earliest, Scalar min_start) const {
+                            Scalar earliest, Scalar min_start) {
     const int n = robot_.joints();
     const int kept = traj.window_count();
     Status st = Status::ok;
@@ -249,12 +251,13 @@ class Planner {
       all_feasible = true;
       for (int i = 0; i < placement.count; ++i) {
         const int w = kept + i;
-        Problem p;
+        Problem& p = problem_;
         window_problem(traj, w, p, settings_.coarse_samples, raise);
         // A retry starts from the answer it raises: the basin is already chosen.
         const typename Optimiser::Result r =
-            attempt == 0 ? Optimiser::run(p, obstacles_, placement.closest[i], settings_, budget)
-                         : Optimiser::refine(p, settings_, budget, traj.window(w).rho);
+            attempt == 0 ? Optimiser::run(p, obstacles_, placement.closest[i], settings_, budget,
+                                          workspace_)
+                         : Optimiser::refine(p, settings_, budget, traj.window(w).rho, workspace_);
         iteration_limit = iteration_limit || r.hit_iteration_limit;
         evaluation_limit = evaluation_limit || r.hit_evaluation_limit;
         if (r.feasible) {
@@ -299,6 +302,9 @@ class Planner {
   bool planned_ = false;      // the last plan() was ok: replan has a motion to change
   TrajectoryType candidate_;  // replan's work; becomes trajectory_ only when it is ok
   Attempt attempt_;
+  // Scratch of place_and_optimise: nothing in them outlives one call.
+  Problem problem_;
+  typename Optimiser::Workspace workspace_;
 };
 
 }  // namespace sidestep

@@ -412,24 +412,33 @@ class WindowProblem {
     upper_ = Vector::Constant(n, rho_max);
     // Keep a hair inside so rounding in q = q0 + A B cannot step over a limit.
     const Scalar shrink = Scalar(1) - Scalar(64) * std::numeric_limits<Scalar>::epsilon();
+    bool limited = false;
     for (int j = 0; j < n; ++j) {
       if (scale_[j] == Scalar(0)) {  // this joint cannot move (relative amplitude, D_j = 0)
         lower_[j] = upper_[j] = Scalar(0);
-        continue;
+      } else if (robot_->has_limits(j)) {
+        limited = true;
       }
-      if (!robot_->has_limits(j)) continue;
-      const Scalar lo = robot_->joint(j).lower, hi = robot_->joint(j).upper;
-      for (int k = first_; k <= last_; ++k) {
-        const Scalar t = grid_.time(k);
-        const Scalar b = bump(traj_->window(window_).phase(t)).value * scale_[j];
-        if (b == Scalar(0)) continue;
-        const Scalar q0 = traj_->start()[j] + traj_->delta()[j] * profile345(t / grid_.duration).value;
+    }
+    if (!limited) return;
+    // Sample by sample (one bump and one profile value each), every limited joint at once.
+    for (int k = first_; k <= last_; ++k) {
+      const Scalar t = grid_.time(k);
+      const Scalar bk = bump(traj_->window(window_).phase(t)).value;
+      if (bk == Scalar(0)) continue;
+      const Scalar sk = profile345(t / grid_.duration).value;
+      for (int j = 0; j < n; ++j) {
+        if (scale_[j] == Scalar(0) || !robot_->has_limits(j)) continue;
+        const Scalar b = bk * scale_[j];
+        const Scalar q0 = traj_->start()[j] + traj_->delta()[j] * sk;
         // lo <= q0 + b rho <= hi
-        Scalar r1 = (lo - q0) / b, r2 = (hi - q0) / b;
+        Scalar r1 = (robot_->joint(j).lower - q0) / b, r2 = (robot_->joint(j).upper - q0) / b;
         if (r1 > r2) std::swap(r1, r2);
         if (r1 * shrink > lower_[j]) lower_[j] = r1 * shrink;
         if (r2 * shrink < upper_[j]) upper_[j] = r2 * shrink;
       }
+    }
+    for (int j = 0; j < n; ++j) {
       if (lower_[j] > Scalar(0)) lower_[j] = Scalar(0);  // rho = 0 is always inside (q0 is)
       if (upper_[j] < Scalar(0)) upper_[j] = Scalar(0);
     }
