@@ -47,7 +47,7 @@ SIDESTEP_ALWAYS_INLINE void rotate_x(const Robot<Scalar, MaxJoints>& robot, int 
 // Walks the chain. visit(i, axis, point_on_axis, frame_origin_after_joint) is called per joint;
 // returns the tip. R and p end as the last frame's rotation and origin.
 template <typename Scalar, int MaxJoints, typename Visit>
-Vec3<Scalar> walk_chain(const Robot<Scalar, MaxJoints>& robot,
+SIDESTEP_ALWAYS_INLINE Vec3<Scalar> walk_chain(const Robot<Scalar, MaxJoints>& robot,
                         const JointVector<Scalar, MaxJoints>& q, Mat3<Scalar>& R, Visit&& visit) {
   Vec3<Scalar> c0(Scalar(1), Scalar(0), Scalar(0));
   Vec3<Scalar> c1(Scalar(0), Scalar(1), Scalar(0));

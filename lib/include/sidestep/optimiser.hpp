@@ -273,7 +273,7 @@ class WindowOptimiser {
           // because the curved clearance moved away from its linearisation. Re-solve with each
           // constraint's value at the trial point, i.e. c(x + d) + grad c . (d' - d) >= 0.
           for (int i = 0; i < e.constraints; ++i)
-            b[i] = -p.dip(e.sample[i], e.obstacle[i], candidate, nullptr) +
+            b[i] = -constraint_value_at(p, e, i, trial, candidate) +
                    e.constraint_gradient[i].dot(d);
           Vector dc;
           Scalar mu_c[kMaxActiveConstraints];
@@ -306,7 +306,7 @@ class WindowOptimiser {
       Vector yk = trial.gradient - e.gradient;
       for (int i = 0; i < e.constraints; ++i)
         if (mu[i] > Scalar(0))
-          yk -= mu[i] * (p.dip_gradient(e.sample[i], e.obstacle[i], candidate) -
+          yk -= mu[i] * (constraint_gradient_at(p, e, i, trial, candidate) -
                          e.constraint_gradient[i]);
       bfgs_update(H, sk, yk);
       rho = candidate;
@@ -331,6 +331,24 @@ class WindowOptimiser {
     }
     if (max_iterations >= s.max_iterations) best.hit_iteration_limit = true;
     return done(e, false);
+  }
+
+  // The gradient of e's constraint i at the trial point: the trial evaluation usually holds the
+  // same dip (same sample and obstacle) already; otherwise it is computed.
+  static Vector constraint_gradient_at(const Problem& p, const Evaluation& e, int i,
+                                       const Evaluation& trial, const Vector& at) {
+    for (int j = 0; j < trial.constraints; ++j)
+      if (trial.sample[j] == e.sample[i] && trial.obstacle[j] == e.obstacle[i])
+        return trial.constraint_gradient[j];
+    return p.dip_gradient(e.sample[i], e.obstacle[i], at);
+  }
+
+  static Scalar constraint_value_at(const Problem& p, const Evaluation& e, int i,
+                                    const Evaluation& trial, const Vector& at) {
+    for (int j = 0; j < trial.constraints; ++j)
+      if (trial.sample[j] == e.sample[i] && trial.obstacle[j] == e.obstacle[i])
+        return trial.value[j];
+    return p.dip(e.sample[i], e.obstacle[i], at, nullptr);
   }
 
   static Descent done(const Evaluation& e, bool converged) {
