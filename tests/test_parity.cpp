@@ -298,6 +298,13 @@ TEST(Parity, EverySeededScenarioPlansAndEveryOkIsFeasible) {
       ++ok;
       EXPECT_TRUE(planner->feasible()) << "seed " << r.seed << " scenario " << i;
       EXPECT_LE(planner->statistics().evaluations, planner->worst_case_evaluations());
+      // The plan's last check re-scans only what its windows changed; a full scan of the
+      // returned trajectory must give the same figures (the lengths summed in another order).
+      const PlannerD::Measurement full = planner->measure();
+      const auto& st2 = planner->statistics();
+      EXPECT_NEAR(st2.optimised_length, full.length, 1e-12 * full.length) << "scenario " << i;
+      EXPECT_EQ(st2.min_clearance, full.min_clearance) << "scenario " << i;
+      EXPECT_EQ(st2.certified_clearance, full.certified_clearance) << "scenario " << i;
     }
   }
   EXPECT_GT(ok, planned / 2);

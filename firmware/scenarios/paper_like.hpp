@@ -74,7 +74,7 @@ namespace host {
 inline constexpr sidestep::Status kStatus = sidestep::Status::ok;
 inline constexpr double kPredesignedLength = 0.532605258389126;  // m
 inline constexpr double kPredesignedMinClearance = 0.025395405126174705;  // m
-inline constexpr double kOptimisedLength = 0.581479352715632;  // m
+inline constexpr double kOptimisedLength = 0.5814793527156333;  // m
 inline constexpr double kMinClearance = 0.10000021099980382;  // m
 inline constexpr int kWindowCount = 1;
 inline constexpr int kEvaluations = 141;
@@ -92,7 +92,7 @@ inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 0.5326065421104431;  // m
 inline constexpr double kPredesignedMinClearanceFloat = 0.02539537474513054;  // m
-inline constexpr double kOptimisedLengthFloat = 0.582006573677063;  // m
+inline constexpr double kOptimisedLengthFloat = 0.5820064544677734;  // m
 inline constexpr double kMinClearanceFloat = 0.10000760853290558;  // m
 inline constexpr int kWindowCountFloat = 1;
 inline constexpr int kEvaluationsFloat = 170;

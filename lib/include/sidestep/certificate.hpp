@@ -202,8 +202,12 @@ Scalar certify_interval(const Robot<Scalar, MaxJoints>& robot,
 inline constexpr int kCertificateDepth = 4;
 
 // The scan of a whole trajectory, interval by interval. Most intervals pass far from every
-// obstacle: there the first-order bound c(t) >= min(c0, c1) - |x'|max dt / 2, with one speed
-// bound for the whole motion, already clears the target, and the interval costs nothing more.
+// obstacle: there the first-order bound c(t) >= min(c0, c1) - |x'|max dt / 2 already clears the
+// target, and the interval costs nothing more. The speed bound is the pre-designed motion's over
+// the whole motion plus, per window, its bump's over the whole window, summed over the windows
+// the interval meets: so an interval's bound depends only on the windows it meets, and a scan of
+// the trajectory before a window was added certifies the intervals outside it exactly as a scan
+// after (the planner's last check re-scans only what a new window changed).
 template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
 class TrajectoryCertifier {
  public:
@@ -212,12 +216,27 @@ class TrajectoryCertifier {
                       const ObstacleSet<Scalar, MaxObstacles>& obstacles, const Traj& traj,
                       Scalar target)
       : robot_(robot), obstacles_(obstacles), traj_(traj), reach_(joint_reach(robot)),
-        target_(target), speed_(tip_bounds(traj, reach_, Scalar(0), traj.duration()).speed) {}
+        target_(target) {
+    // |q'_j| <= |D_j| max S' / T + sum_w |A_wj| (4 / T_w) max|B'| with max|B'| = 2.
+    const int n = traj.joints();
+    const Scalar s1 = detail::max_profile_d1(Scalar(0), Scalar(1)) / traj.duration();
+    predesigned_speed_ = Scalar(0);
+    for (int j = 0; j < n; ++j) predesigned_speed_ += reach_[j] * std::abs(traj.delta()[j]) * s1;
+    for (int w = 0; w < traj.window_count(); ++w) {
+      const Window<Scalar, MaxJoints>& win = traj.window(w);
+      window_speed_[w] = Scalar(0);
+      for (int j = 0; j < n; ++j)
+        window_speed_[w] += reach_[j] * std::abs(win.amplitude[j]) * Scalar(8) / win.duration;
+    }
+  }
 
   // [t0, t1] with its ends x0, x1 and their clearances c0, c1.
   Scalar interval(Scalar t0, const Vec3<Scalar>& x0, Scalar c0, Scalar t1, const Vec3<Scalar>& x1,
                   Scalar c1) const {
-    const Scalar first_order = (c0 < c1 ? c0 : c1) - Scalar(0.5) * speed_ * (t1 - t0);
+    Scalar speed = predesigned_speed_;
+    for (int w = 0; w < traj_.window_count(); ++w)
+      if (t1 > traj_.window(w).start && t0 < traj_.window(w).end()) speed += window_speed_[w];
+    const Scalar first_order = (c0 < c1 ? c0 : c1) - Scalar(0.5) * speed * (t1 - t0);
     if (first_order >= target_) return first_order;
     return certify_interval(robot_, obstacles_, traj_, reach_, t0, x0, t1, x1, target_,
                             kCertificateDepth);
@@ -229,7 +248,8 @@ class TrajectoryCertifier {
   const Traj& traj_;
   JointVector<Scalar, MaxJoints> reach_;
   Scalar target_;
-  Scalar speed_;  // >= |x'| over the whole motion
+  Scalar predesigned_speed_ = Scalar(0);  // >= the pre-designed motion's |x'|
+  Scalar window_speed_[static_cast<std::size_t>(MaxWindows)] = {};  // >= each bump's share
 };
 
 }  // namespace sidestep

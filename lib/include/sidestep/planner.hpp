@@ -141,28 +141,9 @@ class Planner {
   };
   Measurement measure() const { return measure(trajectory_); }
   Measurement measure(const TrajectoryType& traj) const {
-    const SampleGrid<Scalar> grid{settings_.samples, traj.duration()};
-    const TrajectoryCertifier<Scalar, MaxJoints, MaxWindows, MaxObstacles> certifier(
-        robot_, obstacles_, traj, settings_.clearance);
-    Measurement m;
-    m.min_clearance = std::numeric_limits<Scalar>::infinity();
-    m.certified_clearance = std::numeric_limits<Scalar>::infinity();
-    Vec3<Scalar> prev = Vec3<Scalar>::Zero();
-    Scalar c_prev = Scalar(0);
-    for (int k = 0; k < grid.samples; ++k) {
-      const Vector q = traj.position(grid.time(k));
-      m.within_limits = m.within_limits && robot_.within_limits(q);
-      const Vec3<Scalar> x = tip_position(robot_, q);
-      const Scalar c = obstacles_.clearance(x);
-      if (k > 0) {
-        m.length += (x - prev).norm();
-        const Scalar certified = certifier.interval(grid.time(k - 1), prev, c_prev, grid.time(k), x, c);
-        if (certified < m.certified_clearance) m.certified_clearance = certified;
-      }
-      prev = x;
-      c_prev = c;
-      if (c < m.min_clearance) m.min_clearance = c;
-    }
+    const Certifier certifier(robot_, obstacles_, traj, settings_.clearance);
+    Measurement m = empty_measurement();
+    scan(traj, certifier, 0, settings_.samples, m);
     return m;
   }
   void measure(Scalar& length, Scalar& min_clearance) const {
@@ -187,6 +168,77 @@ class Planner {
   }
 
  private:
+  using Certifier = TrajectoryCertifier<Scalar, MaxJoints, MaxWindows, MaxObstacles>;
+
+  static Measurement empty_measurement() {
+    Measurement m;
+    m.min_clearance = std::numeric_limits<Scalar>::infinity();
+    m.certified_clearance = std::numeric_limits<Scalar>::infinity();
+    return m;
+  }
+
+  // Samples [k0, k1) of traj folded into m: each sample's limits and clearance, and the segment
+  // and certified interval that end at it (from sample k0 - 1, recomputed, when k0 > 0).
+  void scan(const TrajectoryType& traj, const Certifier& certifier, int k0, int k1,
+            Measurement& m) const {
+    const SampleGrid<Scalar> grid{settings_.samples, traj.duration()};
+    Vec3<Scalar> prev = Vec3<Scalar>::Zero();
+    Scalar c_prev = Scalar(0);
+    if (k0 > 0) {
+      prev = tip_position(robot_, traj.position(grid.time(k0 - 1)));
+      c_prev = obstacles_.clearance(prev);
+    }
+    for (int k = k0; k < k1; ++k) {
+      const Vector q = traj.position(grid.time(k));
+      m.within_limits = m.within_limits && robot_.within_limits(q);
+      const Vec3<Scalar> x = tip_position(robot_, q);
+      const Scalar c = obstacles_.clearance(x);
+      if (k > 0) {
+        m.length += (x - prev).norm();
+        const Scalar certified = certifier.interval(grid.time(k - 1), prev, c_prev, grid.time(k), x, c);
+        if (certified < m.certified_clearance) m.certified_clearance = certified;
+      }
+      prev = x;
+      c_prev = c;
+      if (c < m.min_clearance) m.min_clearance = c;
+    }
+  }
+
+  // The measurement of traj, which is placement's scanned trajectory plus the windows from
+  // `kept` on: the blocks those windows change (their samples, and the segments and intervals
+  // that meet them) are scanned again, the others are placement's figures. The same figures as
+  // measure(traj) (lengths summed in another order), for a fraction of the FK.
+  Measurement measure_changed(const TrajectoryType& traj, const Placement& placement,
+                              int kept) const {
+    const ScanBlocks<Scalar>& blocks = placement.blocks;
+    const SampleGrid<Scalar> grid{settings_.samples, traj.duration()};
+    bool changed[kScanBlocks] = {};
+    for (int w = kept; w < traj.window_count(); ++w) {
+      // Samples inside the window move; the segments and intervals ending at first .. last + 1
+      // meet it.
+      const int first = grid.first_after(traj.window(w).start);
+      int last = grid.last_before(traj.window(w).end()) + 1;
+      if (last > grid.samples - 1) last = grid.samples - 1;
+      for (int k = first; k <= last; k += blocks.size) changed[k / blocks.size] = true;
+      if (first <= last) changed[last / blocks.size] = true;
+    }
+    const Certifier certifier(robot_, obstacles_, traj, settings_.clearance);
+    Measurement m = empty_measurement();
+    for (int b = 0; b < blocks.count; ++b) {
+      if (changed[b]) {
+        const int k1 = (b + 1) * blocks.size;
+        scan(traj, certifier, b * blocks.size, k1 < grid.samples ? k1 : grid.samples, m);
+        continue;
+      }
+      m.length += blocks.length[b];
+      m.within_limits = m.within_limits && blocks.within_limits[b];
+      if (blocks.min_clearance[b] < m.min_clearance) m.min_clearance = blocks.min_clearance[b];
+      if (blocks.certified_clearance[b] < m.certified_clearance)
+        m.certified_clearance = blocks.certified_clearance[b];
+    }
+    return m;
+  }
+
   Status plan_impl(const Vector& start, const Vector& goal, Scalar duration) {
     const int n = robot_.joints();
     if (n < 1) return Status::invalid_joint_count;
@@ -267,8 +319,9 @@ class Planner {
         }
       }
       // The last word: the whole trajectory, every sample and, certified, every instant
-      // between them; the user's clearance and the limits.
-      m = measure(traj);
+      // between them; the user's clearance and the limits (what the new windows changed is
+      // scanned again, the rest placement has scanned on the same motion).
+      m = measure_changed(traj, placement, kept);
       const Scalar deficit = settings_.clearance - m.certified_clearance;
       if (!all_feasible || !at_samples(m) || !(deficit > Scalar(0)) ||
           attempt >= kCertificateRetries || budget.evaluations_left <= 0)

@@ -25,6 +25,21 @@ struct HazardInterval {
   int closest = 0; // sample index of t_c
 };
 
+// The scan's figures in a fixed number of blocks of consecutive samples (block b: samples
+// [b size, (b + 1) size); a segment or interval belongs to the block of its later sample), so
+// that the planner's last check re-scans only the blocks a new window changes.
+inline constexpr int kScanBlocks = 32;
+
+template <typename Scalar>
+struct ScanBlocks {
+  int size = 1;   // samples per block
+  int count = 0;  // blocks used
+  Scalar length[kScanBlocks] = {};
+  Scalar min_clearance[kScanBlocks] = {};
+  Scalar certified_clearance[kScanBlocks] = {};
+  bool within_limits[kScanBlocks] = {};
+};
+
 template <typename Scalar, int MaxWindows>
 struct WindowPlacement {
   Status status = Status::ok;
@@ -37,6 +52,7 @@ struct WindowPlacement {
   Scalar min_clearance = Scalar(0);   // of the pre-designed path
   Scalar certified_clearance = Scalar(0);  // its lower bound between the samples too
   Scalar path_length = Scalar(0);     // of the pre-designed path (it is scanned anyway)
+  ScanBlocks<Scalar> blocks;          // the same figures block by block
 };
 
 namespace detail {
@@ -88,27 +104,41 @@ WindowPlacement<Scalar, MaxWindows> place_windows(
   Scalar hazard_min = Scalar(0);
   Vec3<Scalar> prev = Vec3<Scalar>::Zero();
   Scalar c_prev = Scalar(0);
+  ScanBlocks<Scalar>& blocks = out.blocks;
+  blocks.size = (grid.samples + kScanBlocks - 1) / kScanBlocks;
+  if (blocks.size < 1) blocks.size = 1;
+  blocks.count = (grid.samples + blocks.size - 1) / blocks.size;
+  for (int b = 0; b < blocks.count; ++b) {
+    blocks.length[b] = Scalar(0);
+    blocks.min_clearance[b] = blocks.certified_clearance[b] = std::numeric_limits<Scalar>::infinity();
+    blocks.within_limits[b] = true;
+  }
   for (int k = 0; k < grid.samples; ++k) {
     const Scalar t = grid.time(k);
-    const Vec3<Scalar> x = tip_position(robot, traj.position(t));
+    const int b = k / blocks.size;
+    const JointVector<Scalar, MaxJoints> q = traj.position(t);
+    blocks.within_limits[b] = blocks.within_limits[b] && robot.within_limits(q);
+    const Vec3<Scalar> x = tip_position(robot, q);
     const Scalar sampled = obstacles.clearance(x);
     Scalar c = sampled;  // what the hazard test sees
     if (k > 0) {
-      out.path_length += (x - prev).norm();
+      const Scalar segment = (x - prev).norm();
+      out.path_length += segment;
+      blocks.length[b] += segment;
       // Only an interval whose ends both keep a needs its certificate: one with an end below
       // a is a hazard already (and certified below a: its end is).
+      Scalar certified = c_prev < sampled ? c_prev : sampled;
       if (c_prev >= a && sampled >= a) {
-        const Scalar certified = certifier.interval(grid.time(k - 1), prev, c_prev, t, x, sampled);
-        if (certified < out.certified_clearance) out.certified_clearance = certified;
+        certified = certifier.interval(grid.time(k - 1), prev, c_prev, t, x, sampled);
         if (!(certified >= a)) c = certified;
-      } else {
-        const Scalar end = c_prev < sampled ? c_prev : sampled;
-        if (end < out.certified_clearance) out.certified_clearance = end;
       }
+      if (certified < out.certified_clearance) out.certified_clearance = certified;
+      if (certified < blocks.certified_clearance[b]) blocks.certified_clearance[b] = certified;
     }
     prev = x;
     c_prev = sampled;
     if (sampled < out.min_clearance) out.min_clearance = sampled;
+    if (sampled < blocks.min_clearance[b]) blocks.min_clearance[b] = sampled;
     if (c < a) {
       // The end points themselves: no window moves them (a bad last interval still can be).
       if (k == 0 && sampled < a && out.status == Status::ok) out.status = Status::start_in_collision;
