@@ -278,7 +278,7 @@ class Planner {
     const int kept = traj.window_count();
     Status st = Status::ok;
     stats = Statistics{};
-    placement = place_windows(robot_, obstacles_, traj, settings_, earliest, min_start);
+    place_windows(robot_, obstacles_, traj, settings_, earliest, min_start, placement);
     stats.predesigned_length = placement.path_length;
     stats.predesigned_min_clearance = placement.min_clearance;
     stats.optimised_length = placement.path_length;

@@ -86,13 +86,18 @@ void window_for_hazard(const SampleGrid<Scalar>& grid, const HazardInterval<Scal
 // clearance in between (certificate.hpp) does not is a hazard too, at its later sample.
 // Replanning passes earliest > 0: a hazard sample before it cannot be helped
 // (late_detection), and no new window starts before min_start (>= earliest, after every window
-// kept); a window that would is shifted later, never earlier.
+// kept); a window that would is shifted later, never earlier. Writes `out` in place (it is
+// about 1 KB: a returned copy would sit on the caller's stack).
 template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
-WindowPlacement<Scalar, MaxWindows> place_windows(
-    const Robot<Scalar, MaxJoints>& robot, const ObstacleSet<Scalar, MaxObstacles>& obstacles,
-    const Trajectory<Scalar, MaxJoints, MaxWindows>& traj, const PlannerSettings<Scalar>& s,
-    Scalar earliest = Scalar(0), Scalar min_start = Scalar(0)) {
-  WindowPlacement<Scalar, MaxWindows> out;
+void place_windows(const Robot<Scalar, MaxJoints>& robot,
+                   const ObstacleSet<Scalar, MaxObstacles>& obstacles,
+                   const Trajectory<Scalar, MaxJoints, MaxWindows>& traj,
+                   const PlannerSettings<Scalar>& s, Scalar earliest, Scalar min_start,
+                   WindowPlacement<Scalar, MaxWindows>& out) {
+  out.status = Status::ok;  // field by field: assigning a fresh one would build it on the stack
+  out.count = 0;
+  out.hazards = 0;
+  out.path_length = Scalar(0);
   const SampleGrid<Scalar> grid{s.samples, traj.duration()};
   const Scalar a = s.clearance;
   out.min_clearance = std::numeric_limits<Scalar>::infinity();
@@ -200,7 +205,6 @@ WindowPlacement<Scalar, MaxWindows> place_windows(
     out.closest_clearance[out.count] = closest_c;
     ++out.count;
   }
-  return out;
 }
 
 }  // namespace sidestep
