@@ -42,7 +42,7 @@ class WindowOptimiser {
   static constexpr int kMaxStarts = 16;
 
   // The optimiser's working arrays: the starting points, the two evaluations a descent compares,
-  // its metric and the QP's matrices (about 6.6 KB for double, 7 joints).
+  // its metric and step, and the QP's matrices (about 7.3 KB for double, 7 joints).
   struct Workspace {
     using Matrix = typename Qp::Matrix;
     Vector starts[kMaxStarts];
@@ -51,6 +51,12 @@ class WindowOptimiser {
     Evaluation e, trial;
     Matrix H, H0;
     typename Qp::Workspace qp;
+    // The descent's step, its box, the trial point, the correction and the BFGS pair, and the
+    // multipliers: kept here rather than in descend()'s frame, the deepest on the stack.
+    Vector lo, hi, d, candidate, correction, corrected, sk, yk;
+    Scalar mu[kMaxActiveConstraints] = {};
+    Scalar b[kMaxActiveConstraints] = {};
+    Scalar mu_correction[kMaxActiveConstraints] = {};
   };
 
   // Budget shared by every window of one plan.
@@ -225,17 +231,19 @@ class WindowOptimiser {
     // Trust region on the step, rho units: a quarter of the box for a fresh start; a caller
     // that starts next to an answer asks for less, so the first step cannot leave its basin.
     Scalar radius = initial_radius > Scalar(0) ? initial_radius : s.rho_max / Scalar(4);
-    Scalar mu[kMaxActiveConstraints];
-    Scalar b[kMaxActiveConstraints];
+    Scalar* mu = ws.mu;
+    Scalar* b = ws.b;
     int flat = 0;
     // A violation of the internal target below a tenth of its margin above a is still safe.
     const Scalar slack = Scalar(0.1) * (p.target() - s.clearance);
     for (int it = 0; it < max_iterations; ++it) {
       ++budget.iterations;
-      const Vector lo = (p.lower() - rho).cwiseMax(Vector::Constant(n, -radius));
-      const Vector hi = (p.upper() - rho).cwiseMin(Vector::Constant(n, radius));
+      Vector& lo = ws.lo;
+      Vector& hi = ws.hi;
+      lo = (p.lower() - rho).cwiseMax(Vector::Constant(n, -radius));
+      hi = (p.upper() - rho).cwiseMin(Vector::Constant(n, radius));
       for (int i = 0; i < e.constraints; ++i) b[i] = -e.value[i];
-      Vector d;
+      Vector& d = ws.d;
       // infeasible / step_limit still give a box-feasible d that reduces the violation: the
       // merit line search decides whether it helps. An indefinite metric gives no step at all:
       // restart from the initial one, and give up on this descent if even that fails.
@@ -256,7 +264,7 @@ class WindowOptimiser {
       const Scalar m0 = merit(e, nu);
       Scalar alpha = Scalar(1);
       bool accepted = false;
-      Vector candidate;
+      Vector& candidate = ws.candidate;
       for (int ls = 0; ls < kLineSearch; ++ls) {
         if (!spend(budget)) {
           best.hit_evaluation_limit = true;
@@ -275,8 +283,8 @@ class WindowOptimiser {
           for (int i = 0; i < e.constraints; ++i)
             b[i] = -constraint_value_at(p, e, i, trial, candidate) +
                    e.constraint_gradient[i].dot(d);
-          Vector dc;
-          Scalar mu_c[kMaxActiveConstraints];
+          Vector& dc = ws.correction;
+          Scalar* mu_c = ws.mu_correction;
           if (Qp::solve(H, e.gradient, lo, hi, e.constraint_gradient, b, e.constraints, dc,
                         mu_c, ws.qp) == Qp::Outcome::not_positive_definite) {
             alpha *= Scalar(0.5);
@@ -286,7 +294,8 @@ class WindowOptimiser {
             best.hit_evaluation_limit = true;
             return done(e, false);
           }
-          const Vector corrected = p.clamp(rho + dc);
+          Vector& corrected = ws.corrected;
+          corrected = p.clamp(rho + dc);
           p.evaluate(corrected, trial);
           if (acceptable(p, e, trial, nu, m0, Scalar(1), slope)) {
             candidate = corrected;
@@ -302,8 +311,10 @@ class WindowOptimiser {
         continue;
       }
       // Lagrangian gradient change over the step, with the old constraints' multipliers.
-      const Vector sk = candidate - rho;
-      Vector yk = trial.gradient - e.gradient;
+      Vector& sk = ws.sk;
+      Vector& yk = ws.yk;
+      sk = candidate - rho;
+      yk = trial.gradient - e.gradient;
       for (int i = 0; i < e.constraints; ++i)
         if (mu[i] > Scalar(0))
           yk -= mu[i] * (constraint_gradient_at(p, e, i, trial, candidate) -
