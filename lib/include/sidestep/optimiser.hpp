@@ -281,7 +281,7 @@ class WindowOptimiser {
           // because the curved clearance moved away from its linearisation. Re-solve with each
           // constraint's value at the trial point, i.e. c(x + d) + grad c . (d' - d) >= 0.
           for (int i = 0; i < e.constraints; ++i)
-            b[i] = -constraint_value_at(p, e, i, trial, candidate) +
+            b[i] = -constraint_at(p, e, i, trial, candidate, nullptr) +
                    e.constraint_gradient[i].dot(d);
           Vector& dc = ws.correction;
           Scalar* mu_c = ws.mu_correction;
@@ -344,22 +344,22 @@ class WindowOptimiser {
     return done(e, false);
   }
 
-  // The gradient of e's constraint i at the trial point: the trial evaluation usually holds the
-  // same dip (same sample and obstacle) already; otherwise it is computed.
+  // e's constraint i at the trial point (value, and gradient when asked): the trial evaluation
+  // usually holds the same dip (same sample and obstacle) already; otherwise it is computed.
+  static Scalar constraint_at(const Problem& p, const Evaluation& e, int i,
+                              const Evaluation& trial, const Vector& at, Vector* gradient) {
+    for (int j = 0; j < trial.constraints; ++j)
+      if (trial.sample[j] == e.sample[i] && trial.obstacle[j] == e.obstacle[i]) {
+        if (gradient) *gradient = trial.constraint_gradient[j];
+        return trial.value[j];
+      }
+    return p.dip(e.sample[i], e.obstacle[i], at, gradient);
+  }
   static Vector constraint_gradient_at(const Problem& p, const Evaluation& e, int i,
                                        const Evaluation& trial, const Vector& at) {
-    for (int j = 0; j < trial.constraints; ++j)
-      if (trial.sample[j] == e.sample[i] && trial.obstacle[j] == e.obstacle[i])
-        return trial.constraint_gradient[j];
-    return p.dip_gradient(e.sample[i], e.obstacle[i], at);
-  }
-
-  static Scalar constraint_value_at(const Problem& p, const Evaluation& e, int i,
-                                    const Evaluation& trial, const Vector& at) {
-    for (int j = 0; j < trial.constraints; ++j)
-      if (trial.sample[j] == e.sample[i] && trial.obstacle[j] == e.obstacle[i])
-        return trial.value[j];
-    return p.dip(e.sample[i], e.obstacle[i], at, nullptr);
+    Vector g;
+    constraint_at(p, e, i, trial, at, &g);
+    return g;
   }
 
   static Descent done(const Evaluation& e, bool converged) {

@@ -219,8 +219,8 @@ class Planner {
       const int first = grid.first_after(traj.window(w).start);
       int last = grid.last_before(traj.window(w).end()) + 1;
       if (last > grid.samples - 1) last = grid.samples - 1;
-      for (int k = first; k <= last; k += blocks.size) changed[k / blocks.size] = true;
-      if (first <= last) changed[last / blocks.size] = true;
+      for (int b = first / blocks.size; first <= last && b <= last / blocks.size; ++b)
+        changed[b] = true;
     }
     const Certifier certifier(robot_, obstacles_, traj, settings_.clearance);
     Measurement m = empty_measurement();

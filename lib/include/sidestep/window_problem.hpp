@@ -323,9 +323,12 @@ class WindowProblem {
     e.curvature.noalias() += side.transpose() * side / len;
   }
 
+  // The coarse grid is every window sample (short windows, small N, or asked for).
+  bool full_grid() const { return coarse_ == last_ - first_ + 1; }
+
   // Full-grid index of coarse sample i (0 and coarse_ - 1 are the window's end samples).
   int coarse_index(int i) const {
-    if (coarse_ == last_ - first_ + 1) return first_ + i;
+    if (full_grid()) return first_ + i;
     return first_ + static_cast<int>(std::lround(Scalar(i) * spacing_));
   }
 
@@ -334,7 +337,7 @@ class WindowProblem {
   // sample at most, so the even-spacing vertex is close enough to aim the dip model).
   int refine(const Candidates& cand, int i) const {
     const int k = cand.sample[i];
-    if (coarse_ == last_ - first_ + 1) return k;
+    if (full_grid()) return k;
     Scalar shift = Scalar(0);
     const Scalar l = cand.left[i], c = cand.c[i], r = cand.right[i];
     if (std::isfinite(l) && std::isfinite(r)) {
@@ -362,7 +365,7 @@ class WindowProblem {
   // aims within a few samples of it, and the dip model (three neighbouring samples) only
   // follows the minimum when it brackets it. Walks downhill, at most about one coarse spacing.
   int settle(int k, int m, const Vector& rho) const {
-    if (coarse_ == last_ - first_ + 1) return k;
+    if (full_grid()) return k;
     Scalar ck = distance_at(k, m, rho);
     int dir = 0;
     Scalar cn = Scalar(0);
