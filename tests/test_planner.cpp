@@ -70,6 +70,40 @@ TEST(WindowProblem, GradientsMatchFiniteDifferences) {
   }
 }
 
+// The window problem moves one window's amplitudes on top of the trajectory's own terms: its tip
+// points are the trajectory's, bit for bit, at any rho (both amplitude conventions), and its
+// full-grid check measures the same least clearance as a scan of that trajectory.
+TEST(WindowProblem, TipPointsAreTheTrajectorysBitForBit) {
+  const PaperLike s;
+  for (Amplitude mode : {Amplitude::relative, Amplitude::absolute}) {
+    PlannerSettings<double> settings;
+    settings.amplitude = mode;
+    PlannerD planner;
+    ASSERT_EQ(planner.configure(melfa_rv1a<double, J>(), settings), Status::ok);
+    ASSERT_EQ(planner.obstacles().add(s.sphere()), Status::ok);
+    ASSERT_EQ(planner.plan(s.start, s.goal, s.duration), Status::ok);
+    ASSERT_GE(planner.trajectory().window_count(), 1);
+    ProblemD p;
+    planner.window_problem(0, p);
+    const SampleGrid<double> grid{settings.samples, s.duration};
+    Rng rng(67);
+    for (int trial = 0; trial < 4; ++trial) {
+      const Vec rho = p.clamp(rng.vector(6, -0.3, 0.3));
+      TrajD traj = planner.trajectory();
+      traj.set_rho(0, rho);
+      double least = std::numeric_limits<double>::infinity();
+      for (int k = p.first_sample(); k <= p.last_sample(); ++k) {
+        Vec3<double> x;
+        p.tip_at(k, rho, x, nullptr);
+        const Vec3<double> expected = tip_position(planner.robot(), traj.position(grid.time(k)));
+        ASSERT_EQ(x, expected) << to_string(mode) << " sample " << k;
+        least = std::min(least, planner.obstacles().clearance(x));
+      }
+      EXPECT_EQ(p.verify(rho).min_clearance, least);
+    }
+  }
+}
+
 // A planar-ish check of placement: a straight pre-designed sweep past one sphere.
 TEST(WindowPlacement, CentredOnEntryMergedAndEndPoints) {
   const PaperLike s;

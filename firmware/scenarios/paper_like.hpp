@@ -72,7 +72,7 @@ inline constexpr double kJointMotionWeight = 0.001;  // lambda (m/rad^2)
 // over the same grid. The *Float figures come from Planner<float> on the host.
 namespace host {
 inline constexpr sidestep::Status kStatus = sidestep::Status::ok;
-inline constexpr double kPredesignedLength = 0.532605258389126;  // m
+inline constexpr double kPredesignedLength = 0.5326052583891253;  // m
 inline constexpr double kPredesignedMinClearance = 0.025395405126174705;  // m
 inline constexpr double kOptimisedLength = 0.5814793527156333;  // m
 inline constexpr double kMinClearance = 0.10000021099980382;  // m
@@ -90,9 +90,9 @@ inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
     {4.926, 5.148, {0.061262274950001964, 0.019434503565288613, -0.7624879885275674, -0.2880521190977475, 0.8612542304229699, -4.320144281567094e-06}},
 };
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
-inline constexpr double kPredesignedLengthFloat = 0.5326065421104431;  // m
+inline constexpr double kPredesignedLengthFloat = 0.532606303691864;  // m
 inline constexpr double kPredesignedMinClearanceFloat = 0.02539537474513054;  // m
-inline constexpr double kOptimisedLengthFloat = 0.5820064544677734;  // m
+inline constexpr double kOptimisedLengthFloat = 0.5820056796073914;  // m
 inline constexpr double kMinClearanceFloat = 0.10000760853290558;  // m
 inline constexpr int kWindowCountFloat = 1;
 inline constexpr int kEvaluationsFloat = 170;

@@ -236,8 +236,11 @@ class TrajectoryCertifier {
     Scalar speed = predesigned_speed_;
     for (int w = 0; w < traj_.window_count(); ++w)
       if (t1 > traj_.window(w).start && t0 < traj_.window(w).end()) speed += window_speed_[w];
-    const Scalar first_order = (c0 < c1 ? c0 : c1) - Scalar(0.5) * speed * (t1 - t0);
-    if (first_order >= target_) return first_order;
+    const Scalar ends = c0 < c1 ? c0 : c1;
+    const Scalar first_order = ends - Scalar(0.5) * speed * (t1 - t0);
+    // An end below the target fails the interval whatever the bound: the first-order one is a
+    // true lower bound too, and costs nothing more.
+    if (first_order >= target_ || !(ends >= target_)) return first_order;
     return certify_interval(robot_, obstacles_, traj_, reach_, t0, x0, t1, x1, target_,
                             kCertificateDepth);
   }

@@ -178,30 +178,18 @@ class Planner {
   }
 
   // Samples [k0, k1) of traj folded into m: each sample's limits and clearance, and the segment
-  // and certified interval that end at it (from sample k0 - 1, recomputed, when k0 > 0).
+  // and certified interval that end at it.
   void scan(const TrajectoryType& traj, const Certifier& certifier, int k0, int k1,
             Measurement& m) const {
     const SampleGrid<Scalar> grid{settings_.samples, traj.duration()};
-    Vec3<Scalar> prev = Vec3<Scalar>::Zero();
-    Scalar c_prev = Scalar(0);
-    if (k0 > 0) {
-      prev = tip_position(robot_, traj.position(grid.time(k0 - 1)));
-      c_prev = obstacles_.clearance(prev);
-    }
-    for (int k = k0; k < k1; ++k) {
-      const Vector q = traj.position(grid.time(k));
-      m.within_limits = m.within_limits && robot_.within_limits(q);
-      const Vec3<Scalar> x = tip_position(robot_, q);
-      const Scalar c = obstacles_.clearance(x);
-      if (k > 0) {
-        m.length += (x - prev).norm();
-        const Scalar certified = certifier.interval(grid.time(k - 1), prev, c_prev, grid.time(k), x, c);
-        if (certified < m.certified_clearance) m.certified_clearance = certified;
+    scan_grid(robot_, obstacles_, traj, certifier, grid, k0, k1, [&m](const GridPoint<Scalar>& p) {
+      m.within_limits = m.within_limits && p.within_limits;
+      if (p.has_interval) {
+        m.length += p.segment;
+        if (p.certified < m.certified_clearance) m.certified_clearance = p.certified;
       }
-      prev = x;
-      c_prev = c;
-      if (c < m.min_clearance) m.min_clearance = c;
-    }
+      if (p.clearance < m.min_clearance) m.min_clearance = p.clearance;
+    });
   }
 
   // The measurement of traj, which is placement's scanned trajectory plus the windows from

@@ -124,7 +124,7 @@ class Trajectory {
     }
     // One pass per joint, scale factors formed once: this runs every servo tick.
     const Scalar inv_t = Scalar(1) / duration_;
-    const ShapeValue<Scalar> s = profile345(t * inv_t);
+    const ShapeValue<Scalar> s = profile345(t / duration_);  // tau as predesigned() forms it
     const Scalar s1 = s.d1 * inv_t, s2 = s.d2 * inv_t * inv_t, s3 = s.d3 * inv_t * inv_t * inv_t;
     const int n = joints();
     out.q.resize(n);
@@ -159,13 +159,22 @@ class Trajectory {
   Vector position(Scalar t) const {
     if (!(t > Scalar(0))) return start_;
     if (t >= duration_) return goal_;
-    Vector q = start_ + delta_ * profile345(t * (Scalar(1) / duration_)).value;
+    Vector q = predesigned(t);
     for (int w = 0; w < window_count_; ++w) {
       const Scalar u = windows_[w].phase(t);
       if (u > Scalar(0) && u < Scalar(4)) q += windows_[w].amplitude * bump(u).value;
     }
     return q;
   }
+
+  // The two terms of q(t), for code that moves one window's amplitudes and keeps the rest (the
+  // window problem): q(t) = predesigned(t) + sum_w A_w window_shape(w, t), bit for bit as
+  // position() forms it. predesigned: qI + D S(t / T), for 0 < t < T.
+  Vector predesigned(Scalar t) const {
+    return start_ + delta_ * profile345(t / duration_).value;
+  }
+  // B(u_w(t)): 0 outside window w.
+  Scalar window_shape(int w, Scalar t) const { return bump(windows_[w].phase(t)).value; }
 
   int joints() const { return static_cast<int>(start_.size()); }
   int window_count() const { return window_count_; }

@@ -135,11 +135,10 @@ class WindowProblem {
   // Tip position and d tip / d rho (3 x n) at full-grid sample k for amplitudes rho.
   void tip_at(int k, const Vector& rho, Vec3<Scalar>& x, PositionJacobian<Scalar, MaxJoints>* G,
               Scalar* bump_out = nullptr) const {
+    // Only window w moves sample k (windows do not overlap); its amplitude A_w = scale rho.
     const Scalar t = grid_.time(k);
-    const Window<Scalar, MaxJoints>& win = traj_->window(window_);
-    const Scalar b = bump(win.phase(t)).value;
-    const Vector q = traj_->start() + traj_->delta() * profile345(t / grid_.duration).value +
-                     scale_.cwiseProduct(rho) * b;
+    const Scalar b = traj_->window_shape(window_, t);
+    const Vector q = traj_->predesigned(t) + scale_.cwiseProduct(rho) * b;
     if (bump_out) *bump_out = b;
     if (G == nullptr) {
       x = tip_position(*robot_, q);
@@ -258,19 +257,15 @@ class WindowProblem {
   WindowCheck<Scalar> verify(const Vector& rho) const {
     WindowCheck<Scalar> out;
     out.min_clearance = std::numeric_limits<Scalar>::infinity();
-    Vec3<Scalar> prev = before_, x;
-    for (int k = first_; k <= last_; ++k) {
-      tip_at(k, rho, x, nullptr);
-      out.length += (x - prev).norm();
-      prev = x;
-      const ClearanceValue<Scalar> c = obstacles_->clearance_gradient(x);
-      if (c.distance < out.min_clearance) {
-        out.min_clearance = c.distance;
-        out.worst_sample = k;
-        out.worst_obstacle = c.obstacle;
-      }
-    }
-    out.length += (after_ - prev).norm();
+    out.length = polyline(rho, last_ - first_ + 1, [this](int i) { return first_ + i; },
+                          [this, &out](int k, const Vec3<Scalar>& x) {
+                            const ClearanceValue<Scalar> c = obstacles_->clearance_gradient(x);
+                            if (c.distance < out.min_clearance) {
+                              out.min_clearance = c.distance;
+                              out.worst_sample = k;
+                              out.worst_obstacle = c.obstacle;
+                            }
+                          });
     out.feasible = !(out.min_clearance < clearance_) && within_box(rho);
     return out;
   }
@@ -397,15 +392,27 @@ class WindowProblem {
     e.value[i] = dip(k, m, rho, &e.constraint_gradient[i]);
   }
 
-  Scalar coarse_length(const Vector& rho) const {
+  // The window's tip polyline at rho: from the fixed point before the window through samples
+  // index(0) .. index(count - 1) to the fixed point after it. Returns its length; visit(k, x)
+  // sees each sample's point. (evaluate() walks the coarse samples itself: it needs the
+  // Jacobians too.)
+  template <typename Index, typename Visit>
+  Scalar polyline(const Vector& rho, int count, Index index, Visit visit) const {
     Scalar length = Scalar(0);
     Vec3<Scalar> prev = before_, x;
-    for (int i = 0; i < coarse_; ++i) {
-      tip_at(coarse_index(i), rho, x, nullptr);
+    for (int i = 0; i < count; ++i) {
+      const int k = index(i);
+      tip_at(k, rho, x, nullptr);
       length += (x - prev).norm();
       prev = x;
+      visit(k, x);
     }
     return length + (after_ - prev).norm();
+  }
+
+  Scalar coarse_length(const Vector& rho) const {
+    return polyline(rho, coarse_, [this](int i) { return coarse_index(i); },
+                    [](int, const Vec3<Scalar>&) {});
   }
 
   // The exact box from |rho| <= rho_max and the joint limits at every window sample.
@@ -427,15 +434,14 @@ class WindowProblem {
     // Sample by sample (one bump and one profile value each), every limited joint at once.
     for (int k = first_; k <= last_; ++k) {
       const Scalar t = grid_.time(k);
-      const Scalar bk = bump(traj_->window(window_).phase(t)).value;
+      const Scalar bk = traj_->window_shape(window_, t);
       if (bk == Scalar(0)) continue;
-      const Scalar sk = profile345(t / grid_.duration).value;
+      const Vector q0 = traj_->predesigned(t);
       for (int j = 0; j < n; ++j) {
         if (scale_[j] == Scalar(0) || !robot_->has_limits(j)) continue;
         const Scalar b = bk * scale_[j];
-        const Scalar q0 = traj_->start()[j] + traj_->delta()[j] * sk;
         // lo <= q0 + b rho <= hi
-        Scalar r1 = (robot_->joint(j).lower - q0) / b, r2 = (robot_->joint(j).upper - q0) / b;
+        Scalar r1 = (robot_->joint(j).lower - q0[j]) / b, r2 = (robot_->joint(j).upper - q0[j]) / b;
         if (r1 > r2) std::swap(r1, r2);
         if (r1 * shrink > lower_[j]) lower_[j] = r1 * shrink;
         if (r2 * shrink < upper_[j]) upper_[j] = r2 * shrink;

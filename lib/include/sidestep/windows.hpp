@@ -9,10 +9,7 @@
 // makes the problem infeasible: no window moves q(0) or q(T).
 #pragma once
 
-#include "sidestep/certificate.hpp"
-#include "sidestep/kinematics.hpp"
-#include "sidestep/obstacles.hpp"
-#include "sidestep/sample_grid.hpp"
+#include "sidestep/grid_scan.hpp"
 #include "sidestep/settings.hpp"
 #include "sidestep/trajectory.hpp"
 
@@ -79,6 +76,53 @@ void window_for_hazard(const SampleGrid<Scalar>& grid, const HazardInterval<Scal
   if (start + duration > T) start = T - duration;
 }
 
+// The window for a hazard that has just ended, shifted to start at or after min_start and merged
+// with the windows before it that it would overlap.
+template <typename Scalar, int MaxWindows>
+void place_for_hazard(const SampleGrid<Scalar>& grid, const HazardInterval<Scalar>& h,
+                      Scalar hazard_min, const PlannerSettings<Scalar>& s, Scalar earliest,
+                      Scalar min_start, WindowPlacement<Scalar, MaxWindows>& out) {
+  ++out.hazards;
+  Scalar ws = Scalar(0), wd = Scalar(0);
+  window_for_hazard(grid, h, s, ws, wd);
+  if (ws < min_start) {
+    ws = min_start;
+    if (ws + wd > grid.duration) {
+      wd = grid.duration - ws;  // what is left of the motion
+      if (!(wd > Scalar(0)) && out.status == Status::ok) out.status = Status::late_detection;
+    }
+  }
+  // Every hazard sample must lie inside its window, or no amplitude can fix it.
+  if ((grid.time(h.first) <= ws || grid.time(h.last) >= ws + wd) && earliest > Scalar(0) &&
+      out.status == Status::ok)
+    out.status = Status::late_detection;
+  // Merge with the previous window when they would overlap (hazards come in time order, so
+  // only the last window can overlap; a merge can grow it into the one before, so repeat).
+  int closest = h.closest;
+  Scalar closest_c = hazard_min;
+  while (out.count > 0 && ws <= out.start[out.count - 1] + out.duration[out.count - 1]) {
+    const int i = out.count - 1;
+    if (out.closest_clearance[i] < closest_c) {
+      closest_c = out.closest_clearance[i];
+      closest = out.closest[i];
+    }
+    const Scalar end = ws + wd > out.start[i] + out.duration[i] ? ws + wd
+                                                                  : out.start[i] + out.duration[i];
+    ws = ws < out.start[i] ? ws : out.start[i];
+    wd = end - ws;
+    --out.count;
+  }
+  if (out.count >= MaxWindows) {
+    if (out.status == Status::ok) out.status = Status::capacity_exceeded;
+    return;
+  }
+  out.start[out.count] = ws;
+  out.duration[out.count] = wd;
+  out.closest[out.count] = closest;
+  out.closest_clearance[out.count] = closest_c;
+  ++out.count;
+}
+
 }  // namespace detail
 
 // Scans the motion of traj as it stands (with the windows it already has) and places windows
@@ -107,8 +151,6 @@ void place_windows(const Robot<Scalar, MaxJoints>& robot,
   HazardInterval<Scalar> h;
   bool in_hazard = false;
   Scalar hazard_min = Scalar(0);
-  Vec3<Scalar> prev = Vec3<Scalar>::Zero();
-  Scalar c_prev = Scalar(0);
   ScanBlocks<Scalar>& blocks = out.blocks;
   blocks.size = (grid.samples + kScanBlocks - 1) / kScanBlocks;
   if (blocks.size < 1) blocks.size = 1;
@@ -118,38 +160,28 @@ void place_windows(const Robot<Scalar, MaxJoints>& robot,
     blocks.min_clearance[b] = blocks.certified_clearance[b] = std::numeric_limits<Scalar>::infinity();
     blocks.within_limits[b] = true;
   }
-  for (int k = 0; k < grid.samples; ++k) {
-    const Scalar t = grid.time(k);
+  scan_grid(robot, obstacles, traj, certifier, grid, 0, grid.samples, [&](const GridPoint<Scalar>& p) {
+    const int k = p.k;
     const int b = k / blocks.size;
-    const JointVector<Scalar, MaxJoints> q = traj.position(t);
-    blocks.within_limits[b] = blocks.within_limits[b] && robot.within_limits(q);
-    const Vec3<Scalar> x = tip_position(robot, q);
-    const Scalar sampled = obstacles.clearance(x);
-    Scalar c = sampled;  // what the hazard test sees
-    if (k > 0) {
-      const Scalar segment = (x - prev).norm();
-      out.path_length += segment;
-      blocks.length[b] += segment;
-      // Only an interval whose ends both keep a needs its certificate: one with an end below
-      // a is a hazard already (and certified below a: its end is).
-      Scalar certified = c_prev < sampled ? c_prev : sampled;
-      if (c_prev >= a && sampled >= a) {
-        certified = certifier.interval(grid.time(k - 1), prev, c_prev, t, x, sampled);
-        if (!(certified >= a)) c = certified;
-      }
-      if (certified < out.certified_clearance) out.certified_clearance = certified;
-      if (certified < blocks.certified_clearance[b]) blocks.certified_clearance[b] = certified;
+    blocks.within_limits[b] = blocks.within_limits[b] && p.within_limits;
+    Scalar c = p.clearance;  // what the hazard test sees
+    if (p.has_interval) {
+      out.path_length += p.segment;
+      blocks.length[b] += p.segment;
+      // An interval whose ends keep a but whose certificate does not is a hazard at its later
+      // sample (one with an end below a is a hazard at that end already).
+      if (p.previous_clearance >= a && p.clearance >= a && !(p.certified >= a)) c = p.certified;
+      if (p.certified < out.certified_clearance) out.certified_clearance = p.certified;
+      if (p.certified < blocks.certified_clearance[b]) blocks.certified_clearance[b] = p.certified;
     }
-    prev = x;
-    c_prev = sampled;
-    if (sampled < out.min_clearance) out.min_clearance = sampled;
-    if (sampled < blocks.min_clearance[b]) blocks.min_clearance[b] = sampled;
+    if (p.clearance < out.min_clearance) out.min_clearance = p.clearance;
+    if (p.clearance < blocks.min_clearance[b]) blocks.min_clearance[b] = p.clearance;
     if (c < a) {
       // The end points themselves: no window moves them (a bad last interval still can be).
-      if (k == 0 && sampled < a && out.status == Status::ok) out.status = Status::start_in_collision;
-      if (k == grid.samples - 1 && sampled < a && out.status == Status::ok)
+      if (k == 0 && p.clearance < a && out.status == Status::ok) out.status = Status::start_in_collision;
+      if (k == grid.samples - 1 && p.clearance < a && out.status == Status::ok)
         out.status = Status::goal_in_collision;
-      if (earliest > Scalar(0) && t < earliest && out.status == Status::ok)
+      if (earliest > Scalar(0) && p.t < earliest && out.status == Status::ok)
         out.status = Status::late_detection;
       if (!in_hazard) {
         in_hazard = true;
@@ -162,49 +194,11 @@ void place_windows(const Robot<Scalar, MaxJoints>& robot,
       }
       h.last = k;
     }
-    const bool hazard_ends = in_hazard && (!(c < a) || k == grid.samples - 1);
-    if (!hazard_ends) continue;
-    in_hazard = false;
-    ++out.hazards;
-    Scalar ws = Scalar(0), wd = Scalar(0);
-    detail::window_for_hazard(grid, h, s, ws, wd);
-    if (ws < min_start) {
-      ws = min_start;
-      if (ws + wd > grid.duration) {
-        wd = grid.duration - ws;  // what is left of the motion
-        if (!(wd > Scalar(0)) && out.status == Status::ok) out.status = Status::late_detection;
-      }
+    if (in_hazard && (!(c < a) || k == grid.samples - 1)) {
+      in_hazard = false;
+      detail::place_for_hazard(grid, h, hazard_min, s, earliest, min_start, out);
     }
-    // Every hazard sample must lie inside its window, or no amplitude can fix it.
-    if ((grid.time(h.first) <= ws || grid.time(h.last) >= ws + wd) && earliest > Scalar(0) &&
-        out.status == Status::ok)
-      out.status = Status::late_detection;
-    // Merge with the previous window when they would overlap (hazards come in time order, so
-    // only the last window can overlap; a merge can grow it into the one before, so repeat).
-    int closest = h.closest;
-    Scalar closest_c = hazard_min;
-    while (out.count > 0 && ws <= out.start[out.count - 1] + out.duration[out.count - 1]) {
-      const int i = out.count - 1;
-      if (out.closest_clearance[i] < closest_c) {
-        closest_c = out.closest_clearance[i];
-        closest = out.closest[i];
-      }
-      const Scalar end = ws + wd > out.start[i] + out.duration[i] ? ws + wd
-                                                                    : out.start[i] + out.duration[i];
-      ws = ws < out.start[i] ? ws : out.start[i];
-      wd = end - ws;
-      --out.count;
-    }
-    if (out.count >= MaxWindows) {
-      if (out.status == Status::ok) out.status = Status::capacity_exceeded;
-      continue;
-    }
-    out.start[out.count] = ws;
-    out.duration[out.count] = wd;
-    out.closest[out.count] = closest;
-    out.closest_clearance[out.count] = closest_c;
-    ++out.count;
-  }
+  });
 }
 
 }  // namespace sidestep

@@ -1,0 +1,68 @@
+// The scan of a trajectory on the N-sample grid (docs/algorithm.md sections 6, 7 and 11).
+//
+// At each sample: the tip point, its clearance and the joint-limit check; for the interval that
+// ends there: its segment length and its certified clearance (certificate.hpp). Window placement,
+// the planner's last check and measure() all read the motion through this one loop and fold
+// what each needs, so the three agree sample for sample on the same trajectory.
+#pragma once
+
+#include <utility>
+
+#include "sidestep/certificate.hpp"
+#include "sidestep/kinematics.hpp"
+#include "sidestep/obstacles.hpp"
+#include "sidestep/sample_grid.hpp"
+#include "sidestep/trajectory.hpp"
+
+namespace sidestep {
+
+template <typename Scalar>
+struct GridPoint {
+  int k = 0;                                // sample index
+  Scalar t = Scalar(0);                     // t_k
+  Vec3<Scalar> x = Vec3<Scalar>::Zero();    // tip point
+  Scalar clearance = Scalar(0);             // of the tip at t_k
+  bool within_limits = true;                // q(t_k) keeps the joint limits
+  // The interval [t_{k-1}, t_k]; none at sample 0.
+  bool has_interval = false;
+  Scalar segment = Scalar(0);               // |x_k - x_{k-1}|
+  Scalar previous_clearance = Scalar(0);    // at t_{k-1}
+  Scalar certified = Scalar(0);             // <= the clearance at every instant of the interval
+};
+
+// Visits samples [k0, k1) of traj in order; the interval ending at k0 is included when k0 > 0
+// (sample k0 - 1 is evaluated again for it). visit(const GridPoint&) folds each one.
+template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles, typename Visit>
+void scan_grid(const Robot<Scalar, MaxJoints>& robot,
+               const ObstacleSet<Scalar, MaxObstacles>& obstacles,
+               const Trajectory<Scalar, MaxJoints, MaxWindows>& traj,
+               const TrajectoryCertifier<Scalar, MaxJoints, MaxWindows, MaxObstacles>& certifier,
+               const SampleGrid<Scalar>& grid, int k0, int k1, Visit&& visit) {
+  GridPoint<Scalar> p;
+  if (k0 > 0) {
+    p.k = k0 - 1;
+    p.t = grid.time(k0 - 1);
+    p.x = tip_position(robot, traj.position(p.t));
+    p.clearance = obstacles.clearance(p.x);
+  }
+  for (int k = k0; k < k1; ++k) {
+    const Scalar t = grid.time(k);
+    const JointVector<Scalar, MaxJoints> q = traj.position(t);
+    const Vec3<Scalar> x = tip_position(robot, q);
+    const Scalar c = obstacles.clearance(x);
+    p.has_interval = k > 0;
+    if (p.has_interval) {
+      p.segment = (x - p.x).norm();
+      p.previous_clearance = p.clearance;
+      p.certified = certifier.interval(p.t, p.x, p.clearance, t, x, c);
+    }
+    p.k = k;
+    p.t = t;
+    p.x = x;
+    p.clearance = c;
+    p.within_limits = robot.within_limits(q);
+    visit(std::as_const(p));
+  }
+}
+
+}  // namespace sidestep
