@@ -51,7 +51,7 @@ TEST(WindowProblem, GradientsMatchFiniteDifferences) {
         // three samples): its gradient against differences of the dip value itself, and the
         // dip against the plain distance at its samples (the vertex is never above them).
         for (int i = 0; i < e.constraints; ++i) {
-          const int k = e.sample[i], m = e.obstacle[i];
+          const int k = e.site[i].sample, m = e.site[i].obstacle;
           const double fd = (p.dip(k, m, rp, nullptr) - p.dip(k, m, rm, nullptr)) / (2 * h);
           EXPECT_NEAR(e.constraint_gradient[i][j], fd, 1e-6) << "constraint " << i;
           EXPECT_NEAR(p.dip_gradient(k, m, rho)[j], e.constraint_gradient[i][j], 1e-12);
@@ -112,8 +112,8 @@ TEST(WindowPlacement, CentredOnEntryMergedAndEndPoints) {
   const auto& P = planner.placement();
   // Reference block of paper_like.json: one window, start 4.926 s, 5.148 s long.
   ASSERT_EQ(P.count, 1);
-  EXPECT_NEAR(P.start[0], 4.926, 1e-9);
-  EXPECT_NEAR(P.duration[0], 5.148, 1e-9);
+  EXPECT_NEAR(P.window[0].start, 4.926, 1e-9);
+  EXPECT_NEAR(P.window[0].duration, 5.148, 1e-9);
   EXPECT_NEAR(P.min_clearance, 0.025395, 1e-6);
 
   // on_entry: starts at the hazard's first sample and lasts T_w.
@@ -125,9 +125,9 @@ TEST(WindowPlacement, CentredOnEntryMergedAndEndPoints) {
   // Only the placement is checked here (the paper's 4 s window does not solve paper_like).
   (void)entry.plan(s.start, s.goal, s.duration);
   ASSERT_EQ(entry.placement().count, 1);
-  EXPECT_NEAR(entry.placement().duration[0], 4.0, 1e-12);
+  EXPECT_NEAR(entry.placement().window[0].duration, 4.0, 1e-12);
   // Centred duration is 1.2 (t_e - t_s) = 5.148, so t_s = t_c - ...; on_entry starts at t_s < t_c.
-  EXPECT_LT(entry.placement().start[0], P.start[0] + P.duration[0] / 2);
+  EXPECT_LT(entry.placement().window[0].start, P.window[0].start + P.window[0].duration / 2);
 
   // A second sphere next to the first: overlapping windows merge into one that covers both.
   PlannerD two = make_paper_planner(s);
@@ -138,8 +138,8 @@ TEST(WindowPlacement, CentredOnEntryMergedAndEndPoints) {
   (void)two.plan(s.start, s.goal, s.duration);  // the placement is what is checked
   ASSERT_EQ(two.placement().hazards, 2);
   ASSERT_EQ(two.placement().count, 1);
-  EXPECT_LE(two.placement().start[0], P.start[0] + 1e-12);
-  EXPECT_GT(two.placement().start[0] + two.placement().duration[0], 12.0);
+  EXPECT_LE(two.placement().window[0].start, P.window[0].start + 1e-12);
+  EXPECT_GT(two.placement().window[0].start + two.placement().window[0].duration, 12.0);
 
   // An obstacle at the start tip: no window can help.
   PlannerD blocked = make_paper_planner(s);

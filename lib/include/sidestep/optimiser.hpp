@@ -204,14 +204,15 @@ class WindowOptimiser {
   // SQP descent from rho (updated in place). The metric starts as the Gauss-Newton curvature of
   // the path length and is then refined by damped BFGS updates of the Lagrangian's Hessian
   // (Powell's damping keeps it positive definite), which brings in the curvature of the
-  // clearance constraints that bends the path around the obstacle. Stops on the step tolerance,
-  // the iteration cap or the evaluation budget.
+  // clearance constraints that bends the path around the obstacle. Each iteration: the QP step
+  // (step_qp), a line search on the merit with one second-order correction (line_search), the
+  // metric update (update_metric) and the trust region's (next_radius). Stops on the step
+  // tolerance, the iteration cap or the evaluation budget.
   static Descent descend(const Problem& p, const PlannerSettings<Scalar>& s, Budget& budget,
                          Workspace& ws, Vector& rho, Result& best, int max_iterations,
                          bool start_is_candidate = false, Scalar initial_radius = Scalar(-1)) {
     const int n = p.joints();
     Evaluation& e = ws.e;
-    Evaluation& trial = ws.trial;
     rho = p.clamp(rho);
     Descent out;
     if (!spend(budget)) return out;
@@ -222,107 +223,42 @@ class WindowOptimiser {
       ++budget.verifications;
       if (check.feasible) consider(p, s, rho, check, best);
     }
-    auto& H = ws.H;
-    H = e.curvature;
-    const Scalar reg = Scalar(1e-6) * (H.trace() / Scalar(n)) + Scalar(1e-12);
-    H.diagonal().array() += reg;
-    ws.H0 = H;  // the metric to fall back to if BFGS updates ever break definiteness
+    ws.H = e.curvature;
+    const Scalar reg = Scalar(1e-6) * (ws.H.trace() / Scalar(n)) + Scalar(1e-12);
+    ws.H.diagonal().array() += reg;
+    ws.H0 = ws.H;  // the metric to fall back to if BFGS updates ever break definiteness
     Scalar nu = Scalar(10);
     // Trust region on the step, rho units: a quarter of the box for a fresh start; a caller
     // that starts next to an answer asks for less, so the first step cannot leave its basin.
     Scalar radius = initial_radius > Scalar(0) ? initial_radius : s.rho_max / Scalar(4);
-    Scalar* mu = ws.mu;
-    Scalar* b = ws.b;
     int flat = 0;
     // A violation of the internal target below a tenth of its margin above a is still safe.
     const Scalar slack = Scalar(0.1) * (p.target() - s.clearance);
     for (int it = 0; it < max_iterations; ++it) {
       ++budget.iterations;
-      Vector& lo = ws.lo;
-      Vector& hi = ws.hi;
-      lo = (p.lower() - rho).cwiseMax(Vector::Constant(n, -radius));
-      hi = (p.upper() - rho).cwiseMin(Vector::Constant(n, radius));
-      for (int i = 0; i < e.constraints; ++i) b[i] = -e.value[i];
-      Vector& d = ws.d;
-      // infeasible / step_limit still give a box-feasible d that reduces the violation: the
-      // merit line search decides whether it helps. An indefinite metric gives no step at all:
-      // restart from the initial one, and give up on this descent if even that fails.
-      typename Qp::Outcome qo =
-          Qp::solve(H, e.gradient, lo, hi, e.constraint_gradient, b, e.constraints, d, mu, ws.qp);
-      if (qo == Qp::Outcome::not_positive_definite) {
-        H = ws.H0;
-        qo = Qp::solve(H, e.gradient, lo, hi, e.constraint_gradient, b, e.constraints, d, mu,
-                       ws.qp);
-        if (qo == Qp::Outcome::not_positive_definite) return done(e, false);
-      }
+      if (!step_qp(p, ws, rho, radius)) return done(e, false);
       Scalar mu_max = Scalar(0);
-      for (int i = 0; i < e.constraints; ++i) mu_max = std::max(mu_max, mu[i]);
+      for (int i = 0; i < e.constraints; ++i) mu_max = std::max(mu_max, ws.mu[i]);
       if (Scalar(2) * mu_max > nu) nu = Scalar(2) * mu_max;
-      const Scalar step = d.cwiseAbs().maxCoeff();
+      const Scalar step = ws.d.cwiseAbs().maxCoeff();
       if (step <= s.step_tolerance && e.violation() <= slack) return done(e, true);
-      const Scalar slope = e.gradient.dot(d) - nu * e.violation();
+      const Scalar slope = e.gradient.dot(ws.d) - nu * e.violation();
       const Scalar m0 = merit(e, nu);
       Scalar alpha = Scalar(1);
-      bool accepted = false;
-      Vector& candidate = ws.candidate;
-      for (int ls = 0; ls < kLineSearch; ++ls) {
-        if (!spend(budget)) {
-          best.hit_evaluation_limit = true;
-          return done(e, false);
-        }
-        candidate = p.clamp(rho + alpha * d);
-        p.evaluate(candidate, trial);
-        if (acceptable(p, e, trial, nu, m0, alpha, slope)) {
-          accepted = true;
-          break;
-        }
-        if (ls == 0 && e.constraints > 0) {
-          // Second-order correction (against the Maratos effect): the full step was refused
-          // because the curved clearance moved away from its linearisation. Re-solve with each
-          // constraint's value at the trial point, i.e. c(x + d) + grad c . (d' - d) >= 0.
-          for (int i = 0; i < e.constraints; ++i)
-            b[i] = -constraint_at(p, e, i, trial, candidate, nullptr) +
-                   e.constraint_gradient[i].dot(d);
-          Vector& dc = ws.correction;
-          Scalar* mu_c = ws.mu_correction;
-          if (Qp::solve(H, e.gradient, lo, hi, e.constraint_gradient, b, e.constraints, dc,
-                        mu_c, ws.qp) == Qp::Outcome::not_positive_definite) {
-            alpha *= Scalar(0.5);
-            continue;
-          }
-          if (!spend(budget)) {
-            best.hit_evaluation_limit = true;
-            return done(e, false);
-          }
-          Vector& corrected = ws.corrected;
-          corrected = p.clamp(rho + dc);
-          p.evaluate(corrected, trial);
-          if (acceptable(p, e, trial, nu, m0, Scalar(1), slope)) {
-            candidate = corrected;
-            accepted = true;
-            break;
-          }
-        }
-        alpha *= Scalar(0.5);
+      const Search searched = line_search(p, budget, ws, rho, nu, m0, slope, alpha);
+      if (searched == Search::out_of_budget) {
+        best.hit_evaluation_limit = true;
+        return done(e, false);
       }
-      if (!accepted) {
+      if (searched == Search::refused) {
         radius = step * Scalar(0.25);
         if (radius <= s.step_tolerance) return done(e, true);
         continue;
       }
-      // Lagrangian gradient change over the step, with the old constraints' multipliers.
-      Vector& sk = ws.sk;
-      Vector& yk = ws.yk;
-      sk = candidate - rho;
-      yk = trial.gradient - e.gradient;
-      for (int i = 0; i < e.constraints; ++i)
-        if (mu[i] > Scalar(0))
-          yk -= mu[i] * (constraint_gradient_at(p, e, i, trial, candidate) -
-                         e.constraint_gradient[i]);
-      bfgs_update(H, sk, yk);
-      rho = candidate;
-      const Scalar decrease = m0 - merit(trial, nu);
-      e = trial;
+      update_metric(p, ws, rho);
+      rho = ws.candidate;
+      const Scalar decrease = m0 - merit(ws.trial, nu);
+      e = ws.trial;
       // Converged when a feasible iterate stops paying: the objective moves by less than the
       // tolerance (metres of path) twice running.
       if (e.violation() <= slack && decrease < s.objective_tolerance) {
@@ -330,18 +266,99 @@ class WindowOptimiser {
       } else {
         flat = 0;
       }
-      // Trust region: a shortened step says the model is trusted only that far; a full step at
-      // the boundary says it may be trusted further.
-      if (alpha < Scalar(1)) {
-        radius = alpha * step;
-      } else if (step >= radius * Scalar(0.99)) {
-        radius *= Scalar(2);
-      }
-      if (radius > s.rho_max) radius = s.rho_max;
+      radius = next_radius(radius, alpha, step, s.rho_max);
       if (alpha * step <= s.step_tolerance && e.violation() <= slack) return done(e, true);
     }
     if (max_iterations >= s.max_iterations) best.hit_iteration_limit = true;
     return done(e, false);
+  }
+
+  // The QP step ws.d from rho in the metric ws.H, inside the box and the trust region, with the
+  // constraints of ws.e linearised (multipliers in ws.mu). infeasible / step_limit still give a
+  // box-feasible d that reduces the violation: the merit line search decides whether it helps.
+  // An indefinite metric gives no step at all: restart from the initial one, and false if even
+  // that fails.
+  SIDESTEP_ALWAYS_INLINE static bool step_qp(const Problem& p, Workspace& ws, const Vector& rho,
+                                             Scalar radius) {
+    const int n = p.joints();
+    const Evaluation& e = ws.e;
+    ws.lo = (p.lower() - rho).cwiseMax(Vector::Constant(n, -radius));
+    ws.hi = (p.upper() - rho).cwiseMin(Vector::Constant(n, radius));
+    for (int i = 0; i < e.constraints; ++i) ws.b[i] = -e.value[i];
+    if (Qp::solve(ws.H, e.gradient, ws.lo, ws.hi, e.constraint_gradient, ws.b, e.constraints, ws.d,
+                  ws.mu, ws.qp) != Qp::Outcome::not_positive_definite)
+      return true;
+    ws.H = ws.H0;
+    return Qp::solve(ws.H, e.gradient, ws.lo, ws.hi, e.constraint_gradient, ws.b, e.constraints,
+                     ws.d, ws.mu, ws.qp) != Qp::Outcome::not_positive_definite;
+  }
+
+  enum class Search : std::uint8_t { accepted, refused, out_of_budget };
+
+  // Backtracking along ws.d from rho: accepted leaves the new point in ws.candidate and its
+  // evaluation in ws.trial, alpha the fraction of the step taken.
+  SIDESTEP_ALWAYS_INLINE static Search line_search(const Problem& p, Budget& budget,
+                                                   Workspace& ws, const Vector& rho, Scalar nu,
+                                                   Scalar m0, Scalar slope, Scalar& alpha) {
+    for (int ls = 0; ls < kLineSearch; ++ls) {
+      if (!spend(budget)) return Search::out_of_budget;
+      ws.candidate = p.clamp(rho + alpha * ws.d);
+      p.evaluate(ws.candidate, ws.trial);
+      if (acceptable(p, ws.e, ws.trial, nu, m0, alpha, slope)) return Search::accepted;
+      if (ls == 0 && ws.e.constraints > 0) {
+        const Search corrected = second_order_correction(p, budget, ws, rho, nu, m0, slope);
+        if (corrected != Search::refused) return corrected;
+      }
+      alpha *= Scalar(0.5);
+    }
+    return Search::refused;
+  }
+
+  // Against the Maratos effect: the full step was refused because the curved clearance moved
+  // away from its linearisation. Re-solve with each constraint's value at the trial point, i.e.
+  // c(x + d) + grad c . (d' - d) >= 0, and try the corrected step once.
+  SIDESTEP_ALWAYS_INLINE static Search second_order_correction(const Problem& p, Budget& budget,
+                                                               Workspace& ws, const Vector& rho,
+                                                               Scalar nu, Scalar m0,
+                                                               Scalar slope) {
+    const Evaluation& e = ws.e;
+    for (int i = 0; i < e.constraints; ++i)
+      ws.b[i] = -constraint_at(p, e, i, ws.trial, ws.candidate, nullptr) +
+                e.constraint_gradient[i].dot(ws.d);
+    if (Qp::solve(ws.H, e.gradient, ws.lo, ws.hi, e.constraint_gradient, ws.b, e.constraints,
+                  ws.correction, ws.mu_correction, ws.qp) == Qp::Outcome::not_positive_definite)
+      return Search::refused;
+    if (!spend(budget)) return Search::out_of_budget;
+    ws.corrected = p.clamp(rho + ws.correction);
+    p.evaluate(ws.corrected, ws.trial);
+    if (!acceptable(p, e, ws.trial, nu, m0, Scalar(1), slope)) return Search::refused;
+    ws.candidate = ws.corrected;
+    return Search::accepted;
+  }
+
+  // Damped BFGS on the step from rho to ws.candidate, with the Lagrangian's gradient change
+  // under the old constraints' multipliers.
+  SIDESTEP_ALWAYS_INLINE static void update_metric(const Problem& p, Workspace& ws,
+                                                   const Vector& rho) {
+    const Evaluation& e = ws.e;
+    ws.sk = ws.candidate - rho;
+    ws.yk = ws.trial.gradient - e.gradient;
+    for (int i = 0; i < e.constraints; ++i)
+      if (ws.mu[i] > Scalar(0))
+        ws.yk -= ws.mu[i] * (constraint_gradient_at(p, e, i, ws.trial, ws.candidate) -
+                             e.constraint_gradient[i]);
+    bfgs_update(ws.H, ws.sk, ws.yk);
+  }
+
+  // A shortened step says the model is trusted only that far; a full step at the boundary says
+  // it may be trusted further; never beyond the box.
+  static Scalar next_radius(Scalar radius, Scalar alpha, Scalar step, Scalar rho_max) {
+    if (alpha < Scalar(1)) {
+      radius = alpha * step;
+    } else if (step >= radius * Scalar(0.99)) {
+      radius *= Scalar(2);
+    }
+    return radius > rho_max ? rho_max : radius;
   }
 
   // e's constraint i at the trial point (value, and gradient when asked): the trial evaluation
@@ -349,11 +366,11 @@ class WindowOptimiser {
   static Scalar constraint_at(const Problem& p, const Evaluation& e, int i,
                               const Evaluation& trial, const Vector& at, Vector* gradient) {
     for (int j = 0; j < trial.constraints; ++j)
-      if (trial.sample[j] == e.sample[i] && trial.obstacle[j] == e.obstacle[i]) {
+      if (trial.site[j] == e.site[i]) {
         if (gradient) *gradient = trial.constraint_gradient[j];
         return trial.value[j];
       }
-    return p.dip(e.sample[i], e.obstacle[i], at, gradient);
+    return p.dip(e.site[i].sample, e.site[i].obstacle, at, gradient);
   }
   static Vector constraint_gradient_at(const Problem& p, const Evaluation& e, int i,
                                        const Evaluation& trial, const Vector& at) {

@@ -278,7 +278,7 @@ class Planner {
     if (kept + placement.count > MaxWindows) return Status::capacity_exceeded;
 
     for (int w = 0; w < placement.count; ++w) {
-      st = traj.add_window(placement.start[w], placement.duration[w], Vector::Zero(n));
+      st = traj.add_window(placement.window[w].start, placement.window[w].duration, Vector::Zero(n));
       if (st != Status::ok) return st;
     }
     typename Optimiser::Budget budget;
@@ -295,7 +295,7 @@ class Planner {
         window_problem(traj, w, p, settings_.coarse_samples, raise);
         // A retry starts from the answer it raises: the basin is already chosen.
         const typename Optimiser::Result r =
-            attempt == 0 ? Optimiser::run(p, obstacles_, placement.closest[i], settings_, budget,
+            attempt == 0 ? Optimiser::run(p, obstacles_, placement.window[i].closest, settings_, budget,
                                           workspace_)
                          : Optimiser::refine(p, settings_, budget, traj.window(w).rho, workspace_);
         iteration_limit = iteration_limit || r.hit_iteration_limit;

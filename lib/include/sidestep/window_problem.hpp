@@ -33,6 +33,13 @@ namespace sidestep {
 inline constexpr int kMaxActiveConstraints = 8;
 inline constexpr int kMaxPinned = 4;
 
+// Where a clearance constraint sits: a full-grid sample and the obstacle it keeps away from.
+struct ConstraintSite {
+  int sample = 0;
+  int obstacle = 0;
+  bool operator==(const ConstraintSite& o) const { return sample == o.sample && obstacle == o.obstacle; }
+};
+
 template <typename Scalar, int MaxJoints>
 struct WindowEvaluation {
   using Vector = JointVector<Scalar, MaxJoints>;
@@ -41,11 +48,12 @@ struct WindowEvaluation {
   Scalar objective = Scalar(0);
   Vector gradient;
   Matrix curvature;  // Gauss-Newton estimate of the objective's Hessian
+  // The linearised constraints: value[i] + constraint_gradient[i] . d >= 0 (the QP's rows, as
+  // two arrays because that is the form it reads) and where each one sits.
   int constraints = 0;
   Scalar value[kMaxActiveConstraints] = {};           // clearance - target (>= 0 is feasible)
-  int sample[kMaxActiveConstraints] = {};             // full-grid index of each constraint
-  int obstacle[kMaxActiveConstraints] = {};           // the obstacle it keeps away from
   Vector constraint_gradient[kMaxActiveConstraints];  // d value / d rho
+  ConstraintSite site[kMaxActiveConstraints];
   Scalar violation() const {  // sum of constraint violations (the merit's penalty term)
     Scalar v = Scalar(0);
     for (int i = 0; i < constraints; ++i)
@@ -122,12 +130,11 @@ class WindowProblem {
 
   // Pins a full-grid sample as a permanent constraint (after a failed check). False when full.
   bool pin(int k, int m) {
+    const ConstraintSite site{k, m};
     for (int i = 0; i < pinned_; ++i)
-      if (pinned_sample_[i] == k && pinned_obstacle_[i] == m) return true;
+      if (pinned_site_[i] == site) return true;
     if (pinned_ >= kMaxPinned) return false;
-    pinned_sample_[pinned_] = k;
-    pinned_obstacle_[pinned_] = m;
-    ++pinned_;
+    pinned_site_[pinned_++] = site;
     return true;
   }
   void clear_pins() { pinned_ = 0; }
@@ -248,8 +255,9 @@ class WindowProblem {
     e.curvature.diagonal() += Scalar(2) * lambda_ * scale_.cwiseProduct(scale_);
     // Refine every candidate minimum on the full grid, then add the pinned samples.
     for (int i = 0; i < cand.count; ++i)
-      add_constraint(refine(cand, i), cand.obstacle[i], rho, e);
-    for (int i = 0; i < pinned_; ++i) add_constraint(pinned_sample_[i], pinned_obstacle_[i], rho, e);
+      add_constraint(refine(cand.item[i]), cand.item[i].site.obstacle, rho, e);
+    for (int i = 0; i < pinned_; ++i)
+      add_constraint(pinned_site_[i].sample, pinned_site_[i].obstacle, rho, e);
   }
 
   // Full-grid check of window w at rho: clearance >= a at every sample (joint limits hold by the
@@ -279,29 +287,27 @@ class WindowProblem {
   Vector clamp(const Vector& rho) const { return rho.cwiseMax(lower_).cwiseMin(upper_); }
 
  private:
-  // Up to kMaxActiveConstraints coarse local minima, the deepest kept.
+  // A coarse local minimum of one obstacle's distance: its coarse sample, and the distance there
+  // and at its coarse neighbours (infinite past the window's ends).
+  struct Candidate {
+    ConstraintSite site;
+    Scalar c = Scalar(0), left = Scalar(0), right = Scalar(0);
+  };
+  // Up to kMaxActiveConstraints - kMaxPinned of them, the deepest kept.
   struct Candidates {
     int count = 0;
-    int sample[kMaxActiveConstraints] = {};
-    int obstacle[kMaxActiveConstraints] = {};
-    Scalar c[kMaxActiveConstraints] = {};
-    Scalar left[kMaxActiveConstraints] = {};
-    Scalar right[kMaxActiveConstraints] = {};
+    Candidate item[kMaxActiveConstraints - kMaxPinned];
     void add(int k, int m, Scalar ck, Scalar cl, Scalar cr) {
       int slot = count;
       if (count == kMaxActiveConstraints - kMaxPinned) {  // full: replace the shallowest
         slot = 0;
         for (int i = 1; i < count; ++i)
-          if (c[i] > c[slot]) slot = i;
-        if (!(ck < c[slot])) return;
+          if (item[i].c > item[slot].c) slot = i;
+        if (!(ck < item[slot].c)) return;
       } else {
         ++count;
       }
-      sample[slot] = k;
-      obstacle[slot] = m;
-      c[slot] = ck;
-      left[slot] = cl;
-      right[slot] = cr;
+      item[slot] = Candidate{ConstraintSite{k, m}, ck, cl, cr};
     }
   };
 
@@ -327,14 +333,14 @@ class WindowProblem {
     return first_ + static_cast<int>(std::lround(Scalar(i) * spacing_));
   }
 
-  // Full-grid sample nearest the least distance around coarse candidate i: the vertex of the
+  // Full-grid sample nearest the least distance around a coarse candidate: the vertex of the
   // parabola through the candidate and its coarse neighbours (their spacing differs by one
   // sample at most, so the even-spacing vertex is close enough to aim the dip model).
-  int refine(const Candidates& cand, int i) const {
-    const int k = cand.sample[i];
+  int refine(const Candidate& cand) const {
+    const int k = cand.site.sample;
     if (full_grid()) return k;
     Scalar shift = Scalar(0);
-    const Scalar l = cand.left[i], c = cand.c[i], r = cand.right[i];
+    const Scalar l = cand.left, c = cand.c, r = cand.right;
     if (std::isfinite(l) && std::isfinite(r)) {
       const Scalar den = l - Scalar(2) * c + r;
       if (den > Scalar(0)) shift = Scalar(0.5) * (l - r) / den;  // in units of the stride
@@ -382,13 +388,13 @@ class WindowProblem {
   }
 
   void add_constraint(int k, int m, const Vector& rho, Evaluation& e) const {
-    k = settle(k, m, rho);
+    const ConstraintSite site{settle(k, m, rho), m};
     for (int i = 0; i < e.constraints; ++i)
-      if (e.sample[i] == k && e.obstacle[i] == m) return;
+      if (e.site[i] == site) return;
     if (e.constraints >= kMaxActiveConstraints) return;
     const int i = e.constraints++;
-    e.sample[i] = k;
-    e.obstacle[i] = m;
+    e.site[i] = site;
+    k = site.sample;
     e.value[i] = dip(k, m, rho, &e.constraint_gradient[i]);
   }
 
@@ -466,8 +472,7 @@ class WindowProblem {
   Vector scale_, lower_, upper_;
   Vec3<Scalar> before_ = Vec3<Scalar>::Zero(), after_ = Vec3<Scalar>::Zero();
   int pinned_ = 0;
-  int pinned_sample_[kMaxPinned] = {};
-  int pinned_obstacle_[kMaxPinned] = {};
+  ConstraintSite pinned_site_[kMaxPinned];
 };
 
 }  // namespace sidestep

@@ -37,14 +37,21 @@ struct ScanBlocks {
   bool within_limits[kScanBlocks] = {};
 };
 
+// One placed window and the hazard it is for (merged hazards: the deepest of them).
+template <typename Scalar>
+struct PlacedWindow {
+  Scalar start = Scalar(0);
+  Scalar duration = Scalar(0);
+  int closest = 0;                        // least-clearance sample
+  Scalar closest_clearance = Scalar(0);   // and its clearance (the certified one for an interval)
+  Scalar end() const { return start + duration; }
+};
+
 template <typename Scalar, int MaxWindows>
 struct WindowPlacement {
   Status status = Status::ok;
   int count = 0;
-  Scalar start[static_cast<std::size_t>(MaxWindows)] = {};
-  Scalar duration[static_cast<std::size_t>(MaxWindows)] = {};
-  int closest[static_cast<std::size_t>(MaxWindows)] = {};          // least-clearance sample
-  Scalar closest_clearance[static_cast<std::size_t>(MaxWindows)] = {};
+  PlacedWindow<Scalar> window[static_cast<std::size_t>(MaxWindows)];
   int hazards = 0;                    // hazard intervals found (before merging)
   Scalar min_clearance = Scalar(0);   // of the pre-designed path
   Scalar certified_clearance = Scalar(0);  // its lower bound between the samples too
@@ -98,28 +105,23 @@ void place_for_hazard(const SampleGrid<Scalar>& grid, const HazardInterval<Scala
     out.status = Status::late_detection;
   // Merge with the previous window when they would overlap (hazards come in time order, so
   // only the last window can overlap; a merge can grow it into the one before, so repeat).
-  int closest = h.closest;
-  Scalar closest_c = hazard_min;
-  while (out.count > 0 && ws <= out.start[out.count - 1] + out.duration[out.count - 1]) {
-    const int i = out.count - 1;
-    if (out.closest_clearance[i] < closest_c) {
-      closest_c = out.closest_clearance[i];
-      closest = out.closest[i];
+  PlacedWindow<Scalar> placed{ws, wd, h.closest, hazard_min};
+  while (out.count > 0 && placed.start <= out.window[out.count - 1].end()) {
+    const PlacedWindow<Scalar>& before = out.window[out.count - 1];
+    if (before.closest_clearance < placed.closest_clearance) {
+      placed.closest_clearance = before.closest_clearance;
+      placed.closest = before.closest;
     }
-    const Scalar end = ws + wd > out.start[i] + out.duration[i] ? ws + wd
-                                                                  : out.start[i] + out.duration[i];
-    ws = ws < out.start[i] ? ws : out.start[i];
-    wd = end - ws;
+    const Scalar end = placed.end() > before.end() ? placed.end() : before.end();
+    placed.start = placed.start < before.start ? placed.start : before.start;
+    placed.duration = end - placed.start;
     --out.count;
   }
   if (out.count >= MaxWindows) {
     if (out.status == Status::ok) out.status = Status::capacity_exceeded;
     return;
   }
-  out.start[out.count] = ws;
-  out.duration[out.count] = wd;
-  out.closest[out.count] = closest;
-  out.closest_clearance[out.count] = closest_c;
+  out.window[out.count] = placed;
   ++out.count;
 }
 
