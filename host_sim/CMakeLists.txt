@@ -10,7 +10,11 @@ target_include_directories(sidestep_host_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_link_libraries(sidestep_host_sim_core PUBLIC sidestep::sidestep nlohmann_json::nlohmann_json)
 target_compile_options(sidestep_host_sim_core PRIVATE ${SIDESTEP_WARNINGS})
 
-add_executable(host_sim main.cpp header.cpp)
+# The driver, by stage: main.cpp is the command line; run.cpp one scenario (with replay.cpp, its
+# control loop over recorded detections, checks.cpp, plots.cpp and summary.cpp); batch.cpp a
+# directory of them; header.cpp the firmware's scenario header.
+add_executable(host_sim main.cpp run.cpp replay.cpp checks.cpp plots.cpp summary.cpp batch.cpp
+  header.cpp)
 target_link_libraries(host_sim PRIVATE sidestep_host_sim_core sidestep_port_host CLI11::CLI11)
 target_compile_options(host_sim PRIVATE ${SIDESTEP_WARNINGS})
 # run --plots runs this script (override with $HOST_SIM_PLOTS_SCRIPT).

@@ -16,6 +16,7 @@
 #include <sstream>
 #include <string>
 
+#include "header.hpp"
 #include "scenario.hpp"
 #include "sidestep/planner.hpp"
 
