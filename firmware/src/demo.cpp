@@ -217,8 +217,7 @@ void print_sizes() {
         kFloat ? "float" : "double", ul(sizeof(Traj)));
 }
 
-int run_with() {
-  const port::CounterInfo counter = port::counter_info();
+void print_banner(const port::CounterInfo& counter) {
   print("sidestep firmware on %s, scalar %s, capacity %d joints / %d windows / %d obstacles\n",
         SIDESTEP_FIRMWARE_TARGET, kFloat ? "float" : "double", kMaxJoints, kMaxWindows,
         kMaxObstacles);
@@ -228,14 +227,19 @@ int run_with() {
   print("counter: %s, 1 tick = %lu %s, %llu ticks/s\n", counter.source,
         ul(counter.units_per_tick), counter.unit, ull(counter.ticks_per_second));
   print_sizes();
+}
 
+// The run's outcome: every failed check is printed as it is found, and fails the run.
+struct Verdict {
   bool ok = true;
-  auto fail = [&ok](const char* why) {
+  void fail(const char* why) {
     print("FAIL: %s\n", why);
     ok = false;
-  };
+  }
+};
 
-  // Cost of the measurement itself: two now() reads around nothing.
+// Cost of the measurement itself: two now() reads around nothing.
+double measure_overhead(const port::CounterInfo& counter) {
   Stats overhead_stats;
   for (int i = 0; i < kOverheadSamples; ++i) {
     int dummy = i;
@@ -248,58 +252,73 @@ int run_with() {
   const double overhead = in_units(overhead_stats, 0.0).mean;
   print("now() pair overhead: mean %.1f %s (subtracted from the figures below)\n", overhead,
         counter.unit);
-  if (!check_counter(overhead)) fail("the counter does not count instructions as documented");
+  return overhead;
+}
 
-  PlannerType& planner = g_planner;
-  Status status = configure_planner(planner);
-  if (status != Status::ok) {
-    print("FAIL: configuring the planner from the scenario: %s\n", to_string(status));
-    return 1;
-  }
+// Heap calls counted before the plan, after it and after the servo loop.
+struct HeapFigures {
+  HeapCalls before;
+  HeapCalls after_plan;
+  HeapCalls after;
+};
+
+// The one measured plan() call.
+struct PlanRun {
+  Status status = Status::ok;
+  double units = 0.0;       // in the counter's unit, less the overhead
+  std::uint32_t stack = 0;  // bytes, by painting
+  PaintedStack painted;
+  bool counter_advanced = false;
+};
+
+// The plan: one call, counted, its stack painted (below this frame: see paint_stack()).
+PlanRun measure_plan(PlannerType& planner, double overhead) {
   using Vector = PlannerType::Vector;
   const Vector start = joints<Scalar, kMaxJoints>(scenario::kStart);
   const Vector goal = joints<Scalar, kMaxJoints>(scenario::kGoal);
   Scalar duration = convert<Scalar>(scenario::kDuration);
-  print("worst case: %d coarse evaluations\n", planner.worst_case_evaluations());
-
-  // Everything from here to the end of the servo loop must not touch the heap.
-  const HeapCalls heap_before = heap_calls();
-
-  // The plan: one call, counted, its stack painted.
-  const PaintedStack painted = paint_stack();
+  PlanRun plan;
+  plan.painted = paint_stack();
   const std::uint64_t plan_t0 = port::now();
   opaque(duration);
-  status = plan_once(planner, start, goal, duration);
+  plan.status = plan_once(planner, start, goal, duration);
   escape(&planner);
   const std::uint64_t plan_t1 = port::now();
-  const std::uint32_t plan_stack = stack_used(painted);
-  const double plan_units = static_cast<double>(port::to_units(plan_t1 - plan_t0)) - overhead;
-  const HeapCalls heap_after_plan = heap_calls();
+  plan.stack = stack_used(plan.painted);
+  plan.units = static_cast<double>(port::to_units(plan_t1 - plan_t0)) - overhead;
+  plan.counter_advanced = plan_t1 > plan_t0;
+  return plan;
+}
 
-  const PlannerType::Statistics& stats = planner.statistics();
-  const Traj& traj = planner.trajectory();
-  const Robot<Scalar, kMaxJoints>& robot = planner.robot();
-
-  // The servo loop: one tick every 1 / rate_hz over [0, T]; each tick samples the planned
-  // trajectory (measured), then the tip (measured apart) for the path length and clearance.
-  const double rate = scenario::kRateHz;
-  const int ticks = static_cast<int>(std::lround(dbl(traj.duration()) * rate));
+// What the servo loop measured and saw.
+struct ServoRun {
+  int ticks = 0;  // the loop runs ticks + 1 of them, t = 0 .. T
   Stats sample_stats;
   Stats tip_stats;
+  Scalar length = Scalar(0);
+  Scalar clearance = std::numeric_limits<Scalar>::infinity();
+  bool all_finite = true;
+};
+
+// The servo loop: one tick every 1 / rate_hz over [0, T]; each tick samples the planned
+// trajectory (measured), then the tip (measured apart) for the path length and clearance.
+ServoRun run_servo_loop(PlannerType& planner) {
+  const Traj& traj = planner.trajectory();
+  const Robot<Scalar, kMaxJoints>& robot = planner.robot();
+  const double rate = scenario::kRateHz;
+  ServoRun servo;
+  servo.ticks = static_cast<int>(std::lround(dbl(traj.duration()) * rate));
   typename Traj::State state;
   Vec3<Scalar> tip = tip_position(robot, traj.position(Scalar(0)));
   Vec3<Scalar> previous_tip = tip;
-  Scalar length_servo = Scalar(0);
-  Scalar clearance_servo = std::numeric_limits<Scalar>::infinity();
-  bool all_finite = true;
-  for (int k = 0; k <= ticks; ++k) {
+  for (int k = 0; k <= servo.ticks; ++k) {
     Scalar t = convert<Scalar>(static_cast<double>(k) / rate);
     std::uint64_t t0 = port::now();
     opaque(t);
     traj.sample(t, state);
     escape(&state);
     std::uint64_t t1 = port::now();
-    sample_stats.add(t1 - t0);
+    servo.sample_stats.add(t1 - t0);
 
     typename Traj::Vector q = state.q;
     t0 = port::now();
@@ -307,22 +326,31 @@ int run_with() {
     tip = tip_position(robot, q);
     escape(&tip);
     t1 = port::now();
-    tip_stats.add(t1 - t0);
+    servo.tip_stats.add(t1 - t0);
 
-    all_finite = all_finite && tip.allFinite() && state.q.allFinite() && state.qd.allFinite() &&
-                 state.qdd.allFinite() && state.qddd.allFinite();
-    length_servo += (tip - previous_tip).norm();
+    servo.all_finite = servo.all_finite && tip.allFinite() && state.q.allFinite() &&
+                       state.qd.allFinite() && state.qdd.allFinite() && state.qddd.allFinite();
+    servo.length += (tip - previous_tip).norm();
     previous_tip = tip;
     const Scalar c = planner.obstacles().clearance(tip);
-    if (c < clearance_servo) clearance_servo = c;
+    if (c < servo.clearance) servo.clearance = c;
   }
-  const HeapCalls heap_after = heap_calls();
+  return servo;
+}
 
-  // Figures.
-  const double pre = dbl(stats.predesigned_length);
-  const double opt = dbl(stats.optimised_length);
-  const double clearance = dbl(stats.min_clearance);
-  const double a = scenario::kClearance;
+// The plan's figures on the N-sample grid, taken before the replay overwrites the amplitudes.
+struct PlanFigures {
+  double pre;
+  double opt;
+  double clearance;
+};
+
+// The plan against the host's, window by window, and the N-sample figures.
+PlanFigures print_plan(const PlannerType& planner, Status status) {
+  const PlannerType::Statistics& stats = planner.statistics();
+  const Traj& traj = planner.trajectory();
+  const PlanFigures f{dbl(stats.predesigned_length), dbl(stats.optimised_length),
+                      dbl(stats.min_clearance)};
   print("plan: %s (host %s), optimiser %s, %d window(s) (host %d), %d evaluations (host %d), "
         "%d iterations (host %d), %d starts (host %d), %d verifications\n",
         to_string(status), to_string(host::kStatus), to_string(stats.optimiser),
@@ -336,75 +364,97 @@ int run_with() {
   }
   const char* tol = kFloat ? "1e-3 m" : "1e-6 relative";
   print("path length pre-designed (N = %d): %.16e m  host %.16e  diff %+.2e (tol %s)\n",
-        scenario::kSamples, pre, host::kPredesignedLength, pre - host::kPredesignedLength,
+        scenario::kSamples, f.pre, host::kPredesignedLength, f.pre - host::kPredesignedLength,
         kFloat ? "1e-4 m" : "1e-9 relative");
   print("path length optimised    (N = %d): %.16e m  host %.16e  diff %+.2e (tol %s)\n",
-        scenario::kSamples, opt, host::kOptimisedLength, opt - host::kOptimisedLength, tol);
+        scenario::kSamples, f.opt, host::kOptimisedLength, f.opt - host::kOptimisedLength, tol);
   if (kFloat)
     print("  (host float: %.10e m, target - host float %+.2e)\n", host::kOptimisedLengthFloat,
-          opt - host::kOptimisedLengthFloat);
+          f.opt - host::kOptimisedLengthFloat);
   print("least clearance          (N = %d): %.16e m  host %.16e  diff %+.2e (required >= %s)\n",
-        scenario::kSamples, clearance, host::kMinClearance, clearance - host::kMinClearance,
+        scenario::kSamples, f.clearance, host::kMinClearance, f.clearance - host::kMinClearance,
         kFloat ? "a - 0.5 mm" : "a");
-  print("at %.0f Hz (%d ticks): path length %.10e m, least clearance %.10e m (certified >= %.10e m)\n",
-        rate, ticks + 1, dbl(length_servo), dbl(clearance_servo), dbl(stats.certified_clearance));
-  print("plan(): %.0f %s (one reading, +-%lu), %.0f per coarse evaluation\n", plan_units,
+  return f;
+}
+
+// Servo-rate figures, instruction counts, stack depth and heap calls.
+void print_measurements(const PlannerType& planner, const PlanRun& plan, const ServoRun& servo,
+                        const HeapFigures& heap, const port::CounterInfo& counter,
+                        double overhead) {
+  const PlannerType::Statistics& stats = planner.statistics();
+  print("at %.0f Hz (%d ticks): path length %.10e m, least clearance %.10e m "
+        "(certified >= %.10e m)\n",
+        scenario::kRateHz, servo.ticks + 1, dbl(servo.length), dbl(servo.clearance),
+        dbl(stats.certified_clearance));
+  print("plan(): %.0f %s (one reading, +-%lu), %.0f per coarse evaluation\n", plan.units,
         counter.unit, ul(counter.units_per_tick),
-        stats.evaluations > 0 ? plan_units / stats.evaluations : 0.0);
-  print_figure("servo tick: Trajectory::sample(t)", in_units(sample_stats, overhead),
-               sample_stats.count);
-  print_figure("servo tick: tip_position (FK)", in_units(tip_stats, overhead), tip_stats.count);
+        stats.evaluations > 0 ? plan.units / stats.evaluations : 0.0);
+  print_figure("servo tick: Trajectory::sample(t)", in_units(servo.sample_stats, overhead),
+               servo.sample_stats.count);
+  print_figure("servo tick: tip_position (FK)", in_units(servo.tip_stats, overhead),
+               servo.tip_stats.count);
   if (counter.units_per_tick > 1)
     print("(each reading is a multiple of %lu %s: min/max are +-%lu, means are finer)\n",
           ul(counter.units_per_tick), counter.unit, ul(counter.units_per_tick));
 #if SIDESTEP_FIRMWARE_STACK_PAINT
   print("plan() stack: %lu bytes (painting, deepest word written of %lu painted)\n",
-        ul(plan_stack), ul(static_cast<std::uint32_t>(painted.top - painted.bottom)));
+        ul(plan.stack), ul(static_cast<std::uint32_t>(plan.painted.top - plan.painted.bottom)));
 #else
-  (void)plan_stack;
   print("plan() stack: not measured on this platform\n");
 #endif
   const HeapCalls heap_total = heap_calls();
   print("heap calls: %lu in plan(), %lu in plan() and the servo loop, %lu since start\n",
-        ul(heap_after_plan.total() - heap_before.total()),
-        ul(heap_after.total() - heap_before.total()), ul(heap_total.total()));
+        ul(heap.after_plan.total() - heap.before.total()),
+        ul(heap.after.total() - heap.before.total()), ul(heap_total.total()));
+}
 
-  // Replay: the host's solution (windows and amplitudes from the header) installed in the
-  // target's planner and measured on the target's N-sample grid. This overwrites the planned
-  // amplitudes: the servo loop above is done with them.
+// The host's solution measured on the target.
+struct HostReplay {
+  bool same_windows = false;  // else it cannot be installed
+  Scalar length = Scalar(0);
+  Scalar clearance = Scalar(0);
+  bool feasible = false;
+};
+
+// Replay: the host's solution (windows and amplitudes from the header) installed in the
+// target's planner and measured on the target's N-sample grid. This overwrites the planned
+// amplitudes: the servo loop above is done with them.
+HostReplay replay_host_solution(PlannerType& planner) {
+  const Traj& traj = planner.trajectory();
   const double window_tolerance = kFloat ? 1e-4 : 1e-9;  // s
-  bool same_windows = traj.window_count() == host::kWindowCount;
-  for (int w = 0; same_windows && w < host::kWindowCount; ++w)
-    same_windows =
+  HostReplay r;
+  r.same_windows = traj.window_count() == host::kWindowCount;
+  for (int w = 0; r.same_windows && w < host::kWindowCount; ++w)
+    r.same_windows =
         std::abs(dbl(traj.window(w).start) - host::kWindows[w].start) <= window_tolerance &&
         std::abs(dbl(traj.window(w).duration) - host::kWindows[w].duration) <= window_tolerance;
-  Scalar replay_length = Scalar(0);
-  Scalar replay_clearance = Scalar(0);
-  bool replay_feasible = false;
-  if (same_windows) {
-    for (int w = 0; w < host::kWindowCount; ++w)
-      planner.set_window_rho(w, joints<Scalar, kMaxJoints>(host::kWindows[w].rho));
-    planner.measure(replay_length, replay_clearance);
-    replay_feasible = planner.feasible();
-    print("replay of the host's solution: path length %.16e m  host %.16e  diff %+.2e (tol %s)\n",
-          dbl(replay_length), host::kOptimisedLength, dbl(replay_length) - host::kOptimisedLength,
-          kFloat ? "1e-3 m" : "1e-9 relative");
-    print("replay of the host's solution: least clearance %.16e m  host %.16e  diff %+.2e (tol "
-          "%s), %s\n",
-          dbl(replay_clearance), host::kMinClearance, dbl(replay_clearance) - host::kMinClearance,
-          kFloat ? ">= a - 0.5 mm" : "1e-9 m",
-          replay_feasible ? "feasible"
-          : kFloat        ? "not feasible in float (the host's solution sits on a)"
-                          : "NOT feasible");
-  } else {
+  if (!r.same_windows) {
     print("replay of the host's solution: not possible, the windows differ from the host's\n");
+    return r;
   }
+  for (int w = 0; w < host::kWindowCount; ++w)
+    planner.set_window_rho(w, joints<Scalar, kMaxJoints>(host::kWindows[w].rho));
+  planner.measure(r.length, r.clearance);
+  r.feasible = planner.feasible();
+  print("replay of the host's solution: path length %.16e m  host %.16e  diff %+.2e (tol %s)\n",
+        dbl(r.length), host::kOptimisedLength, dbl(r.length) - host::kOptimisedLength,
+        kFloat ? "1e-3 m" : "1e-9 relative");
+  print("replay of the host's solution: least clearance %.16e m  host %.16e  diff %+.2e (tol "
+        "%s), %s\n",
+        dbl(r.clearance), host::kMinClearance, dbl(r.clearance) - host::kMinClearance,
+        kFloat ? ">= a - 0.5 mm" : "1e-9 m",
+        r.feasible ? "feasible"
+        : kFloat   ? "not feasible in float (the host's solution sits on a)"
+                   : "NOT feasible");
+  return r;
+}
 
-  // The targets (reported, not failed).
-  const Figure sample_figure = in_units(sample_stats, overhead);
+// The targets (reported, not failed).
+void print_targets(const PlanRun& plan, const Figure& sample_figure,
+                   const port::CounterInfo& counter) {
   if (std::strcmp(counter.unit, "instructions") == 0) {
-    print("target plan() <= %.0f instructions: %.0f, %s\n", kTargetPlanInstructions, plan_units,
-          verdict(plan_units <= kTargetPlanInstructions));
+    print("target plan() <= %.0f instructions: %.0f, %s\n", kTargetPlanInstructions, plan.units,
+          verdict(plan.units <= kTargetPlanInstructions));
     print("target sample(t) <= %.0f instructions (M7): max %.0f, mean %.1f, %s\n",
           kTargetSampleInstructions, sample_figure.max, sample_figure.mean,
           verdict(sample_figure.max <= kTargetSampleInstructions));
@@ -412,50 +462,94 @@ int run_with() {
   print("target sizeof(Planner<double>) <= %.0f bytes: %lu, %s\n", kTargetPlannerBytes,
         ul(sizeof(Planner<double>)), verdict(sizeof(Planner<double>) <= kTargetPlannerBytes));
 #if SIDESTEP_FIRMWARE_STACK_PAINT
-  print("target plan() stack <= %.0f bytes: %lu, %s\n", kTargetPlanStackBytes, ul(plan_stack),
-        verdict(plan_stack <= kTargetPlanStackBytes));
+  print("target plan() stack <= %.0f bytes: %lu, %s\n", kTargetPlanStackBytes, ul(plan.stack),
+        verdict(plan.stack <= kTargetPlanStackBytes));
 #endif
+}
 
-  // Checks.
-  if (status != Status::ok) fail("plan() did not return ok");
-  if (status != host::kStatus) fail("plan() status differs from the host's");
-  if (!all_finite) fail("a sampled state or tip is not finite");
-  if (!std::isfinite(pre) || !std::isfinite(opt) || !std::isfinite(clearance) ||
-      !std::isfinite(dbl(length_servo)) || !(pre > 0.0))
-    fail("a path length or clearance is not finite");
-  if (!predesigned_matches(pre, host::kPredesignedLength))
-    fail("pre-designed path length differs from the host reference");
-  if (!plan_length_matches(opt, host::kOptimisedLength))
-    fail("optimised path length differs from the host's");
+// Checks of the plan and the servo loop.
+void check_plan(const PlannerType& planner, const PlanRun& plan, const PlanFigures& f,
+                const ServoRun& servo, Verdict& v) {
+  const double a = scenario::kClearance;
+  if (plan.status != Status::ok) v.fail("plan() did not return ok");
+  if (plan.status != host::kStatus) v.fail("plan() status differs from the host's");
+  if (!servo.all_finite) v.fail("a sampled state or tip is not finite");
+  if (!std::isfinite(f.pre) || !std::isfinite(f.opt) || !std::isfinite(f.clearance) ||
+      !std::isfinite(dbl(servo.length)) || !(f.pre > 0.0))
+    v.fail("a path length or clearance is not finite");
+  if (!predesigned_matches(f.pre, host::kPredesignedLength))
+    v.fail("pre-designed path length differs from the host reference");
+  if (!plan_length_matches(f.opt, host::kOptimisedLength))
+    v.fail("optimised path length differs from the host's");
   const double slack = kFloat ? tolerance::kClearanceSlackFloat : 0.0;
-  if (!(clearance >= a - slack)) fail("least clearance on the N-sample grid is below a");
+  if (!(f.clearance >= a - slack)) v.fail("least clearance on the N-sample grid is below a");
   // The plan is certified between its samples (docs/algorithm.md section 11): every servo tick
   // keeps a (in float, less the float plan's rounding slack), and so does the certificate.
-  if (!(dbl(clearance_servo) >= a - slack)) fail("least clearance at a servo tick is below a");
-  if (!(dbl(stats.certified_clearance) >= a - slack))
-    fail("certified clearance between the samples is below a");
+  if (!(dbl(servo.clearance) >= a - slack)) v.fail("least clearance at a servo tick is below a");
+  if (!(dbl(planner.statistics().certified_clearance) >= a - slack))
+    v.fail("certified clearance between the samples is below a");
   // The servo-rate polyline is finer than the N-sample one: as long or longer, and close.
-  if (!(dbl(length_servo) >= opt - 1e-4 && dbl(length_servo) - opt <= 1e-3 * opt))
-    fail("servo-rate path length disagrees with the N-sample one");
-  if (!same_windows) fail("windows differ from the host's: the host's solution cannot be replayed");
-  if (same_windows && !replay_length_matches(dbl(replay_length), host::kOptimisedLength))
-    fail("replayed host solution: path length differs from the host's");
-  if (same_windows && kFloat && !(dbl(replay_clearance) >= a - tolerance::kClearanceSlackFloat))
-    fail("replayed host solution: least clearance below a - 0.5 mm");
-  if (same_windows && !kFloat &&
-      !(std::abs(dbl(replay_clearance) - host::kMinClearance) <= tolerance::kClearanceDouble))
-    fail("replayed host solution: least clearance differs from the host's");
-  if (same_windows && !kFloat && !replay_feasible)
-    fail("replayed host solution is not feasible on the target");
-  if (heap_after.total() != heap_before.total()) fail("heap calls in plan() or the servo loop");
+  if (!(dbl(servo.length) >= f.opt - 1e-4 && dbl(servo.length) - f.opt <= 1e-3 * f.opt))
+    v.fail("servo-rate path length disagrees with the N-sample one");
+}
+
+// Checks of the replayed host solution, the heap, the painted stack and the counter.
+void check_replay_and_platform(const HostReplay& replay, const HeapFigures& heap,
+                               const PlanRun& plan, const ServoRun& servo, Verdict& v) {
+  const double a = scenario::kClearance;
+  if (!replay.same_windows)
+    v.fail("windows differ from the host's: the host's solution cannot be replayed");
+  if (replay.same_windows && !replay_length_matches(dbl(replay.length), host::kOptimisedLength))
+    v.fail("replayed host solution: path length differs from the host's");
+  if (replay.same_windows && kFloat &&
+      !(dbl(replay.clearance) >= a - tolerance::kClearanceSlackFloat))
+    v.fail("replayed host solution: least clearance below a - 0.5 mm");
+  if (replay.same_windows && !kFloat &&
+      !(std::abs(dbl(replay.clearance) - host::kMinClearance) <= tolerance::kClearanceDouble))
+    v.fail("replayed host solution: least clearance differs from the host's");
+  if (replay.same_windows && !kFloat && !replay.feasible)
+    v.fail("replayed host solution is not feasible on the target");
+  if (heap.after.total() != heap.before.total()) v.fail("heap calls in plan() or the servo loop");
 #if SIDESTEP_FIRMWARE_STACK_PAINT
-  if (plan_stack >= painted.top - painted.bottom)
-    fail("plan() used all of the painted stack: its depth is unknown");
+  if (plan.stack >= plan.painted.top - plan.painted.bottom)
+    v.fail("plan() used all of the painted stack: its depth is unknown");
 #endif
-  if (!(sample_stats.sum > 0) || !(plan_t1 > plan_t0))
-    fail("the counter did not advance (DWT under QEMU?)");
-  print("sidestep firmware: %s\n", ok ? "PASS" : "FAIL");
-  return ok ? 0 : 1;
+  if (!(servo.sample_stats.sum > 0) || !plan.counter_advanced)
+    v.fail("the counter did not advance (DWT under QEMU?)");
+}
+
+int run_with() {
+  const port::CounterInfo counter = port::counter_info();
+  print_banner(counter);
+  const double overhead = measure_overhead(counter);
+  Verdict v;
+  if (!check_counter(overhead)) v.fail("the counter does not count instructions as documented");
+
+  PlannerType& planner = g_planner;
+  const Status configured = configure_planner(planner);
+  if (configured != Status::ok) {
+    print("FAIL: configuring the planner from the scenario: %s\n", to_string(configured));
+    return 1;
+  }
+  print("worst case: %d coarse evaluations\n", planner.worst_case_evaluations());
+
+  // Everything from here to the end of the servo loop must not touch the heap.
+  HeapFigures heap;
+  heap.before = heap_calls();
+  const PlanRun plan = measure_plan(planner, overhead);
+  heap.after_plan = heap_calls();
+  const ServoRun servo = run_servo_loop(planner);
+  heap.after = heap_calls();
+
+  const PlanFigures figures = print_plan(planner, plan.status);
+  print_measurements(planner, plan, servo, heap, counter, overhead);
+  const HostReplay replay = replay_host_solution(planner);
+  print_targets(plan, in_units(servo.sample_stats, overhead), counter);
+
+  check_plan(planner, plan, figures, servo, v);
+  check_replay_and_platform(replay, heap, plan, servo, v);
+  print("sidestep firmware: %s\n", v.ok ? "PASS" : "FAIL");
+  return v.ok ? 0 : 1;
 }
 
 }  // namespace
