@@ -4,6 +4,7 @@
 #include "sidestep/baseline.hpp"
 #include "sidestep/bump.hpp"
 #include "sidestep/certificate.hpp"
+#include "sidestep/instantiations.hpp"
 #include "sidestep/kinematics.hpp"
 #include "sidestep/obstacles.hpp"
 #include "sidestep/planner.hpp"

@@ -1,0 +1,28 @@
+// The default-capacity instantiations that the static library carries (lib/src/instantiations_*.cpp
+// defines them). Declared extern here so that a user's translation unit calls the library's
+// compiled copies instead of compiling its own: the firmware image then measures the library's
+// code whatever the including file looks like, and users' builds compile less.
+#pragma once
+
+#include "sidestep/planner.hpp"
+
+// PREFIX is `extern template` (this header) or `template` (the library's definitions).
+#define SIDESTEP_DEFAULT_INSTANTIATIONS(PREFIX, S)                                           \
+  PREFIX class Trajectory<S, kMaxJoints, kMaxWindows>;                                      \
+  PREFIX class Robot<S, kMaxJoints>;                                                        \
+  PREFIX class ObstacleSet<S, kMaxObstacles>;                                               \
+  PREFIX class Planner<S>;                                                                  \
+  PREFIX Vec3<S> tip_position<S, kMaxJoints>(const Robot<S, kMaxJoints>&,                   \
+                                             const JointVector<S, kMaxJoints>&);            \
+  PREFIX void forward_kinematics<S, kMaxJoints>(                                            \
+      const Robot<S, kMaxJoints>&, const JointVector<S, kMaxJoints>&, Frames<S, kMaxJoints>&); \
+  PREFIX void tip_jacobian<S, kMaxJoints>(const Robot<S, kMaxJoints>&,                      \
+                                          const JointVector<S, kMaxJoints>&, Vec3<S>&,      \
+                                          PositionJacobian<S, kMaxJoints>&);
+
+#ifndef SIDESTEP_DEFINING_INSTANTIATIONS
+namespace sidestep {
+SIDESTEP_DEFAULT_INSTANTIATIONS(extern template, float)
+SIDESTEP_DEFAULT_INSTANTIATIONS(extern template, double)
+}  // namespace sidestep
+#endif
