@@ -1,6 +1,7 @@
 // The scan of a trajectory on the N-sample grid (docs/algorithm.md sections 6, 7 and 11).
 //
-// At each sample: the tip point, its clearance and the joint-limit check; for the interval that
+// At each sample: the tip point, its clearance and the joint-limit check (position, and velocity
+// and acceleration when the robot has rate limits); for the interval that
 // ends there: its segment length and its certified clearance (certificate.hpp). Window placement,
 // the planner's last check and measure() all read the motion through this one loop and fold
 // what each needs, so the three agree sample for sample on the same trajectory.
@@ -22,7 +23,7 @@ struct GridPoint {
   Scalar t = Scalar(0);                     // t_k
   Vec3<Scalar> x = Vec3<Scalar>::Zero();    // tip point
   Scalar clearance = Scalar(0);             // of the tip at t_k
-  bool within_limits = true;                // q(t_k) keeps the joint limits
+  bool within_limits = true;                // q, q', q'' at t_k keep the joint's limits
   // The interval [t_{k-1}, t_k]; none at sample 0.
   bool has_interval = false;
   Scalar segment = Scalar(0);               // |x_k - x_{k-1}|
@@ -45,9 +46,20 @@ void scan_grid(const Robot<Scalar, MaxJoints>& robot,
     p.x = tip_position(robot, traj.position(p.t));
     p.clearance = obstacles.clearance(p.x);
   }
+  // With rate limits each sample's q' and q'' are checked too (sample() gives them with q, the
+  // same q as position()).
+  const bool rates = robot.rate_limited();
+  JointState<Scalar, MaxJoints> state;
   for (int k = k0; k < k1; ++k) {
     const Scalar t = grid.time(k);
-    const JointVector<Scalar, MaxJoints> q = traj.position(t);
+    bool within = true;
+    if (rates) {
+      traj.sample(t, state);
+      within = robot.within_rate_limits(state.qd, state.qdd);
+    } else {
+      state.q = traj.position(t);
+    }
+    const JointVector<Scalar, MaxJoints>& q = state.q;
     const Vec3<Scalar> x = tip_position(robot, q);
     const Scalar c = obstacles.clearance(x);
     p.has_interval = k > 0;
@@ -60,7 +72,7 @@ void scan_grid(const Robot<Scalar, MaxJoints>& robot,
     p.t = t;
     p.x = x;
     p.clearance = c;
-    p.within_limits = robot.within_limits(q);
+    p.within_limits = within && robot.within_limits(q);
     visit(std::as_const(p));
   }
 }

@@ -14,6 +14,7 @@
 #pragma once
 
 #include "sidestep/optimiser.hpp"
+#include "sidestep/rate_limits.hpp"
 #include "sidestep/windows.hpp"
 
 namespace sidestep {
@@ -235,6 +236,8 @@ class Planner {
     if (st != Status::ok) return st;
     if (!robot_.within_limits(start)) return Status::start_outside_limits;
     if (!robot_.within_limits(goal)) return Status::goal_outside_limits;
+    if (!predesigned_within_rate_limits(robot_, trajectory_.delta(), duration))
+      return Status::duration_too_short;
     return place_and_optimise(trajectory_, placement_, stats_, Scalar(0), Scalar(0));
   }
 

@@ -33,6 +33,9 @@ struct DhJoint {
   Scalar offset = Scalar(0);
   Scalar lower = -std::numeric_limits<Scalar>::infinity();  // no limit by default
   Scalar upper = std::numeric_limits<Scalar>::infinity();
+  // The drive's limits on |q'| (rad/s) and |q''| (rad/s^2); infinity: none.
+  Scalar max_velocity = std::numeric_limits<Scalar>::infinity();
+  Scalar max_acceleration = std::numeric_limits<Scalar>::infinity();
 };
 
 template <typename Scalar, int MaxJoints>
@@ -54,12 +57,16 @@ class Robot {
           !std::isfinite(j.offset) || std::isnan(j.lower) || std::isnan(j.upper))
         return Status::invalid_value;
       if (j.lower > j.upper) return Status::invalid_limits;
+      if (!(j.max_velocity > Scalar(0)) || !(j.max_acceleration > Scalar(0)))
+        return Status::invalid_limits;  // NaN, zero or negative
     }
     convention_ = convention;
     count_ = count;
     tool_ = tool;
+    rate_limited_ = false;
     for (int i = 0; i < count; ++i) {
       joints_[i] = joints[i];
+      rate_limited_ = rate_limited_ || has_rate_limits(i);
       cos_alpha_[i] = std::cos(joints[i].alpha);
       sin_alpha_[i] = std::sin(joints[i].alpha);
       // Twists of real arms are multiples of pi/2: snap the rounding noise of cos(pi/2) to an
@@ -91,6 +98,20 @@ class Robot {
     return std::isfinite(joints_[i].lower) || std::isfinite(joints_[i].upper);
   }
 
+  bool has_rate_limits(int i) const {
+    return std::isfinite(joints_[i].max_velocity) || std::isfinite(joints_[i].max_acceleration);
+  }
+  bool rate_limited() const { return rate_limited_; }  // some joint has a rate limit
+
+  // True when every joint's |q'| and |q''| are within its limits.
+  bool within_rate_limits(const Vector& qd, const Vector& qdd) const {
+    for (int i = 0; i < count_; ++i)
+      if (!(std::abs(qd[i]) <= joints_[i].max_velocity) ||
+          !(std::abs(qdd[i]) <= joints_[i].max_acceleration))
+        return false;
+    return true;
+  }
+
   // True when every joint of q is within [lower, upper] (q must have joints() entries).
   bool within_limits(const Vector& q) const {
     for (int i = 0; i < count_; ++i)
@@ -105,8 +126,9 @@ class Robot {
     DhJoint<T> rows[static_cast<std::size_t>(MaxJoints)];
     for (int i = 0; i < count_; ++i) {
       const DhJoint<Scalar>& j = joints_[i];
-      rows[i] = {convert<T>(j.alpha), convert<T>(j.a),     convert<T>(j.d),
-                 convert<T>(j.offset), convert<T>(j.lower), convert<T>(j.upper)};
+      rows[i] = {convert<T>(j.alpha),  convert<T>(j.a),     convert<T>(j.d),
+                 convert<T>(j.offset), convert<T>(j.lower), convert<T>(j.upper),
+                 convert<T>(j.max_velocity), convert<T>(j.max_acceleration)};
     }
     return out.configure(convention_, rows, count_, tool_.template cast<T>());
   }
@@ -130,6 +152,7 @@ class Robot {
   Scalar sin_alpha_[static_cast<std::size_t>(MaxJoints)] = {};
   Twist twist_[static_cast<std::size_t>(MaxJoints)] = {};
   Vec3<Scalar> tool_ = Vec3<Scalar>::Zero();
+  bool rate_limited_ = false;
 };
 
 }  // namespace sidestep

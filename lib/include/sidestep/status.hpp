@@ -14,9 +14,10 @@ enum class [[nodiscard]] Status : std::uint8_t {
   invalid_window,          // window duration <= 0, or window not inside [0, T]
   invalid_value,           // a non-finite number where a finite one is required
   invalid_obstacle,        // negative radius / semi-axis, or non-finite geometry
-  invalid_limits,          // lower > upper
+  invalid_limits,          // lower > upper, or a rate limit NaN or <= 0
   start_outside_limits,    // start configuration violates a joint limit
   goal_outside_limits,     // goal configuration violates a joint limit
+  duration_too_short,      // the pre-designed motion alone breaks a velocity or acceleration limit
   capacity_exceeded,       // more windows / obstacles / samples than the capacity allows
   unsupported,             // a documented option this build does not implement
   // Planning outcomes.
@@ -38,6 +39,7 @@ constexpr const char* to_string(Status s) {
     case Status::invalid_limits: return "invalid_limits";
     case Status::start_outside_limits: return "start_outside_limits";
     case Status::goal_outside_limits: return "goal_outside_limits";
+    case Status::duration_too_short: return "duration_too_short";
     case Status::capacity_exceeded: return "capacity_exceeded";
     case Status::unsupported: return "unsupported";
     case Status::start_in_collision: return "start_in_collision";

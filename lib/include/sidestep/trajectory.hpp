@@ -123,9 +123,7 @@ class Trajectory {
       return;
     }
     // One pass per joint, scale factors formed once: this runs every servo tick.
-    const Scalar inv_t = Scalar(1) / duration_;
-    const ShapeValue<Scalar> s = profile345(t / duration_);  // tau as predesigned() forms it
-    const Scalar s1 = s.d1 * inv_t, s2 = s.d2 * inv_t * inv_t, s3 = s.d3 * inv_t * inv_t * inv_t;
+    const ShapeValue<Scalar> s = time_profile(t);
     const int n = joints();
     out.q.resize(n);
     out.qd.resize(n);
@@ -134,23 +132,20 @@ class Trajectory {
     for (int j = 0; j < n; ++j) {
       const Scalar d = delta_[j];
       out.q[j] = start_[j] + d * s.value;
-      out.qd[j] = d * s1;
-      out.qdd[j] = d * s2;
-      out.qddd[j] = d * s3;
+      out.qd[j] = d * s.d1;
+      out.qdd[j] = d * s.d2;
+      out.qddd[j] = d * s.d3;
     }
     for (int w = 0; w < window_count_; ++w) {
-      const WindowType& win = windows_[w];
-      const Scalar u = win.phase(t);
+      const Scalar u = windows_[w].phase(t);
       if (!(u >= Scalar(0) && u < Scalar(4))) continue;  // outside: B and all derivatives are 0
-      const ShapeValue<Scalar> b = bump(u);
-      const Scalar k = Scalar(4) / win.duration;  // du/dt
-      const Scalar b1 = b.d1 * k, b2 = b.d2 * k * k, b3 = b.d3 * k * k * k;
+      const ShapeValue<Scalar> b = window_shape_rates(w, t);
       for (int j = 0; j < n; ++j) {
-        const Scalar a = win.amplitude[j];
+        const Scalar a = windows_[w].amplitude[j];
         out.q[j] += a * b.value;
-        out.qd[j] += a * b1;
-        out.qdd[j] += a * b2;
-        out.qddd[j] += a * b3;
+        out.qd[j] += a * b.d1;
+        out.qdd[j] += a * b.d2;
+        out.qddd[j] += a * b.d3;
       }
     }
   }
@@ -175,6 +170,20 @@ class Trajectory {
   }
   // B(u_w(t)): 0 outside window w.
   Scalar window_shape(int w, Scalar t) const { return bump(windows_[w].phase(t)).value; }
+
+  // The same terms with their time derivatives, as sample() forms them: S(t / T) and its
+  // derivatives by t (q0^(i) = D times these), and B(u_w(t)) and its derivatives by t (window
+  // w's term is A_w times these; 0 outside the window).
+  ShapeValue<Scalar> time_profile(Scalar t) const {
+    const Scalar inv_t = Scalar(1) / duration_;
+    const ShapeValue<Scalar> s = profile345(t / duration_);
+    return {s.value, s.d1 * inv_t, s.d2 * inv_t * inv_t, s.d3 * inv_t * inv_t * inv_t};
+  }
+  ShapeValue<Scalar> window_shape_rates(int w, Scalar t) const {
+    const ShapeValue<Scalar> b = bump(windows_[w].phase(t));
+    const Scalar k = Scalar(4) / windows_[w].duration;  // du/dt
+    return {b.value, b.d1 * k, b.d2 * k * k, b.d3 * k * k * k};
+  }
 
   int joints() const { return static_cast<int>(start_.size()); }
   int window_count() const { return window_count_; }

@@ -8,9 +8,11 @@
 //   minimise   f(rho) = p_w(rho) - p_w(0) + lambda sum_j A_j^2       (p_w: length over the window)
 //   subject to clearance(x_k) >= a at every window sample k
 //              lower_j <= q_j(t_k) <= upper_j, |rho_j| <= rho_max   (together: a box on rho)
+//              |q'_j(t_k)| <= max_velocity_j, |q''_j(t_k)| <= max_acceleration_j
 //
 // The joint limits are an exact box because q_j(t_k) = q0_j(t_k) + scale_j rho_j B(u_k) with
-// B in [0, 2] depends on rho_j alone.
+// B in [0, 2] depends on rho_j alone; so do q'_j and q''_j (with B' and B''), so the rate
+// limits narrow the same box.
 //
 // evaluate() works on a coarse sub-grid (a fixed number of window samples, evenly spread, so the
 // work per evaluation does not grow with N) and returns f, its
@@ -432,11 +434,16 @@ class WindowProblem {
     for (int j = 0; j < n; ++j) {
       if (scale_[j] == Scalar(0)) {  // this joint cannot move (relative amplitude, D_j = 0)
         lower_[j] = upper_[j] = Scalar(0);
-      } else if (robot_->has_limits(j)) {
+      } else if (robot_->has_limits(j) || robot_->has_rate_limits(j)) {
         limited = true;
       }
     }
     if (!limited) return;
+    const auto narrow = [this, shrink](int j, Scalar r1, Scalar r2) {
+      if (r1 > r2) std::swap(r1, r2);
+      if (r1 * shrink > lower_[j]) lower_[j] = r1 * shrink;
+      if (r2 * shrink < upper_[j]) upper_[j] = r2 * shrink;
+    };
     // Sample by sample (one bump and one profile value each), every limited joint at once.
     for (int k = first_; k <= last_; ++k) {
       const Scalar t = grid_.time(k);
@@ -447,10 +454,21 @@ class WindowProblem {
         if (scale_[j] == Scalar(0) || !robot_->has_limits(j)) continue;
         const Scalar b = bk * scale_[j];
         // lo <= q0 + b rho <= hi
-        Scalar r1 = (robot_->joint(j).lower - q0[j]) / b, r2 = (robot_->joint(j).upper - q0[j]) / b;
-        if (r1 > r2) std::swap(r1, r2);
-        if (r1 * shrink > lower_[j]) lower_[j] = r1 * shrink;
-        if (r2 * shrink < upper_[j]) upper_[j] = r2 * shrink;
+        narrow(j, (robot_->joint(j).lower - q0[j]) / b, (robot_->joint(j).upper - q0[j]) / b);
+      }
+      if (!robot_->rate_limited()) continue;
+      // q'_j = D_j S'/T + scale_j rho_j dB/dt, and q''_j likewise: each affine in rho_j alone,
+      // so |q'_j| <= v_j and |q''_j| <= a_j at the sample are exact bounds on rho_j too.
+      const ShapeValue<Scalar> s0 = traj_->time_profile(t);
+      const ShapeValue<Scalar> bw = traj_->window_shape_rates(window_, t);
+      for (int j = 0; j < n; ++j) {
+        if (scale_[j] == Scalar(0) || !robot_->has_rate_limits(j)) continue;
+        const Scalar d = traj_->delta()[j];
+        const Scalar v = robot_->joint(j).max_velocity, acc = robot_->joint(j).max_acceleration;
+        const Scalar b1 = scale_[j] * bw.d1, b2 = scale_[j] * bw.d2;
+        if (b1 != Scalar(0) && std::isfinite(v)) narrow(j, (-v - d * s0.d1) / b1, (v - d * s0.d1) / b1);
+        if (b2 != Scalar(0) && std::isfinite(acc))
+          narrow(j, (-acc - d * s0.d2) / b2, (acc - d * s0.d2) / b2);
       }
     }
     for (int j = 0; j < n; ++j) {
