@@ -212,7 +212,10 @@ int header_command(const std::string& path, const std::string& ns) {
   h << "#include \"sidestep/trajectory.hpp\"\n\n";
   h << "namespace " << ns << " {\n\n";
   h << "inline constexpr double kInf = std::numeric_limits<double>::infinity();\n\n";
-  h << "struct DhRow {\n  double alpha, a, d, offset, lower, upper;  // rad, m, m, rad, rad, rad\n};\n";
+  h << "struct DhRow {\n"
+       "  double alpha, a, d, offset, lower, upper;  // rad, m, m, rad, rad, rad\n"
+       "  double max_velocity, max_acceleration;     // rad/s, rad/s^2 (kInf: none)\n"
+       "};\n";
   h << "struct ObstacleRow {\n"
        "  sidestep::ObstacleShape shape;\n"
        "  double center[3];     // m\n"
@@ -231,8 +234,9 @@ int header_command(const std::string& path, const std::string& ns) {
   h << "inline constexpr DhRow kDh[kJoints] = {\n";
   for (int i = 0; i < n; ++i) {
     const sidestep::DhJoint<double>& j = robot.joint(i);
-    const double row[6] = {j.alpha, j.a, j.d, j.offset, j.lower, j.upper};
-    h << "    " << list(row, 6) << ",\n";
+    const double row[8] = {j.alpha,  j.a,     j.d,           j.offset,
+                           j.lower,  j.upper, j.max_velocity, j.max_acceleration};
+    h << "    " << list(row, 8) << ",\n";
   }
   h << "};\n";
   h << "inline constexpr double kTool[3] = " << vec3(robot.tool()) << ";  // m, in the last frame\n\n";

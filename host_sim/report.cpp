@@ -93,6 +93,19 @@ nlohmann::ordered_json report_json(const RunResults& r) {
   j["peaks"] = {{"velocity", numbers(r.peaks.velocity)},
                 {"acceleration", numbers(r.peaks.acceleration)},
                 {"jerk", numbers(r.peaks.jerk)}};
+  if (r.rate_limits) {
+    const RunResults::RateLimits& l = *r.rate_limits;
+    nlohmann::ordered_json v = nlohmann::ordered_json::array(), a = nlohmann::ordered_json::array();
+    for (const std::optional<double>& x : l.max_velocity) v.push_back(figure(x));
+    for (const std::optional<double>& x : l.max_acceleration) a.push_back(figure(x));
+    j["rate_limits"] = {{"max_velocity", v},
+                        {"max_acceleration", a},
+                        {"shortest_duration", l.shortest_duration},
+                        {"binding_joint", l.binding_joint},
+                        {"binding_limit", l.binding_limit}};
+  } else {
+    j["rate_limits"] = nullptr;
+  }
   if (r.has_reference) j["reference_gap"] = figure(r.reference_gap);
   nlohmann::ordered_json checks = nlohmann::ordered_json::array();
   for (const Check& c : r.checks) {

@@ -127,6 +127,16 @@ struct RunResults {
   std::optional<double> parity_gap;
   Timing timing;
   Peaks peaks;  // of the executed trajectory
+  // The robot's velocity and acceleration limits (empty optionals: none), and the shortest
+  // duration the pre-designed motion allows with the joint and limit that bind there; absent
+  // when no joint has a rate limit.
+  struct RateLimits {
+    std::vector<std::optional<double>> max_velocity, max_acceleration;
+    double shortest_duration = 0.0;
+    int binding_joint = -1;
+    std::string binding_limit;
+  };
+  std::optional<RateLimits> rate_limits;
   std::vector<Check> checks;
   std::optional<Replay> replay;    // present when some obstacle has detected_at > 0
   std::vector<std::string> notes;  // free-text remarks

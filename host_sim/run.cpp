@@ -4,6 +4,7 @@
 #include "run.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -19,6 +20,7 @@
 #include "replay.hpp"
 #include "scenario.hpp"
 #include "sidestep/baseline.hpp"
+#include "sidestep/rate_limits.hpp"
 #include "summary.hpp"
 #ifdef HOST_SIM_WITH_NLOPT
 #include "nlopt_reference.hpp"
@@ -198,6 +200,21 @@ RunResults executed_results(const Scenario& s, const Setup& u, const Execution& 
       r.reference_gap = (length - ref) / ref;
   }
   r.peaks = peaks(m.executed);
+  const sidestep::Robot<double, sidestep::kMaxJoints>& robot = s.robot.robot;
+  if (robot.rate_limited()) {
+    RunResults::RateLimits l;
+    for (int j = 0; j < robot.joints(); ++j) {
+      const auto finite = [](double v) { return std::isfinite(v) ? std::optional<double>(v) : std::nullopt; };
+      l.max_velocity.push_back(finite(robot.joint(j).max_velocity));
+      l.max_acceleration.push_back(finite(robot.joint(j).max_acceleration));
+    }
+    const sidestep::ShortestDuration<double> sd =
+        sidestep::shortest_duration(robot, s.motion.start, s.motion.goal);
+    l.shortest_duration = sd.duration;
+    l.binding_joint = sd.joint;
+    l.binding_limit = sidestep::to_string(sd.limit);
+    r.rate_limits = l;
+  }
   r.replay = x.replay;
   return r;
 }

@@ -26,7 +26,8 @@ const std::vector<std::string>& robot_preset_names() {
 
 const std::vector<std::string>& expect_status_names() {
   static const std::vector<std::string> names = {
-      "ok", "late_detection", "start_in_collision", "goal_in_collision", "no_feasible_solution"};
+      "ok", "late_detection", "start_in_collision", "goal_in_collision", "no_feasible_solution",
+      "duration_too_short"};
   return names;
 }
 
@@ -294,16 +295,10 @@ RobotSpec parse_robot(const json& j) {
       bounded(*v, member(p, "radius"), Bound::non_negative);
       fail(member(p, "radius"), "not supported by this build: link capsules are not checked yet");
     }
-    if (const json* v = optional_member(jt, "max_velocity")) {
-      bounded(*v, member(p, "max_velocity"), Bound::positive);
-      fail(member(p, "max_velocity"),
-           "not supported by this build: joint velocity limits are not planned for yet");
-    }
-    if (const json* v = optional_member(jt, "max_acceleration")) {
-      bounded(*v, member(p, "max_acceleration"), Bound::positive);
-      fail(member(p, "max_acceleration"),
-           "not supported by this build: joint acceleration limits are not planned for yet");
-    }
+    if (const json* v = optional_member(jt, "max_velocity"))
+      dh.max_velocity = bounded(*v, member(p, "max_velocity"), Bound::positive);
+    if (const json* v = optional_member(jt, "max_acceleration"))
+      dh.max_acceleration = bounded(*v, member(p, "max_acceleration"), Bound::positive);
   }
   const sidestep::Status st =
       spec.robot.configure(convention, table.data(), static_cast<int>(table.size()), tool);

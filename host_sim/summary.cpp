@@ -47,6 +47,10 @@ void print_scenario(const Scenario& s, const RunResults& r, const SampledTraject
   } else {
     std::printf(", no obstacles\n");
   }
+  if (r.rate_limits)
+    std::printf("  rate limits: the pre-designed motion needs T >= %.4f s (joint %d, %s)\n",
+                r.rate_limits->shortest_duration, r.rate_limits->binding_joint + 1,
+                r.rate_limits->binding_limit.c_str());
   std::printf("  status: %s; %zu window%s", r.status.c_str(), r.windows.size(),
               r.windows.size() == 1 ? "" : "s");
   for (const WindowSpan& w : r.windows)

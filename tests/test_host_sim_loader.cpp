@@ -150,7 +150,7 @@ json full_scenario() {
 }
 
 // A custom 6-joint arm (the RV-1A table as an object) with every joint key this build plans
-// for (radius, max_velocity and max_acceleration are refused: see below).
+// for but the rate limits (radius is refused: see below).
 json custom_robot(int joints) {
   json j = json::array();
   for (int i = 0; i < joints; ++i)
@@ -205,14 +205,14 @@ TEST(host_sim_loader, keys_this_build_does_not_plan_for_are_refused) {
     EXPECT_FALSE(r.ok);
     return r.error;
   };
-  for (const char* key : {"radius", "max_velocity", "max_acceleration"}) {
+  {
     json j = full_scenario();
     j["robot"] = custom_robot(6);
     j["motion"]["start"] = {0, 0, 0, 0, 0, 0};
     j["motion"]["goal"] = {1, 1, 1, 1, 1, 1};
-    j["robot"]["joints"][3][key] = 0.5;
+    j["robot"]["joints"][3]["radius"] = 0.5;
     const std::string e = error_of(j);
-    EXPECT_NE(e.find(std::string("robot.joints[3].") + key + ": not supported"), std::string::npos) << e;
+    EXPECT_NE(e.find("robot.joints[3].radius: not supported"), std::string::npos) << e;
   }
   json j = full_scenario();
   j["avoidance"]["link_collisions"] = true;
@@ -220,6 +220,33 @@ TEST(host_sim_loader, keys_this_build_does_not_plan_for_are_refused) {
   EXPECT_NE(e.find("avoidance.link_collisions: not supported"), std::string::npos) << e;
   j["avoidance"]["link_collisions"] = false;
   EXPECT_TRUE(host_sim::load_scenario(write_file(dir.path() / "s.json", j.dump())).ok);
+}
+
+// Rate limits reach the library's robot; a bad one is named.
+TEST(host_sim_loader, rate_limits_are_loaded_and_bad_ones_named) {
+  TempDir dir;
+  json j = full_scenario();
+  j["robot"] = custom_robot(6);
+  j["motion"]["start"] = {0, 0, 0, 0, 0, 0};
+  j["motion"]["goal"] = {1, 1, 1, 1, 1, 1};
+  j["robot"]["joints"][2]["max_velocity"] = 0.75;
+  j["robot"]["joints"][4]["max_acceleration"] = 1.25;
+  const host_sim::LoadResult r = host_sim::load_scenario(write_file(dir.path() / "s.json", j.dump()));
+  ASSERT_TRUE(r.ok) << r.error;
+  const auto& robot = r.scenario.robot.robot;
+  EXPECT_TRUE(robot.rate_limited());
+  EXPECT_EQ(robot.joint(2).max_velocity, 0.75);
+  EXPECT_EQ(robot.joint(4).max_acceleration, 1.25);
+  EXPECT_FALSE(std::isfinite(robot.joint(0).max_velocity));
+  for (const char* key : {"max_velocity", "max_acceleration"}) {
+    for (double bad : {0.0, -2.0}) {
+      json b = j;
+      b["robot"]["joints"][1][key] = bad;
+      const host_sim::LoadResult e = host_sim::load_scenario(write_file(dir.path() / "b.json", b.dump()));
+      EXPECT_FALSE(e.ok);
+      EXPECT_NE(e.error.find(std::string("robot.joints[1].") + key), std::string::npos) << e.error;
+    }
+  }
 }
 
 TEST(host_sim_loader, minimal_scenario_takes_name_from_file) {

@@ -21,6 +21,7 @@ inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct DhRow {
   double alpha, a, d, offset, lower, upper;  // rad, m, m, rad, rad, rad
+  double max_velocity, max_acceleration;     // rad/s, rad/s^2 (kInf: none)
 };
 struct ObstacleRow {
   sidestep::ObstacleShape shape;
@@ -37,12 +38,12 @@ inline constexpr const char* kRobotName = "melfa_rv1a";
 inline constexpr int kJoints = 6;
 inline constexpr sidestep::DhConvention kConvention = sidestep::DhConvention::modified;
 inline constexpr DhRow kDh[kJoints] = {
-    {0.0, 0.0, 0.3, 0.0, -2.6179938779914944, 2.6179938779914944},
-    {-1.5707963267948966, 0.0, 0.0, -1.5707963267948966, -1.0471975511965976, 2.0943951023931953},
-    {0.0, 0.25, 0.0, -1.5707963267948966, 1.0471975511965976, 2.705260340591211},
-    {-1.5707963267948966, 0.09, 0.16, 0.0, -2.792526803190927, 2.792526803190927},
-    {1.5707963267948966, 0.0, 0.0, 0.0, -1.5707963267948966, 1.5707963267948966},
-    {-1.5707963267948966, 0.0, 0.072, 3.141592653589793, -3.490658503988659, 3.490658503988659},
+    {0.0, 0.0, 0.3, 0.0, -2.6179938779914944, 2.6179938779914944, kInf, kInf},
+    {-1.5707963267948966, 0.0, 0.0, -1.5707963267948966, -1.0471975511965976, 2.0943951023931953, kInf, kInf},
+    {0.0, 0.25, 0.0, -1.5707963267948966, 1.0471975511965976, 2.705260340591211, kInf, kInf},
+    {-1.5707963267948966, 0.09, 0.16, 0.0, -2.792526803190927, 2.792526803190927, kInf, kInf},
+    {1.5707963267948966, 0.0, 0.0, 0.0, -1.5707963267948966, 1.5707963267948966, kInf, kInf},
+    {-1.5707963267948966, 0.0, 0.072, 3.141592653589793, -3.490658503988659, 3.490658503988659, kInf, kInf},
 };
 inline constexpr double kTool[3] = {0.0, 0.0, 0.0};  // m, in the last frame
 

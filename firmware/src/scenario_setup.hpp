@@ -36,7 +36,8 @@ Status make_robot(Robot<Scalar, MaxJoints>& robot) {
   DhJoint<double> rows[scenario::kJoints];
   for (int i = 0; i < scenario::kJoints; ++i) {
     const scenario::DhRow& r = scenario::kDh[i];
-    rows[i] = {r.alpha, r.a, r.d, r.offset, r.lower, r.upper};
+    rows[i] = {r.alpha, r.a,     r.d,           r.offset,
+               r.lower, r.upper, r.max_velocity, r.max_acceleration};
   }
   Robot<double, MaxJoints> table;
   const Status s = table.configure(scenario::kConvention, rows, scenario::kJoints,
