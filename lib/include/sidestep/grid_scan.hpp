@@ -31,6 +31,19 @@ struct GridPoint {
   Scalar certified = Scalar(0);             // <= the clearance at every instant of the interval
 };
 
+namespace detail {
+// q' and q'' of traj at t within the robot's rate limits. Out of line: its JointState would
+// otherwise sit in the scan's frame, under the FK on plan()'s deepest call chain.
+template <typename Scalar, int MaxJoints, int MaxWindows>
+SIDESTEP_NOINLINE bool within_rate_limits_at(const Robot<Scalar, MaxJoints>& robot,
+                                             const Trajectory<Scalar, MaxJoints, MaxWindows>& traj,
+                                             Scalar t) {
+  JointState<Scalar, MaxJoints> state;
+  traj.sample(t, state);
+  return robot.within_rate_limits(state.qd, state.qdd);
+}
+}  // namespace detail
+
 // Visits samples [k0, k1) of traj in order; the interval ending at k0 is included when k0 > 0
 // (sample k0 - 1 is evaluated again for it). visit(const GridPoint&) folds each one.
 template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles, typename Visit>
@@ -46,20 +59,11 @@ void scan_grid(const Robot<Scalar, MaxJoints>& robot,
     p.x = tip_position(robot, traj.position(p.t));
     p.clearance = obstacles.clearance(p.x);
   }
-  // With rate limits each sample's q' and q'' are checked too (sample() gives them with q, the
-  // same q as position()).
   const bool rates = robot.rate_limited();
-  JointState<Scalar, MaxJoints> state;
   for (int k = k0; k < k1; ++k) {
     const Scalar t = grid.time(k);
-    bool within = true;
-    if (rates) {
-      traj.sample(t, state);
-      within = robot.within_rate_limits(state.qd, state.qdd);
-    } else {
-      state.q = traj.position(t);
-    }
-    const JointVector<Scalar, MaxJoints>& q = state.q;
+    const bool within = !rates || detail::within_rate_limits_at(robot, traj, t);
+    const JointVector<Scalar, MaxJoints> q = traj.position(t);
     const Vec3<Scalar> x = tip_position(robot, q);
     const Scalar c = obstacles.clearance(x);
     p.has_interval = k > 0;

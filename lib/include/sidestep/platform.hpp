@@ -30,6 +30,15 @@
 #    define SIDESTEP_ALWAYS_INLINE inline
 #  endif
 #endif
+// The opposite, for a helper whose locals should not sit in its caller's frame on the deepest
+// call chain (the stack of plan() is a measured target).
+#ifndef SIDESTEP_NOINLINE
+#  if defined(__GNUC__) || defined(__clang__)
+#    define SIDESTEP_NOINLINE __attribute__((noinline))
+#  else
+#    define SIDESTEP_NOINLINE
+#  endif
+#endif
 
 #ifndef SIDESTEP_POLYNOMIAL_SINCOS
 #  define SIDESTEP_POLYNOMIAL_SINCOS 1
