@@ -83,7 +83,13 @@ TEST(RateLimits, ShortestDurationIsWhereThePredesignedMotionTouchesItsLimit) {
   Rng rng(71);
   const RobotD base = melfa_rv1a<double, J>();
   for (int trial = 0; trial < 40; ++trial) {
-    const Vec start = rng.vector(6, -1.5, 1.5), goal = rng.vector(6, -1.5, 1.5);
+    Vec start(6), goal(6);
+    for (int j = 0; j < 6; ++j) {
+      const double lo = std::max(base.joint(j).lower + 0.05, -1.5);
+      const double hi = std::min(base.joint(j).upper - 0.05, 1.5);
+      start[j] = rng.uniform(lo, hi);
+      goal[j] = rng.uniform(lo, hi);
+    }
     const Vec vmax = rng.vector(6, 0.2, 3.0), amax = rng.vector(6, 0.2, 6.0);
     const RobotD robot = with_rate_limits(base, vmax, amax);
     const ShortestDuration<double> sd = shortest_duration(robot, start, goal);
@@ -98,8 +104,11 @@ TEST(RateLimits, ShortestDurationIsWhereThePredesignedMotionTouchesItsLimit) {
     const double binding = sd.limit == RateLimit::velocity ? v[sd.joint] / vmax[sd.joint]
                                                            : a[sd.joint] / amax[sd.joint];
     EXPECT_GT(binding, 1.0 - 1e-6) << trial << " joint " << sd.joint << " " << to_string(sd.limit);
-    EXPECT_TRUE(predesigned_within_rate_limits(robot, Vec(goal - start), sd.duration * (1 + 1e-12)));
-    EXPECT_FALSE(predesigned_within_rate_limits(robot, Vec(goal - start), sd.duration * 0.999));
+    // The planner refuses exactly the durations below it (no obstacle: nothing else to do).
+    PlannerD planner;
+    ASSERT_EQ(planner.configure(robot, PlannerSettings<double>{}), Status::ok);
+    EXPECT_EQ(planner.plan(start, goal, sd.duration * 0.999), Status::duration_too_short) << trial;
+    EXPECT_EQ(planner.plan(start, goal, sd.duration * (1 + 1e-9)), Status::ok) << trial;
   }
 }
 

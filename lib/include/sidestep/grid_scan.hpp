@@ -32,15 +32,16 @@ struct GridPoint {
 };
 
 namespace detail {
-// q' and q'' of traj at t within the robot's rate limits. Out of line: its JointState would
-// otherwise sit in the scan's frame, under the FK on plan()'s deepest call chain.
+// q(t), and in within whether q' and q'' keep the robot's rate limits. Out of line: its
+// JointState would otherwise sit in the scan's frame, under the FK on plan()'s deepest chain.
 template <typename Scalar, int MaxJoints, int MaxWindows>
-SIDESTEP_NOINLINE bool within_rate_limits_at(const Robot<Scalar, MaxJoints>& robot,
-                                             const Trajectory<Scalar, MaxJoints, MaxWindows>& traj,
-                                             Scalar t) {
+SIDESTEP_NOINLINE JointVector<Scalar, MaxJoints> position_within_rate_limits(
+    const Robot<Scalar, MaxJoints>& robot, const Trajectory<Scalar, MaxJoints, MaxWindows>& traj,
+    Scalar t, bool& within) {
   JointState<Scalar, MaxJoints> state;
   traj.sample(t, state);
-  return robot.within_rate_limits(state.qd, state.qdd);
+  within = robot.within_rate_limits(state.qd, state.qdd);
+  return state.q;
 }
 }  // namespace detail
 
@@ -62,8 +63,10 @@ void scan_grid(const Robot<Scalar, MaxJoints>& robot,
   const bool rates = robot.rate_limited();
   for (int k = k0; k < k1; ++k) {
     const Scalar t = grid.time(k);
-    const bool within = !rates || detail::within_rate_limits_at(robot, traj, t);
-    const JointVector<Scalar, MaxJoints> q = traj.position(t);
+    // With rate limits, sample() gives q with q' and q'' (the same q as position()).
+    bool within = true;
+    const JointVector<Scalar, MaxJoints> q =
+        rates ? detail::position_within_rate_limits(robot, traj, t, within) : traj.position(t);
     const Vec3<Scalar> x = tip_position(robot, q);
     const Scalar c = obstacles.clearance(x);
     p.has_interval = k > 0;

@@ -236,9 +236,14 @@ class Planner {
     if (st != Status::ok) return st;
     if (!robot_.within_limits(start)) return Status::start_outside_limits;
     if (!robot_.within_limits(goal)) return Status::goal_outside_limits;
-    if (!predesigned_within_rate_limits(robot_, trajectory_.delta(), duration))
-      return Status::duration_too_short;
+    if (!keeps_rate_limits(start, goal, duration)) return Status::duration_too_short;
     return place_and_optimise(trajectory_, placement_, stats_, Scalar(0), Scalar(0));
+  }
+
+  // Out of line: plan()'s frame is the root of the deepest call chain.
+  SIDESTEP_NOINLINE bool keeps_rate_limits(const Vector& start, const Vector& goal,
+                                           Scalar duration) const {
+    return !(duration < shortest_duration(robot_, start, goal).duration);
   }
 
   bool at_samples(const Measurement& m) const {

@@ -24,8 +24,9 @@ inline constexpr double kPeakVelocityFactor = 15.0 / 8.0;                  // ma
 inline constexpr double kPeakAccelerationFactor = 5.773502691896258;      // max |S''| = 10/sqrt(3)
 
 // The shortest T for which the pre-designed motion from start to goal keeps every rate limit,
-// and which joint and limit bind there. duration 0 (joint -1, none) when nothing limits it:
-// no joint that moves has a rate limit.
+// and which joint and limit bind there (a duration T keeps them at every instant exactly when
+// T >= this). duration 0 (joint -1, none) when nothing limits it: no joint that moves has a rate
+// limit.
 template <typename Scalar>
 struct ShortestDuration {
   Scalar duration = Scalar(0);
@@ -47,19 +48,6 @@ ShortestDuration<Scalar> shortest_duration(const Robot<Scalar, MaxJoints>& robot
     if (ta > out.duration) out = {ta, j, RateLimit::acceleration};
   }
   return out;
-}
-
-// True when the pre-designed motion of duration T keeps every rate limit at every instant.
-template <typename Scalar, int MaxJoints>
-bool predesigned_within_rate_limits(const Robot<Scalar, MaxJoints>& robot,
-                                    const JointVector<Scalar, MaxJoints>& delta, Scalar T) {
-  for (int j = 0; j < robot.joints(); ++j) {
-    const Scalar d = std::abs(delta[j]);
-    if (!(Scalar(kPeakVelocityFactor) * d / T <= robot.joint(j).max_velocity)) return false;
-    if (!(Scalar(kPeakAccelerationFactor) * d / (T * T) <= robot.joint(j).max_acceleration))
-      return false;
-  }
-  return true;
 }
 
 }  // namespace sidestep

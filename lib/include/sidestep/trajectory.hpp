@@ -139,7 +139,7 @@ class Trajectory {
     for (int w = 0; w < window_count_; ++w) {
       const Scalar u = windows_[w].phase(t);
       if (!(u >= Scalar(0) && u < Scalar(4))) continue;  // outside: B and all derivatives are 0
-      const ShapeValue<Scalar> b = window_shape_rates(w, t);
+      const ShapeValue<Scalar> b = shape_rates(windows_[w], u);
       for (int j = 0; j < n; ++j) {
         const Scalar a = windows_[w].amplitude[j];
         out.q[j] += a * b.value;
@@ -180,9 +180,7 @@ class Trajectory {
     return {s.value, s.d1 * inv_t, s.d2 * inv_t * inv_t, s.d3 * inv_t * inv_t * inv_t};
   }
   ShapeValue<Scalar> window_shape_rates(int w, Scalar t) const {
-    const ShapeValue<Scalar> b = bump(windows_[w].phase(t));
-    const Scalar k = Scalar(4) / windows_[w].duration;  // du/dt
-    return {b.value, b.d1 * k, b.d2 * k * k, b.d3 * k * k * k};
+    return shape_rates(windows_[w], windows_[w].phase(t));
   }
 
   int joints() const { return static_cast<int>(start_.size()); }
@@ -195,6 +193,13 @@ class Trajectory {
   Amplitude amplitude_mode() const { return amplitude_mode_; }
 
  private:
+  // B and its time derivatives at phase u of window win.
+  static ShapeValue<Scalar> shape_rates(const WindowType& win, Scalar u) {
+    const ShapeValue<Scalar> b = bump(u);
+    const Scalar k = Scalar(4) / win.duration;  // du/dt
+    return {b.value, b.d1 * k, b.d2 * k * k, b.d3 * k * k * k};
+  }
+
   Status check_window(Scalar start, Scalar duration, const Vector& rho) const {
     if (!std::isfinite(start) || !std::isfinite(duration) || !rho.allFinite())
       return Status::invalid_value;

@@ -396,8 +396,7 @@ class WindowProblem {
     if (e.constraints >= kMaxActiveConstraints) return;
     const int i = e.constraints++;
     e.site[i] = site;
-    k = site.sample;
-    e.value[i] = dip(k, m, rho, &e.constraint_gradient[i]);
+    e.value[i] = dip(site.sample, m, rho, &e.constraint_gradient[i]);
   }
 
   // The window's tip polyline at rho: from the fixed point before the window through samples
