@@ -130,12 +130,13 @@ TEST(RateLimits, DurationTooShortForTheLimitsIsRefused) {
 // Seeded random plans on every preset, with limits 1.2 to 4 times the pre-designed motion's
 // peaks (so the avoidance bumps are what would break them): without the limits the plans break
 // them; with them every ok keeps them at every sample and is feasible.
+struct Arm {
+  const char* name;
+  RobotD robot;
+};
+
 TEST(RateLimits, EveryOkPlanKeepsTheLimitsAtEverySampleOnEveryPreset) {
   Rng rng(73);
-  struct Arm {
-    const char* name;
-    RobotD robot;
-  };
   const Arm arms[] = {{"melfa_rv1a", melfa_rv1a<double, J>()},
                       {"ur5e", ur5e<double, J>()},
                       {"panda", panda<double, J>()}};
@@ -196,6 +197,144 @@ TEST(RateLimits, EveryOkPlanKeepsTheLimitsAtEverySampleOnEveryPreset) {
   // Enough of them do for the check above to mean something.
   EXPECT_GE(ok, tried / 4);
   EXPECT_GE(broken_without, tried / 4);  // the limits matter in this set
+}
+
+// Limits that bind near T_target: each joint's own limits put its shortest duration at
+// T_target / f_j for a random f_j in [1, 1.6], so one joint binds and the others have room.
+RobotD limited_for(const RobotD& robot, const Vec& start, const Vec& goal, double T_target, Rng& rng) {
+  const int n = robot.joints();
+  Vec v(n), a(n);
+  for (int j = 0; j < n; ++j) {
+    const double d = std::max(std::abs(goal[j] - start[j]), 0.05);
+    const double Tj = T_target / rng.uniform(1.0, 1.6);
+    v[j] = kPeakVelocityFactor * d / Tj;
+    a[j] = kPeakAccelerationFactor * d / (Tj * Tj);
+  }
+  return with_rate_limits(robot, v, a);
+}
+
+// With nothing in the way the motion without avoidance is the answer: T0 itself, one plan.
+TEST(DurationFromLimits, NothingInTheWayPlansTheShortest) {
+  Rng rng(3);
+  const RobotD arm = melfa_rv1a<double, J>();
+  const fixture::PaperLike f;
+  const Vec start = f.start, goal = f.goal;
+  PlannerD planner;
+  ASSERT_EQ(planner.configure(limited_for(arm, start, goal, 6.0, rng), PlannerSettings<double>{}), Status::ok);
+  ASSERT_EQ(planner.plan(start, goal), Status::ok);
+  const DurationChoice<double> c = planner.duration_choice();
+  EXPECT_TRUE(c.chosen);
+  EXPECT_EQ(c.plans, 1);
+  EXPECT_EQ(c.duration, c.unavoided.duration);
+  EXPECT_EQ(planner.trajectory().duration(), c.duration);
+  EXPECT_EQ(c.unavoided.duration, shortest_duration(planner.robot(), start, goal).duration);
+  EXPECT_GE(c.unavoided.joint, 0);
+  // A plan given its duration says so.
+  ASSERT_EQ(planner.plan(start, goal, 2 * c.unavoided.duration), Status::ok);
+  EXPECT_FALSE(planner.duration_choice().chosen);
+  EXPECT_EQ(planner.duration_choice().duration, 2 * c.unavoided.duration);
+}
+
+TEST(DurationFromLimits, NoRateLimitNoDuration) {
+  PlannerD planner;
+  ASSERT_EQ(planner.configure(melfa_rv1a<double, J>(), PlannerSettings<double>{}), Status::ok);
+  const fixture::PaperLike f;
+  EXPECT_EQ(planner.plan(f.start, f.goal), Status::invalid_duration);
+  EXPECT_EQ(planner.status(), Status::invalid_duration);
+  EXPECT_EQ(planner.plan(f.start, Vec(f.goal.head(5))), Status::invalid_joint_count);
+}
+
+// The chosen T against a brute-force scan: T0 (1 + 0.5 % k), k = 0, 1, ..., planned one by one
+// until the first ok (the slow independent answer). The search's T must plan ok, lie no more
+// than its resolution (and the scan's step) above the scan's, and no lower than one step below
+// it. Cases where the bumps need a longer T than T0 are what the search is for: the test
+// asserts there are some.
+TEST(DurationFromLimits, ChosenDurationAgainstABruteForceScan) {
+  Rng rng(2027);
+  const Arm arms[] = {{"melfa_rv1a", melfa_rv1a<double, J>()}, {"ur5e", ur5e<double, J>()},
+                      {"panda", panda<double, J>()}};
+  int cases = 0, longer = 0, matched = 0;
+  for (int trial = 0; trial < 24 && cases < 9; ++trial) {
+    const Arm& arm = arms[trial % 3];
+    const int n = arm.robot.joints();
+    Vec start(n), goal(n);
+    for (int j = 0; j < n; ++j) {
+      const double lo = std::max(arm.robot.joint(j).lower + 0.1, -2.5);
+      const double hi = std::min(arm.robot.joint(j).upper - 0.1, 2.5);
+      start[j] = rng.uniform(lo, hi);
+      goal[j] = rng.uniform(lo, hi);
+    }
+    const RobotD robot = limited_for(arm.robot, start, goal, rng.uniform(4.0, 7.0), rng);
+    const double T0 = shortest_duration(robot, start, goal).duration;
+    TrajD pre;
+    ASSERT_EQ(pre.configure(start, goal, T0), Status::ok);
+    const Vec3<double> x = tip_position(robot, pre.position(T0 * rng.uniform(0.4, 0.6)));
+    PlannerSettings<double> settings;
+    settings.samples = 401;
+    PlannerD planner;
+    ASSERT_EQ(planner.configure(robot, settings), Status::ok);
+    ASSERT_EQ(planner.obstacles().add(Obstacle<double>::sphere(
+                  x + rng.vec3(-1, 1).normalized() * 0.02, rng.uniform(0.02, 0.04))),
+              Status::ok);
+    const Status st = planner.plan(start, goal);
+    if (st == Status::start_in_collision || st == Status::goal_in_collision) continue;
+    ++cases;
+    const DurationChoice<double> c = planner.duration_choice();
+    EXPECT_LE(c.plans, planner.worst_case_plans());
+    const double growth_limit = T0 * std::pow(1.25, settings.duration_growth_steps);
+    if (st != Status::ok) {
+      // Nothing found up to where the search stops growing: nor at 12 durations in between.
+      int found = 0;
+      for (int k = 0; k < 12; ++k)
+        found += planner.plan(start, goal, rng.uniform(T0, growth_limit)) == Status::ok;
+      std::printf("duration %s %d: T0 %.4f s, %s after %d plans; 0 of 12 random T ok: %s\n",
+                  arm.name, trial, T0, to_string(st), c.plans, found == 0 ? "yes" : "no");
+      EXPECT_EQ(found, 0) << arm.name << " " << trial;
+      continue;
+    }
+    double scanned = 0;
+    for (int k = 0; T0 * (1 + 0.005 * k) <= growth_limit; ++k) {
+      const double T = T0 * (1 + 0.005 * k);
+      if (planner.plan(start, goal, T) == Status::ok) {
+        scanned = T;
+        break;
+      }
+    }
+    std::printf("duration %s %d: T0 %.4f s, chosen %.4f s (%d plans), brute force %.4f s\n",
+                arm.name, trial, T0, c.duration, c.plans, scanned);
+    EXPECT_GE(c.duration, T0);
+    if (c.duration > T0) ++longer;
+    EXPECT_EQ(planner.plan(start, goal, c.duration), Status::ok);  // the chosen T plans ok
+    // Within the search's resolution (a quarter / 2^refine of the bracket) and the scan's step.
+    const double resolution = 0.25 / (1 << settings.duration_refine_steps) + 0.005;
+    EXPECT_LE(c.duration, scanned * (1 + resolution)) << arm.name << " " << trial;
+    // An ok T below the scan's first ok can only lie within one step of it.
+    EXPECT_GE(c.duration, scanned - 0.005 * T0) << arm.name << " " << trial;
+    if (c.duration <= scanned * (1 + resolution) && c.duration >= scanned - 0.005 * T0) ++matched;
+  }
+  std::printf("duration search: %d cases, %d needed more than T0, %d matched the scan\n", cases,
+              longer, matched);
+  EXPECT_GE(cases, 6);
+  EXPECT_GE(longer, 2);
+}
+
+// The search is bounded: a plan that can never be feasible (no evaluations allowed) runs
+// 1 + duration_growth_steps plans and stops, within worst_case_plans().
+TEST(DurationFromLimits, TheSearchIsBounded) {
+  const fixture::PaperLike f;
+  Rng rng(9);
+  PlannerSettings<double> settings;
+  settings.max_evaluations = 0;
+  PlannerD planner;
+  ASSERT_EQ(planner.configure(limited_for(melfa_rv1a<double, J>(), f.start, f.goal, 15.0, rng), settings),
+            Status::ok);
+  ASSERT_EQ(planner.obstacles().add(f.sphere()), Status::ok);
+  EXPECT_EQ(planner.plan(f.start, f.goal), Status::no_feasible_solution);
+  EXPECT_EQ(planner.duration_choice().plans, 1 + settings.duration_growth_steps);
+  EXPECT_LE(planner.duration_choice().plans, planner.worst_case_plans());
+  EXPECT_NEAR(planner.duration_choice().duration,
+              planner.duration_choice().unavoided.duration * std::pow(1.25, settings.duration_growth_steps),
+              1e-9);
 }
 
 }  // namespace

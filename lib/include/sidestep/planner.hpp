@@ -44,6 +44,7 @@ class Planner {
         s.max_starts > Optimiser::kMaxStarts || s.max_iterations < 0 ||
         s.probe_iterations < 0 || s.finalists < 0 ||
         s.max_evaluations < 0 || s.max_repairs < 0 || !(s.step_tolerance > Scalar(0)) ||
+        s.duration_growth_steps < 0 || s.duration_refine_steps < 0 ||
         !(s.objective_tolerance >= Scalar(0)))
       return Status::invalid_value;
     const Status m = obstacles_.set_model(s.ellipsoid_model);
@@ -73,11 +74,62 @@ class Planner {
   }
 
   Status plan(const Vector& start, const Vector& goal, Scalar duration) {
-    stats_ = Statistics{};
-    status_ = plan_impl(start, goal, duration);
-    planned_ = status_ == Status::ok;
-    return status_;
+    duration_choice_ = DurationChoice<Scalar>{};
+    duration_choice_.duration = duration;
+    duration_choice_.plans = 1;
+    return plan_at(start, goal, duration);
   }
+
+  // The duration from the rate limits (docs/algorithm.md section 12): first the shortest T0 the
+  // pre-designed motion allows; when no plan keeps the limits there (the bumps add velocity and
+  // acceleration of their own), the shortest longer T that plans ok, by a bounded search: T grows
+  // by a quarter up to settings().duration_growth_steps times, then the bracket between the last
+  // refused and the first ok T is halved duration_refine_steps times, and the plan is made at
+  // the ok end. At most worst_case_plans() plans. invalid_duration when no joint that moves has
+  // a rate limit (nothing bounds T). duration_choice() says what was chosen.
+  Status plan(const Vector& start, const Vector& goal) {
+    DurationChoice<Scalar>& c = duration_choice_;
+    c = DurationChoice<Scalar>{};
+    c.chosen = true;
+    const int n = robot_.joints();
+    if (n < 1 || start.size() != n || goal.size() != n) return refuse(Status::invalid_joint_count);
+    if (!start.allFinite() || !goal.allFinite()) return refuse(Status::invalid_value);
+    c.unavoided = shortest_duration(robot_, start, goal);
+    if (!(c.unavoided.duration > Scalar(0)) || !std::isfinite(c.unavoided.duration))
+      return refuse(Status::invalid_duration);
+    Scalar refused = Scalar(0), planned_at = c.unavoided.duration;
+    Status st = Status::no_feasible_solution;
+    for (int step = 0;; ++step) {
+      c.duration = planned_at;
+      ++c.plans;
+      st = plan_at(start, goal, planned_at);
+      // Only a plan the limits may have refused gets a longer T; a collision at an end, a late
+      // detection or a full capacity does not depend on it.
+      if (st != Status::no_feasible_solution) break;
+      if (step >= settings_.duration_growth_steps) return st;
+      refused = planned_at;
+      planned_at *= kDurationGrowth;
+    }
+    if (st != Status::ok) return st;
+    Scalar ok_at = planned_at;
+    bool last_is_ok = true;
+    for (int step = 0; refused > Scalar(0) && step < settings_.duration_refine_steps; ++step) {
+      const Scalar mid = Scalar(0.5) * (refused + ok_at);
+      ++c.plans;
+      last_is_ok = plan_at(start, goal, mid) == Status::ok;
+      (last_is_ok ? ok_at : refused) = mid;
+    }
+    c.duration = ok_at;
+    if (last_is_ok) return status_;
+    ++c.plans;  // plan() is deterministic: the same plan as before at ok_at
+    return plan_at(start, goal, ok_at);
+  }
+
+  // The most plans plan(start, goal) runs (each bounded by worst_case_evaluations()).
+  int worst_case_plans() const {
+    return 2 + settings_.duration_growth_steps + settings_.duration_refine_steps;
+  }
+  const DurationChoice<Scalar>& duration_choice() const { return duration_choice_; }
 
   // Replanning while the motion runs (e.g. after a sensor reports a new obstacle): the windows
   // that start before `earliest` (the detection time plus the planning budget) are kept as they
@@ -170,6 +222,21 @@ class Planner {
 
  private:
   using Certifier = TrajectoryCertifier<Scalar, MaxJoints, MaxWindows, MaxObstacles>;
+
+  static constexpr Scalar kDurationGrowth = Scalar(1.25);
+
+  Status plan_at(const Vector& start, const Vector& goal, Scalar duration) {
+    stats_ = Statistics{};
+    status_ = plan_impl(start, goal, duration);
+    planned_ = status_ == Status::ok;
+    return status_;
+  }
+  Status refuse(Status st) {
+    stats_ = Statistics{};
+    status_ = st;
+    planned_ = false;
+    return st;
+  }
 
   static Measurement empty_measurement() {
     Measurement m;
@@ -348,6 +415,7 @@ class Planner {
   Placement placement_;
   Statistics stats_;
   Status status_ = Status::ok;
+  DurationChoice<Scalar> duration_choice_;
   bool planned_ = false;      // the last plan() was ok: replan has a motion to change
   TrajectoryType candidate_;  // replan's work; becomes trajectory_ only when it is ok
   Attempt attempt_;

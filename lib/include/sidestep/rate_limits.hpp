@@ -50,4 +50,15 @@ ShortestDuration<Scalar> shortest_duration(const Robot<Scalar, MaxJoints>& robot
   return out;
 }
 
+// How the duration of the last plan was found. A plan given its duration reports it with
+// chosen = false; Planner::plan(start, goal) searches for the shortest T that plans ok, from
+// unavoided.duration (the motion without avoidance) upwards.
+template <typename Scalar>
+struct DurationChoice {
+  bool chosen = false;                   // the planner chose T (no duration was given)
+  Scalar duration = Scalar(0);           // the T planned (ok: the shortest found; otherwise the last tried)
+  ShortestDuration<Scalar> unavoided;    // T0, and the joint and limit that bind there (chosen only)
+  int plans = 0;                         // plans the search ran
+};
+
 }  // namespace sidestep

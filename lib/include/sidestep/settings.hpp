@@ -50,13 +50,18 @@ struct OptimiserBudget {
   int max_repairs = 2;        // re-optimisations after a full-grid check finds a violation
   Scalar step_tolerance = Scalar(1e-7);       // stop when the step is this small (rho units)
   Scalar objective_tolerance = Scalar(1e-6);  // ... or the path gains less than this (m)
+  // A plan without a given duration (Planner::plan(start, goal)): while the bumps push a joint
+  // past a rate limit, T grows by a quarter at most duration_growth_steps times, then the
+  // bracket between the last refused and the first ok T is halved duration_refine_steps times.
+  int duration_growth_steps = 8;  // T up to 1.25^8 = 5.96 times the shortest
+  int duration_refine_steps = 6;  // then T is within 0.25 / 64 = 0.4 % of the shortest ok
 
   template <typename T>
   OptimiserBudget<T> cast() const {
     return {coarse_samples, max_starts, probe_iterations, probe_samples, finalists,
             max_iterations,
             max_evaluations, max_repairs, convert<T>(step_tolerance),
-            convert<T>(objective_tolerance)};
+            convert<T>(objective_tolerance), duration_growth_steps, duration_refine_steps};
   }
 };
 

@@ -5,6 +5,7 @@
 #include "sidestep/bump.hpp"
 #include "sidestep/certificate.hpp"
 #include "sidestep/instantiations.hpp"
+#include "sidestep/inverse_kinematics.hpp"
 #include "sidestep/kinematics.hpp"
 #include "sidestep/obstacles.hpp"
 #include "sidestep/planner.hpp"

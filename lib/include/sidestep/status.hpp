@@ -18,6 +18,7 @@ enum class [[nodiscard]] Status : std::uint8_t {
   start_outside_limits,    // start configuration violates a joint limit
   goal_outside_limits,     // goal configuration violates a joint limit
   duration_too_short,      // the pre-designed motion alone breaks a velocity or acceleration limit
+  unreachable,             // inverse kinematics: no posture within the limits reaches the target
   capacity_exceeded,       // more windows / obstacles / samples than the capacity allows
   unsupported,             // a documented option this build does not implement
   // Planning outcomes.
@@ -40,6 +41,7 @@ constexpr const char* to_string(Status s) {
     case Status::start_outside_limits: return "start_outside_limits";
     case Status::goal_outside_limits: return "goal_outside_limits";
     case Status::duration_too_short: return "duration_too_short";
+    case Status::unreachable: return "unreachable";
     case Status::capacity_exceeded: return "capacity_exceeded";
     case Status::unsupported: return "unsupported";
     case Status::start_in_collision: return "start_in_collision";
