@@ -123,7 +123,9 @@ Outcome<Scalar> plan_in(const Scenario& s, sidestep::EllipsoidModel model) {
   const typename P::Vector start = s.motion.start.cast<Scalar>();
   const typename P::Vector goal = s.motion.goal.cast<Scalar>();
   out.stage = "plan";
-  out.status = out.planner->plan(start, goal, sidestep::convert<Scalar>(s.motion.duration));
+  out.status = s.motion.duration_given
+                   ? out.planner->plan(start, goal, sidestep::convert<Scalar>(s.motion.duration))
+                   : out.planner->plan(start, goal);
   return out;
 }
 
@@ -167,7 +169,12 @@ int header_command(const std::string& path, const std::string& ns) {
     std::cerr << loaded.error << '\n';
     return 2;
   }
-  const Scenario& s = loaded.scenario;
+  Scenario s = loaded.scenario;  // a duration left out is the double planner's choice
+  if (s.motion.resolution != sidestep::Status::ok) {
+    std::cerr << s.file << ": motion: " << sidestep::to_string(s.motion.resolution)
+              << ": the firmware header needs a motion that plans\n";
+    return 2;
+  }
 
   // The same model rule as `run`: spheres are exact under either model.
   sidestep::EllipsoidModel model = s.avoidance.ellipsoid_model;
@@ -184,6 +191,11 @@ int header_command(const std::string& path, const std::string& ns) {
     std::cerr << s.file << ": " << d.stage << ": rejected by the library: "
               << sidestep::to_string(d.status) << '\n';
     return 2;
+  }
+  // The firmware plans with the chosen duration given: the double planner's choice.
+  if (!s.motion.duration_given) {
+    s.motion.duration = static_cast<double>(d.planner->duration_choice().duration);
+    s.motion.duration_given = true;
   }
   const Outcome<float> f = plan_in<float>(s, model);
 

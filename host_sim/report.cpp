@@ -41,6 +41,29 @@ nlohmann::ordered_json numbers(const std::vector<double>& v) {
   return j;
 }
 
+nlohmann::ordered_json vector3(const Vec3d& v) { return {figure(v.x()), figure(v.y()), figure(v.z())}; }
+
+nlohmann::ordered_json motion_end(const MotionReport::End& e) {
+  nlohmann::ordered_json j;
+  j["joints"] = numbers(e.joints);
+  if (!e.cartesian) {
+    j["position"] = nullptr;
+    return j;
+  }
+  const CartesianEnd& c = *e.cartesian;
+  j["position"] = vector3(c.position);
+  j["orientation"] = c.rpy ? vector3(*c.rpy) : nlohmann::ordered_json();
+  std::vector<double> seed(static_cast<std::size_t>(c.seed.size()));
+  for (int i = 0; i < c.seed.size(); ++i) seed[static_cast<std::size_t>(i)] = c.seed[i];
+  j["seed"] = numbers(seed);
+  j["ik"] = {{"status", sidestep::to_string(c.ik.status)},
+             {"attempts", c.ik.attempts},
+             {"iterations", c.ik.iterations},
+             {"position_error", figure(c.ik.position_error)},
+             {"orientation_error", c.rpy ? figure(c.ik.orientation_error) : nlohmann::ordered_json()}};
+  return j;
+}
+
 void put(std::ostream& out, double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", v);
@@ -55,6 +78,12 @@ nlohmann::ordered_json report_json(const RunResults& r) {
   j["status"] = r.status;
   j["robot"] = {{"name", r.robot_name}, {"joints", r.joints}};
   j["samples"] = r.samples;
+  j["motion"] = {{"duration", figure(r.motion.duration)},
+                 {"duration_chosen", r.motion.duration_chosen},
+                 {"duration_plans", r.motion.duration_plans},
+                 {"duration_without_avoidance", figure(r.motion.duration_without_avoidance)},
+                 {"start", motion_end(r.motion.start)},
+                 {"goal", motion_end(r.motion.goal)}};
   nlohmann::ordered_json windows = nlohmann::ordered_json::array();
   for (const WindowSpan& w : r.windows)
     windows.push_back({{"start", figure(w.start)}, {"duration", figure(w.duration)}});

@@ -106,6 +106,20 @@ struct Replay {
   std::optional<double> tick_min_clearance;  // least tip clearance over the ticks
 };
 
+// How the motion was resolved: its duration (given, or chosen by the planner from the rate
+// limits) and, for a Cartesian end, the inverse kinematics' target and outcome.
+struct MotionReport {
+  double duration = 0.0;  // T planned (s)
+  bool duration_chosen = false;
+  int duration_plans = 0;                          // plans the duration search ran
+  std::optional<double> duration_without_avoidance;  // T0 of the chosen-duration search
+  struct End {
+    std::vector<double> joints;
+    std::optional<CartesianEnd> cartesian;  // absent: joint angles were given
+  };
+  End start, goal;
+};
+
 struct RunResults {
   std::string scenario;  // scenario name
   std::string status;    // the plan's sidestep::Status as a string: "ok", ...
@@ -126,6 +140,7 @@ struct RunResults {
   // (optimised - nlopt) / nlopt when both are feasible; written only when nlopt is present.
   std::optional<double> parity_gap;
   Timing timing;
+  MotionReport motion;
   Peaks peaks;  // of the executed trajectory
   // The robot's velocity and acceleration limits (empty optionals: none), and the shortest
   // duration the pre-designed motion allows with the joint and limit that bind there; absent

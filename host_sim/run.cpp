@@ -94,11 +94,8 @@ std::vector<double> row(const JointVec& v) {
 
 // The pre-designed trajectory and the obstacle set. Empty on success, else the message.
 std::string make_geometry(const Scenario& s, Setup& u) {
-  sidestep::Status st = make_trajectory(s, u.pre);
-  if (st != sidestep::Status::ok)
-    return cat() << s.file << ": motion: rejected by the library: " << sidestep::to_string(st);
   u.model = s.avoidance.ellipsoid_model;
-  st = make_obstacle_set(s, u.obstacles);
+  sidestep::Status st = make_obstacle_set(s, u.obstacles);
   if (st == sidestep::Status::unsupported && !has_ellipsoid(s)) {
     // Spheres are modelled exactly either way: the bounding-sphere set gives the same distances.
     Scenario spheres = s;
@@ -136,16 +133,58 @@ std::string make_planners(const Scenario& s, Setup& u) {
   return "";
 }
 
+// The duration and the pre-designed trajectory. A motion without a given duration gets the
+// planner's choice from the rate limits (its search, untimed here: execute() times it). An end
+// the inverse kinematics could not reach is planned no further; its pre-designed motion joins
+// the nearest postures found, over the given T or, without one, the shortest their limits allow
+// (1 s when nothing limits it), so the report still shows where the arm would go.
+std::string resolve_motion(Scenario& s, Setup& u, MotionReport& report) {
+  Motion& m = s.motion;
+  if (!m.duration_given) {
+    if (m.resolution == sidestep::Status::ok) {
+      const sidestep::Status st = u.planner->plan(m.start, m.goal);
+      const sidestep::DurationChoice<double>& c = u.planner->duration_choice();
+      if (!(c.duration > 0.0))
+        return cat() << s.file << ": motion.duration: the planner could not choose one: "
+                     << sidestep::to_string(st);
+      m.duration = c.duration;
+      report.duration_chosen = true;
+      report.duration_plans = c.plans;
+      report.duration_without_avoidance = c.unavoided.duration;
+    } else {
+      const double T0 = sidestep::shortest_duration(s.robot.robot, m.start, m.goal).duration;
+      m.duration = T0 > 0.0 ? T0 : 1.0;
+    }
+  }
+  report.duration = m.duration;
+  report.start = {row(m.start), m.start_cartesian};
+  report.goal = {row(m.goal), m.goal_cartesian};
+  const sidestep::Status st = make_trajectory(s, u.pre);
+  if (st != sidestep::Status::ok)
+    return cat() << s.file << ": motion: rejected by the library: " << sidestep::to_string(st);
+  return "";
+}
+
 // The timed plans and, in replay, the control loop. Empty on success, else the message.
 std::string execute(const Scenario& s, Setup& u, const RunOptions& opt, Execution& x) {
   PlannerD& planner = *u.planner;
+  if (s.motion.resolution != sidestep::Status::ok) {  // an unreachable end: nothing to plan
+    x.plan_status = x.run_status = s.motion.resolution;
+    x.pieces.push_back({0.0, u.pre});
+    return "";
+  }
+  // The call a controller makes: with the given duration, or the search that chooses it.
+  const auto plan = [&s, &planner] {
+    return s.motion.duration_given ? planner.plan(s.motion.start, s.motion.goal, s.motion.duration)
+                                   : planner.plan(s.motion.start, s.motion.goal);
+  };
   x.times.reserve(static_cast<std::size_t>(opt.repeat));
   // One untimed plan first: the first touch of the planner's memory (page faults, cold caches)
   // is a cost of the host, not of the plan.
-  x.plan_status = planner.plan(s.motion.start, s.motion.goal, s.motion.duration);
+  x.plan_status = plan();
   for (int i = 0; i < opt.repeat; ++i) {
     const std::uint64_t t0 = opt.clock.start();
-    x.plan_status = planner.plan(s.motion.start, s.motion.goal, s.motion.duration);
+    x.plan_status = plan();
     x.times.push_back(opt.clock.elapsed_us(t0));
   }
   x.pieces.push_back({0.0, planner.trajectory()});
@@ -355,17 +394,24 @@ int run_command(const RunOptions& opt, RunOutcome* outcome) {
   }
   const LoadResult loaded = load_scenario(opt.scenario);
   if (!loaded) return fail(loaded.error);
-  const Scenario& s = loaded.scenario;
+  Scenario s = loaded.scenario;  // the motion's duration may still be chosen
 
   Setup u;
   Execution x;
+  MotionReport motion;
   std::string error = make_geometry(s, u);
   if (error.empty()) error = make_planners(s, u);
+  if (error.empty()) error = resolve_motion(s, u, motion);
   if (error.empty()) error = execute(s, u, opt, x);
   if (!error.empty()) return fail(error);
 
   Samples m = sample(s, u, x);
   RunResults r = executed_results(s, u, x, m);
+  r.motion = motion;
+  if (s.motion.resolution != sidestep::Status::ok)
+    r.notes.push_back(std::string("motion: ") + sidestep::to_string(s.motion.resolution) +
+                      ": nothing was planned; the pre-designed motion joins the nearest postures "
+                      "the inverse kinematics found");
   const sidestep::Status ref_status = add_reference_figures(s, u, x, opt.plots, r, m.uniform);
   add_optimiser_and_timing(s, *u.planner, x, opt, r);
   add_notes_and_checks(s, ref_status, r);

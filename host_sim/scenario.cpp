@@ -27,7 +27,7 @@ const std::vector<std::string>& robot_preset_names() {
 const std::vector<std::string>& expect_status_names() {
   static const std::vector<std::string> names = {
       "ok", "late_detection", "start_in_collision", "goal_in_collision", "no_feasible_solution",
-      "duration_too_short"};
+      "duration_too_short", "unreachable"};
   return names;
 }
 
@@ -329,15 +329,81 @@ JointVec joint_vector(const json& j, const std::string& path, const RobotSpec& r
   return q;
 }
 
+// One end of the motion: joint angles (`which`), or a Cartesian target (`which`_position, with
+// an optional _orientation and _seed) solved by the library's inverse kinematics. `fallback`
+// seeds it when no _seed is given (the start: zero clamped into the limits; the goal: the
+// start's posture).
+JointVec motion_end(const json& j, const std::string& path, const std::string& which,
+                    const RobotSpec& robot, const JointVec& fallback,
+                    std::optional<CartesianEnd>& cartesian, sidestep::Status& resolution) {
+  const std::string position_key = which + "_position", orientation_key = which + "_orientation",
+                    seed_key = which + "_seed";
+  const json* joints = optional_member(j, which.c_str());
+  const json* position = optional_member(j, position_key.c_str());
+  if (joints != nullptr && position != nullptr)
+    fail(member(path, position_key), "give either " + which + " or " + position_key + ", not both");
+  if (position == nullptr) {
+    for (const std::string& k : {orientation_key, seed_key})
+      if (optional_member(j, k.c_str()) != nullptr)
+        fail(member(path, k), "needs " + position_key + " (the inverse kinematics' target)");
+    return joint_vector(required_member(j, path, which.c_str()), member(path, which), robot);
+  }
+  CartesianEnd end;
+  end.position = vec3(*position, member(path, position_key));
+  sidestep::IkTarget<double> target;
+  target.position = end.position;
+  if (const json* o = optional_member(j, orientation_key.c_str())) {
+    if (robot.robot.joints() < 6)
+      fail(member(path, orientation_key),
+           "needs an arm of six or more joints; this one has " + std::to_string(robot.robot.joints()));
+    end.rpy = vec3(*o, member(path, orientation_key));
+    target.has_orientation = true;
+    target.orientation = sidestep::rotation_from_rpy(*end.rpy);
+  }
+  const json* seed = optional_member(j, seed_key.c_str());
+  end.seed = seed != nullptr ? joint_vector(*seed, member(path, seed_key), robot) : fallback;
+  JointVec q;
+  end.ik = sidestep::inverse_kinematics(robot.robot, target, end.seed, sidestep::IkSettings<double>{}, q);
+  if (end.ik.status != sidestep::Status::ok && resolution == sidestep::Status::ok)
+    resolution = end.ik.status;
+  cartesian = end;
+  return q;
+}
+
 Motion parse_motion(const json& j, const RobotSpec& robot) {
   const std::string path = "motion";
   object_at(j, path);
-  check_keys(j, path, {"start", "goal", "duration"});
+  check_keys(j, path, {"start", "goal", "duration", "start_position", "goal_position",
+                       "start_orientation", "goal_orientation", "start_seed", "goal_seed"});
   Motion m;
-  m.start = joint_vector(required_member(j, path, "start"), member(path, "start"), robot);
-  m.goal = joint_vector(required_member(j, path, "goal"), member(path, "goal"), robot);
-  m.duration = bounded(required_member(j, path, "duration"), member(path, "duration"),
-                       Bound::positive);
+  const int n = robot.robot.joints();
+  JointVec zero = JointVec::Zero(n);
+  for (int i = 0; i < n; ++i)
+    zero[i] = std::min(std::max(zero[i], robot.robot.joint(i).lower), robot.robot.joint(i).upper);
+  m.start = motion_end(j, path, "start", robot, zero, m.start_cartesian, m.resolution);
+  m.goal = motion_end(j, path, "goal", robot, m.start, m.goal_cartesian, m.resolution);
+  if (const json* d = optional_member(j, "duration")) {
+    m.duration = bounded(*d, member(path, "duration"), Bound::positive);
+    return m;
+  }
+  // Left out: the planner chooses T from the limits of the joints that move, each of which
+  // must have both (docs/scenario-format.md).
+  m.duration_given = false;
+  if (m.resolution != sidestep::Status::ok) return m;  // no motion to time: the run says why
+  bool moves = false;
+  for (int i = 0; i < n; ++i) {
+    if (m.goal[i] == m.start[i]) continue;
+    moves = true;
+    const sidestep::DhJoint<double>& jt = robot.robot.joint(i);
+    const char* missing = !std::isfinite(jt.max_velocity)       ? "max_velocity"
+                          : !std::isfinite(jt.max_acceleration) ? "max_acceleration"
+                                                                : nullptr;
+    if (missing != nullptr)
+      fail(member(path, "duration"), "required: joint " + std::to_string(i + 1) +
+                                         " moves and has no " + missing +
+                                         " to choose the duration from");
+  }
+  if (!moves) fail(member(path, "duration"), "required: no joint moves, so no limit sets it");
   return m;
 }
 

@@ -46,10 +46,24 @@ struct RobotSpec {
   RobotD robot;        // configured: robot.joints() joints
 };
 
+// A Cartesian end of the motion (motion.start_position / goal_position): the target the inverse
+// kinematics solved, and how it went.
+struct CartesianEnd {
+  Vec3d position = Vec3d::Zero();  // the tool point in the base frame (m)
+  std::optional<Vec3d> rpy;        // the last frame's orientation, when given
+  JointVec seed;                   // where the inverse kinematics started
+  sidestep::IkResult<double> ik;
+};
+
 struct Motion {
+  // Joint angles; for a Cartesian end the inverse kinematics' solution (when it is unreachable,
+  // the nearest posture it found, and resolution says so).
   JointVec start;
   JointVec goal;
-  double duration = 0.0;  // T (s)
+  double duration = 0.0;        // T (s): given, or 0 until the planner chooses it
+  bool duration_given = true;   // false: motion.duration was left out
+  std::optional<CartesianEnd> start_cartesian, goal_cartesian;
+  sidestep::Status resolution = sidestep::Status::ok;  // unreachable: an end has no posture
 };
 
 

@@ -51,6 +51,21 @@ void print_scenario(const Scenario& s, const RunResults& r, const SampledTraject
     std::printf("  rate limits: the pre-designed motion needs T >= %.4f s (joint %d, %s)\n",
                 r.rate_limits->shortest_duration, r.rate_limits->binding_joint + 1,
                 r.rate_limits->binding_limit.c_str());
+  if (r.motion.duration_chosen)
+    std::printf("  duration: chosen from the limits, T = %.4f s (%.4f s without avoidance; %d plans)\n",
+                r.motion.duration, r.motion.duration_without_avoidance.value_or(0.0),
+                r.motion.duration_plans);
+  const auto cartesian = [](const char* which, const MotionReport::End& e) {
+    if (!e.cartesian) return;
+    const CartesianEnd& c = *e.cartesian;
+    std::printf("  %s: tool point [%.4f, %.4f, %.4f] m%s: inverse kinematics %s, %d iterations, "
+                "error %.2g m\n",
+                which, c.position.x(), c.position.y(), c.position.z(),
+                c.rpy ? " with orientation" : "", sidestep::to_string(c.ik.status),
+                c.ik.iterations, c.ik.position_error);
+  };
+  cartesian("start", r.motion.start);
+  cartesian("goal", r.motion.goal);
   std::printf("  status: %s; %zu window%s", r.status.c_str(), r.windows.size(),
               r.windows.size() == 1 ? "" : "s");
   for (const WindowSpan& w : r.windows)

@@ -249,6 +249,87 @@ TEST(host_sim_loader, rate_limits_are_loaded_and_bad_ones_named) {
   }
 }
 
+// Cartesian ends: the library's inverse kinematics solves them at load time (checked by FK
+// here); an unreachable one loads, and the run reports it.
+TEST(host_sim_loader, cartesian_ends_are_solved_and_unreachable_ones_kept) {
+  TempDir dir;
+  json j = full_scenario();
+  const sidestep::Robot<double, sidestep::kMaxJoints> robot = sidestep::melfa_rv1a<double, sidestep::kMaxJoints>();
+  host_sim::JointVec goal(6);
+  goal << -0.4935, -0.2382, 1.9635, -1.6169, 0.3592, 1.3599;
+  sidestep::Frames<double, sidestep::kMaxJoints> f;
+  sidestep::forward_kinematics(robot, goal, f);
+  j["motion"].erase("goal");
+  j["motion"]["goal_position"] = {f.tip.x(), f.tip.y(), f.tip.z()};
+  j["motion"]["goal_seed"] = {-0.4, -0.2, 1.9, -1.6, 0.3, 1.3};
+  host_sim::LoadResult r = host_sim::load_scenario(write_file(dir.path() / "c.json", j.dump()));
+  ASSERT_TRUE(r.ok) << r.error;
+  const host_sim::Motion& m = r.scenario.motion;
+  ASSERT_TRUE(m.goal_cartesian.has_value());
+  EXPECT_FALSE(m.start_cartesian.has_value());
+  EXPECT_EQ(m.resolution, sidestep::Status::ok);
+  EXPECT_EQ(m.goal_cartesian->ik.status, sidestep::Status::ok);
+  EXPECT_LE((sidestep::tip_position(robot, m.goal) - f.tip).norm(), 1e-6);
+  EXPECT_TRUE(robot.within_limits(m.goal));
+  EXPECT_DOUBLE_EQ(m.goal_cartesian->seed[0], -0.4);
+  // With the orientation too: the frame is the goal posture's.
+  j["motion"]["goal_orientation"] = {std::atan2(f.tip_rotation(2, 1), f.tip_rotation(2, 2)),
+                                     -std::asin(f.tip_rotation(2, 0)),
+                                     std::atan2(f.tip_rotation(1, 0), f.tip_rotation(0, 0))};
+  r = host_sim::load_scenario(write_file(dir.path() / "c.json", j.dump()));
+  ASSERT_TRUE(r.ok) << r.error;
+  sidestep::Frames<double, sidestep::kMaxJoints> g;
+  sidestep::forward_kinematics(robot, r.scenario.motion.goal, g);
+  EXPECT_LE((g.tip - f.tip).norm(), 1e-6);
+  EXPECT_LE((g.tip_rotation - f.tip_rotation).norm(), 1e-5);
+  // Out of reach: loads, with the status for the run.
+  j["motion"]["goal_position"] = {1.2, 0.6, 0.7};
+  j["motion"].erase("goal_orientation");
+  r = host_sim::load_scenario(write_file(dir.path() / "c.json", j.dump()));
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.scenario.motion.resolution, sidestep::Status::unreachable);
+  EXPECT_EQ(r.scenario.motion.goal_cartesian->ik.status, sidestep::Status::unreachable);
+  // An orientation needs six joints.
+  json small = full_scenario();
+  small["robot"] = custom_robot(3);
+  small["motion"]["start"] = {0, 0, 0};
+  small["motion"].erase("goal");
+  small["motion"]["goal_position"] = {0.2, 0.1, 0.3};
+  small["motion"]["goal_orientation"] = {0, 0, 0};
+  r = host_sim::load_scenario(write_file(dir.path() / "s.json", small.dump()));
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("motion.goal_orientation: needs an arm of six or more joints"), std::string::npos)
+      << r.error;
+}
+
+// A duration left out is chosen at run time when every joint that moves has both rate limits.
+TEST(host_sim_loader, duration_may_be_left_out_with_rate_limits) {
+  TempDir dir;
+  json j = full_scenario();
+  j["robot"] = custom_robot(6);
+  j["motion"]["start"] = {0, 0, 0, 0, 0, 0};
+  j["motion"]["goal"] = {1, 1, 1, 0, 0, 0};
+  j["motion"].erase("duration");
+  for (std::size_t i = 0; i < 3; ++i) {
+    j["robot"]["joints"][i]["max_velocity"] = 0.5;
+    j["robot"]["joints"][i]["max_acceleration"] = 0.5;
+  }
+  host_sim::LoadResult r = host_sim::load_scenario(write_file(dir.path() / "d.json", j.dump()));
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_FALSE(r.scenario.motion.duration_given);
+  EXPECT_EQ(r.scenario.motion.duration, 0.0);
+  j["robot"]["joints"][2].erase("max_acceleration");
+  r = host_sim::load_scenario(write_file(dir.path() / "d.json", j.dump()));
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("motion.duration: required: joint 3 moves and has no max_acceleration"),
+            std::string::npos)
+      << r.error;
+  j["motion"]["goal"] = {0, 0, 0, 0, 0, 0};
+  r = host_sim::load_scenario(write_file(dir.path() / "d.json", j.dump()));
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("motion.duration: required: no joint moves"), std::string::npos) << r.error;
+}
+
 TEST(host_sim_loader, minimal_scenario_takes_name_from_file) {
   TempDir dir;
   json j = full_scenario();
@@ -298,6 +379,30 @@ TEST_P(host_sim_bad_scenario, fails_with_key_path) {
 }
 
 const BadCase kBadCases[] = {
+    {"start_and_start_position",
+     [](json& j) { j["motion"]["start_position"] = {0.2, 0.1, 0.5}; }, "motion.start_position",
+     "give either start or start_position, not both"},
+    {"goal_orientation_without_position",
+     [](json& j) { j["motion"]["goal_orientation"] = {0, 0, 0}; }, "motion.goal_orientation",
+     "needs goal_position"},
+    {"goal_seed_without_position",
+     [](json& j) { j["motion"]["goal_seed"] = {0, 0, 2, 0, 0, 0}; }, "motion.goal_seed",
+     "needs goal_position"},
+    {"goal_position_is_not_a_point",
+     [](json& j) {
+       j["motion"].erase("goal");
+       j["motion"]["goal_position"] = {0.2, 0.1};
+     },
+     "motion.goal_position", "3"},
+    {"goal_seed_outside_the_limits",
+     [](json& j) {
+       j["motion"].erase("goal");
+       j["motion"]["goal_position"] = {0.2, 0.1, 0.5};
+       j["motion"]["goal_seed"] = {0, 0, 0.5, 0, 0, 0};
+     },
+     "motion.goal_seed[2]", "outside joint 3's limits"},
+    {"duration_left_out_without_limits", [](json& j) { j["motion"].erase("duration"); },
+     "motion.duration", "required: joint 1 moves and has no max_velocity"},
     {"unknown_top_level_key", [](json& j) { j["obstacle"] = json::array(); }, "obstacle",
      "unknown key"},
     {"misspelt_obstacle_key",
@@ -598,6 +703,63 @@ TEST(host_sim_cli, start_in_collision_follows_expect_status) {
   EXPECT_EQ(recorded.at("status"), "start_in_collision");
   EXPECT_EQ(recorded.at("checks")[0].at("ok"), true);
   EXPECT_EQ(code, 0) << err;
+}
+
+// The recorded scenarios of issue #11: a duration chosen from the limits (longer than the motion
+// without avoidance needs, and within its limits at every sample), Cartesian goals (reached by
+// the planned motion's last sample), an unreachable goal (its status, nothing planned).
+TEST(host_sim_cli, chosen_duration_and_cartesian_ends_are_reported) {
+  TempDir dir;
+  std::string err;
+  const auto run = [&](const char* name) {
+    const std::string out = (dir.path() / name).string();
+    EXPECT_EQ(host_sim_cli("run '" + std::string(HOST_SIM_SCENARIO_DIR) + "/" + name +
+                               ".json' --out '" + out + "' --assume-plan-us 1",
+                           dir.path() / "err", &err),
+              0)
+        << name << ": " << err;
+    return json::parse(read_file(dir.path() / name / "report.json"));
+  };
+  const json chosen = run("duration_chosen");
+  EXPECT_EQ(chosen.at("status"), "ok");
+  const json& m = chosen.at("motion");
+  EXPECT_TRUE(m.at("duration_chosen").get<bool>());
+  EXPECT_GT(m.at("duration").get<double>(), 1.05 * m.at("duration_without_avoidance").get<double>());
+  EXPECT_DOUBLE_EQ(m.at("duration_without_avoidance").get<double>(),
+                   chosen.at("rate_limits").at("shortest_duration").get<double>());
+  EXPECT_GT(m.at("duration_plans").get<int>(), 1);
+  for (std::size_t i = 0; i < chosen.at("peaks").at("velocity").size(); ++i) {
+    EXPECT_LE(chosen.at("peaks").at("velocity")[i].get<double>(),
+              chosen.at("rate_limits").at("max_velocity")[i].get<double>() * (1 + 1e-12));
+    EXPECT_LE(chosen.at("peaks").at("acceleration")[i].get<double>(),
+              chosen.at("rate_limits").at("max_acceleration")[i].get<double>() * (1 + 1e-12));
+  }
+  const json cartesian = run("cartesian_goal");
+  EXPECT_EQ(cartesian.at("status"), "ok");
+  const json& goal = cartesian.at("motion").at("goal");
+  EXPECT_EQ(goal.at("ik").at("status"), "ok");
+  EXPECT_LE(goal.at("ik").at("position_error").get<double>(), 1e-6);
+  EXPECT_LE(goal.at("ik").at("orientation_error").get<double>(), 1e-6);
+  EXPECT_TRUE(cartesian.at("motion").at("start").at("position").is_null());
+  // The trajectory's last sample is at the target point.
+  const std::string csv = read_file(dir.path() / "cartesian_goal" / "trajectory.csv");
+  std::istringstream rows(csv);
+  std::string header, line, last;
+  std::getline(rows, header);
+  while (std::getline(rows, line))
+    if (!line.empty()) last = line;
+  std::vector<double> cells;
+  std::istringstream cell(last);
+  for (std::string c; std::getline(cell, c, ',');) cells.push_back(std::stod(c));
+  const std::size_t x = 1 + 3 * 6;  // t, q, q', q'', then x y z
+  ASSERT_GT(cells.size(), x + 2);
+  for (std::size_t i = 0; i < 3; ++i)
+    EXPECT_NEAR(cells[x + i], goal.at("position")[i].get<double>(), 1e-6);
+  const json unreachable = run("unreachable_goal");
+  EXPECT_EQ(unreachable.at("status"), "unreachable");
+  EXPECT_EQ(unreachable.at("motion").at("goal").at("ik").at("status"), "unreachable");
+  EXPECT_EQ(unreachable.at("optimiser").at("evaluations"), 0);
+  EXPECT_TRUE(unreachable.at("path_length").at("optimised").is_null());
 }
 
 TEST(host_sim_cli, bad_scenario_exits_2_and_writes_nothing) {

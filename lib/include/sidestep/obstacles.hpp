@@ -44,12 +44,7 @@ struct Obstacle {
     o.shape = ObstacleShape::ellipsoid;
     o.center = c;
     o.semi_axes = semi;
-    const Scalar cr = std::cos(rpy[0]), sr = std::sin(rpy[0]);
-    const Scalar cp = std::cos(rpy[1]), sp = std::sin(rpy[1]);
-    const Scalar cy = std::cos(rpy[2]), sy = std::sin(rpy[2]);
-    o.rotation << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,  //
-        sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,            //
-        -sp, cp * sr, cp * cr;
+    o.rotation = rotation_from_rpy(rpy);
     return o;
   }
 

@@ -5,6 +5,7 @@
 // chosen at run time. Cartesian quantities are plain fixed 3-vectors.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <type_traits>
 
@@ -36,6 +37,23 @@ constexpr To convert(From v) {
   } else {
     return static_cast<To>(v);
   }
+}
+
+// The library's one orientation convention (obstacles and tool poses): rpy = (roll, pitch,
+// yaw) in radians, R = Rz(yaw) Ry(pitch) Rx(roll); the columns are the body axes in the base
+// frame.
+template <typename Scalar>
+Mat3<Scalar> rotation_from_rpy(const Vec3<Scalar>& rpy) {
+  using std::cos;
+  using std::sin;
+  const Scalar cr = cos(rpy[0]), sr = sin(rpy[0]);
+  const Scalar cp = cos(rpy[1]), sp = sin(rpy[1]);
+  const Scalar cy = cos(rpy[2]), sy = sin(rpy[2]);
+  Mat3<Scalar> R;
+  R << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,  //
+      sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,   //
+      -sp, cp * sr, cp * cr;
+  return R;
 }
 
 template <typename Scalar>
