@@ -50,6 +50,7 @@ nlohmann::ordered_json joint_rows(const std::vector<JointVec>& rows) {
 nlohmann::ordered_json sampled_json(const SampledTrajectory& t) {
   nlohmann::ordered_json o;
   o["q"] = joint_rows(t.q);
+  o["qd"] = joint_rows(t.qd);
   o["qdd"] = joint_rows(t.qdd);
   nlohmann::ordered_json tip = nlohmann::ordered_json::array();
   for (const Vec3d& x : t.tip) tip.push_back(vec3_json(x));

@@ -4,8 +4,9 @@
     /usr/bin/python3 plots.py DIR
 
 Reads DIR/trajectory.csv, DIR/report.json and DIR/plot_data.json (written by
-`host_sim run --plots`) and writes DIR/path.png, DIR/joints.png, DIR/accelerations.png and
-DIR/deviation.png, each to a temporary file renamed into place. Needs numpy and matplotlib
+`host_sim run --plots`) and writes DIR/path.png, DIR/joints.png, DIR/accelerations.png,
+DIR/rates.png (joint velocities and accelerations against the drive limits) and DIR/deviation.png,
+each to a temporary file renamed into place. Needs numpy and matplotlib
 (Debian: python3-matplotlib); uses the Agg backend (no display).
 """
 import csv
@@ -175,6 +176,42 @@ def plot_joints(directory, report, data, series, t, index, name, ylabel, what):
     save(fig, directory, name)
 
 
+def plot_rates(directory, report, data, traj, t):
+    """Joint velocity (left) and acceleration (right) of the planned and the pre-designed
+    motion, with the drive's limits as +-lines where the robot has them."""
+    n = data["joints"]
+    limits = report.get("rate_limits") or {}
+    pre = data["predesigned"]
+    fig, axes = plt.subplots(n, 2, figsize=(11, 1.7 * n + 0.9), sharex=True, squeeze=False)
+    for j in range(n):
+        for c, (kind, key, unit) in enumerate((("velocity", "qd", "rad/s"),
+                                               ("acceleration", "qdd", "rad/s$^2$"))):
+            ax = axes[j][c]
+            shade_windows(ax, data["windows"], label=(j == 0 and c == 0))
+            ax.plot(t, np.array(pre[key])[:, j], "--", color=COLOURS["predesigned"], lw=1.0,
+                    label=LABELS["predesigned"] if j == 0 and c == 0 else None)
+            ax.plot(t, traj["%s%d" % (key, j + 1)], "-", color=COLOURS["optimised"], lw=1.4,
+                    label=LABELS["optimised"] if j == 0 and c == 0 else None)
+            bound = (limits.get("max_" + kind) or [None] * n)[j]
+            if bound is not None:
+                for sign in (1.0, -1.0):
+                    ax.axhline(sign * bound, color="tab:red", lw=1.0, ls=":",
+                               label="limit" if j == 0 and c == 0 and sign > 0 else None)
+            ax.set_ylabel("%s%d (%s)" % ("q'" if c == 0 else "q''", j + 1, unit), fontsize=8)
+            ax.grid(alpha=0.3)
+    for c in range(2):
+        axes[n - 1][c].set_xlabel("t (s)")
+    motion = report.get("motion") or {}
+    what = "joint rates"
+    if motion.get("duration_chosen"):
+        what += " (T = %.3f s chosen from the limits; %.3f s without avoidance)" % (
+            motion["duration"], motion["duration_without_avoidance"])
+    fig.legend(loc="upper right", bbox_to_anchor=(1.0, 0.965), fontsize=8, ncol=4)
+    fig.suptitle(title(report, what), fontsize=10, x=0.02, ha="left")
+    fig.tight_layout(rect=(0, 0, 1, 0.93))
+    save(fig, directory, "rates.png")
+
+
 def plot_deviation(directory, report, data, series, t):
     fig, (ax, bx) = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True)
     pre_tip = series[0][1]
@@ -222,6 +259,7 @@ def main(argv):
                 "joint angles")
     plot_joints(directory, report, data, series, t, 3, "accelerations.png",
                 "q''%d (rad/s$^2$)", "joint accelerations")
+    plot_rates(directory, report, data, traj, t)
     plot_deviation(directory, report, data, series, t)
     return 0
 

@@ -762,6 +762,24 @@ TEST(host_sim_cli, chosen_duration_and_cartesian_ends_are_reported) {
   EXPECT_TRUE(unreachable.at("path_length").at("optimised").is_null());
 }
 
+// --plots writes every figure, the rate plot among them (a PNG each, by its signature).
+TEST(host_sim_cli, plots_are_written) {
+  TempDir dir;
+  std::string err;
+  const fs::path out = dir.path() / "p";
+  ASSERT_EQ(host_sim_cli("run '" + std::string(HOST_SIM_SCENARIO_DIR) +
+                             "/duration_chosen.json' --plots --out '" + out.string() +
+                             "' --assume-plan-us 1",
+                         dir.path() / "err", &err),
+            0)
+      << err;
+  for (const char* png : {"path.png", "joints.png", "accelerations.png", "rates.png", "deviation.png"}) {
+    const std::string bytes = read_file(out / png);
+    ASSERT_GT(bytes.size(), 1000u) << png;
+    EXPECT_EQ(bytes.substr(1, 3), "PNG") << png;
+  }
+}
+
 TEST(host_sim_cli, bad_scenario_exits_2_and_writes_nothing) {
   TempDir dir;
   json j = full_scenario();
