@@ -518,6 +518,59 @@ void check_replay_and_platform(const HostReplay& replay, const HeapFigures& heap
     v.fail("the counter did not advance (DWT under QEMU?)");
 }
 
+// The inverse kinematics (docs/algorithm.md section 13) once for the scenario's goal point and
+// once for its whole pose (six or more joints), from the start posture: counted, checked by FK
+// against the target, and heap-free.
+struct IkRun {
+  Status status = Status::ok;
+  int iterations = 0;
+  double units = 0.0;
+  double error = 0.0;  // |x(q) - x*| of the answer, by FK (m)
+};
+
+IkRun measure_ik(const Robot<Scalar, kMaxJoints>& robot, bool with_orientation, double overhead) {
+  using Vector = JointVector<Scalar, kMaxJoints>;
+  const Vector start = joints<Scalar, kMaxJoints>(scenario::kStart);
+  const Vector goal = joints<Scalar, kMaxJoints>(scenario::kGoal);
+  Frames<Scalar, kMaxJoints> f;
+  forward_kinematics(robot, goal, f);
+  IkTarget<Scalar> target;
+  target.position = f.tip;
+  target.has_orientation = with_orientation;
+  target.orientation = f.tip_rotation;
+  IkSettings<Scalar> settings;
+  if (kFloat) {  // float FK carries ~1e-7 relative error: ask for what it can show
+    settings.position_tolerance = convert<Scalar>(2e-6);
+    settings.orientation_tolerance = convert<Scalar>(1e-5);
+  }
+  Vector q;
+  IkRun run;
+  const std::uint64_t t0 = port::now();
+  const IkResult<Scalar> r = inverse_kinematics(robot, target, start, settings, q);
+  escape(&q);
+  const std::uint64_t t1 = port::now();
+  run.units = static_cast<double>(port::to_units(t1 - t0)) - overhead;
+  run.status = r.status;
+  run.iterations = r.iterations;
+  run.error = dbl((tip_position(robot, q) - target.position).norm());
+  print("inverse kinematics (%s): %s, %d iterations, %d attempt(s), error %.2e m, %.0f %s\n",
+        with_orientation ? "goal pose" : "goal point", to_string(r.status), r.iterations,
+        r.attempts, run.error, run.units, port::counter_info().unit);
+  return run;
+}
+
+void check_ik(const Robot<Scalar, kMaxJoints>& robot, double overhead, Verdict& v) {
+  const HeapCalls before = heap_calls();
+  const IkRun point = measure_ik(robot, false, overhead);
+  const IkRun pose = robot.joints() >= 6 ? measure_ik(robot, true, overhead) : point;
+  const double tolerance = kFloat ? 2e-6 : 1e-6;
+  if (point.status != Status::ok || !(point.error <= tolerance))
+    v.fail("inverse kinematics of the goal point");
+  if (pose.status != Status::ok || !(pose.error <= tolerance))
+    v.fail("inverse kinematics of the goal pose");
+  if (heap_calls().total() != before.total()) v.fail("heap calls in the inverse kinematics");
+}
+
 int run_with() {
   const port::CounterInfo counter = port::counter_info();
   print_banner(counter);
@@ -548,6 +601,7 @@ int run_with() {
 
   check_plan(planner, plan, figures, servo, v);
   check_replay_and_platform(replay, heap, plan, servo, v);
+  check_ik(planner.robot(), overhead, v);
   print("sidestep firmware: %s\n", v.ok ? "PASS" : "FAIL");
   return v.ok ? 0 : 1;
 }
