@@ -7,7 +7,8 @@
 //
 // SURVEY_MAX_STARTS, SURVEY_PROBE_ITERATIONS, SURVEY_FINALISTS, SURVEY_COARSE_SAMPLES,
 // SURVEY_MAX_ITERATIONS and SURVEY_OBJECTIVE_TOLERANCE in the
-// environment override the optimiser's budget settings.
+// environment override the optimiser's budget settings; SURVEY_RATE_LIMITS=F gives every joint
+// velocity and acceleration limits F times the pre-designed motion's peaks.
 // --baseline also counts plans longer than the one-common-rho baseline (slow: 2^n subsets).
 //
 // Scenarios: melfa_rv1a, panda and ur5e in turn; random start and goal inside the limits, T =
@@ -92,7 +93,21 @@ Figures survey(int samples, int per_robot, unsigned seed, bool with_baseline) {
       }
       Trajectory<double, kMaxJoints, kMaxWindows> pre;
       require_ok(pre.configure(start, goal, 15.0));
-      require_ok(planner->configure(robot, settings));
+      // SURVEY_RATE_LIMITS=F: every joint limited to F times the pre-designed motion's peak
+      // velocity and acceleration (at least 0.05), so the limits narrow the box of every window.
+      Robot<double, kMaxJoints> limited = robot;
+      if (const char* v = std::getenv("SURVEY_RATE_LIMITS")) {
+        const double factor = std::atof(v);
+        DhJoint<double> rows[kMaxJoints];
+        for (int j = 0; j < n; ++j) {
+          const double d = std::abs(goal[j] - start[j]);
+          rows[j] = robot.joint(j);
+          rows[j].max_velocity = std::max(0.05, factor * kPeakVelocityFactor * d / 15.0);
+          rows[j].max_acceleration = std::max(0.05, factor * kPeakAccelerationFactor * d / 225.0);
+        }
+        require_ok(limited.configure(robot.convention(), rows, n, robot.tool()));
+      }
+      require_ok(planner->configure(limited, settings));
       planner->obstacles().clear();  // configure keeps the obstacles: this is a new scenario
       const int obstacles = 1 + static_cast<int>(rng() % 3);
       for (int i = 0; i < obstacles; ++i) {
