@@ -83,6 +83,40 @@ TEST(NoHeap, PlanningAndTheBaseline) {
   EXPECT_EQ(HeapCounter::stop(), 0u);
 }
 
+// The duration search (several plans) and the inverse kinematics (position and full pose).
+TEST(NoHeap, DurationSearchAndInverseKinematics) {
+  const fixture::PaperLike s;
+  DhJoint<double> rows[J];
+  const RobotD arm = melfa_rv1a<double, J>();
+  for (int j = 0; j < arm.joints(); ++j) {
+    rows[j] = arm.joint(j);
+    rows[j].max_velocity = 0.5;
+    rows[j].max_acceleration = 0.2;
+  }
+  RobotD limited;
+  ASSERT_EQ(limited.configure(arm.convention(), rows, arm.joints(), arm.tool()), Status::ok);
+  Planner<double> planner;
+  ASSERT_EQ(planner.configure(limited, PlannerSettings<double>{}), Status::ok);
+  ASSERT_EQ(planner.obstacles().add(s.sphere()), Status::ok);
+  Frames<double, J> f;
+  forward_kinematics(arm, s.goal, f);
+  IkTarget<double> target;
+  target.position = f.tip;
+  Vec q;
+  HeapCounter::start();
+  const Status st = planner.plan(s.start, s.goal);
+  const IkResult<double> point = inverse_kinematics(arm, target, s.start, IkSettings<double>{}, q);
+  target.has_orientation = true;
+  target.orientation = f.tip_rotation;
+  const IkResult<double> pose = inverse_kinematics(arm, target, s.start, IkSettings<double>{}, q);
+  const std::size_t allocations = HeapCounter::stop();
+  EXPECT_EQ(st, Status::ok);
+  EXPECT_GT(planner.duration_choice().plans, 1);  // the search ran
+  EXPECT_EQ(point.status, Status::ok);
+  EXPECT_EQ(pose.status, Status::ok);
+  EXPECT_EQ(allocations, 0u);
+}
+
 TEST(NoHeap, FloatVariant) {
   const Robot<float, J> robot = melfa_rv1a<float, J>();
   JointVector<float, J> start = JointVector<float, J>::Zero(6), goal = JointVector<float, J>::Ones(6);
