@@ -4,14 +4,24 @@ project(sidestep VERSION 0.1.0 LANGUAGES C CXX)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+# Built on its own, sidestep builds everything; as a subproject of another (add_subdirectory,
+# FetchContent) only the library, unless the options say otherwise (docs/cmake-package.md).
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(SIDESTEP_TOP_LEVEL ON)
+else()
+  set(SIDESTEP_TOP_LEVEL OFF)
+endif()
+# The version for a project that includes this one (find_package sets sidestep_VERSION).
+set(SIDESTEP_VERSION ${PROJECT_VERSION} CACHE INTERNAL "sidestep's version")
+if(SIDESTEP_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(SIDESTEP_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(SIDESTEP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
-option(SIDESTEP_BUILD_HOST_SIM "Build host_sim (needs nlohmann_json, CLI11)" ON)
-option(SIDESTEP_WITH_NLOPT "Build the NLopt reference solver (host only)" ON)
+option(SIDESTEP_BUILD_TESTS "Build the GoogleTest suite" ${SIDESTEP_TOP_LEVEL})
+option(SIDESTEP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${SIDESTEP_TOP_LEVEL})
+option(SIDESTEP_BUILD_HOST_SIM "Build host_sim (needs nlohmann_json, CLI11)" ${SIDESTEP_TOP_LEVEL})
+option(SIDESTEP_WITH_NLOPT "Build the NLopt reference solver (host only)" ${SIDESTEP_TOP_LEVEL})
+option(SIDESTEP_BUILD_EXAMPLES "Build the examples" ${SIDESTEP_TOP_LEVEL})
 option(SIDESTEP_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 
 # Warnings that are errors in everything this project compiles itself.
@@ -19,6 +29,10 @@ set(SIDESTEP_WARNINGS
   -Wall -Wextra -Wpedantic -Werror -Wconversion -Wsign-conversion -Wshadow
   -Wdouble-promotion -Wold-style-cast -Wcast-align -Wnull-dereference -Wnon-virtual-dtor
   -Woverloaded-virtual -Wduplicated-cond -Wlogical-op -Wuseless-cast -Wformat=2)
+# The same for C sources (the C API's test): the C++-only warnings removed.
+set(SIDESTEP_C_WARNINGS ${SIDESTEP_WARNINGS})
+list(REMOVE_ITEM SIDESTEP_C_WARNINGS -Wold-style-cast -Wnon-virtual-dtor -Woverloaded-virtual
+  -Wuseless-cast)
 
 if(SIDESTEP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -45,11 +59,13 @@ if(NOT CMAKE_CROSSCOMPILING)
   if(SIDESTEP_BUILD_BENCHMARKS)
     add_subdirectory(bench)
   endif()
-  add_subdirectory(examples)
+  if(SIDESTEP_BUILD_EXAMPLES)
+    add_subdirectory(examples)
+  endif()
 endif()
 
 add_subdirectory(port)
-if(CMAKE_CROSSCOMPILING)
+if(CMAKE_CROSSCOMPILING AND SIDESTEP_TOP_LEVEL)
   enable_testing()
   add_subdirectory(firmware)
 endif()

@@ -1,0 +1,468 @@
+// The C API (include/sidestep.h) over sidestep::Planner<double> and Planner<float> at the
+// default capacities. No heap: each planner is constructed with placement new in the caller's
+// sidestep_planner / sidestep_plannerf. Compiled like the library: no exceptions, no RTTI.
+#include "sidestep.h"
+
+#include <cmath>
+#include <cstdint>
+#include <new>
+#include <type_traits>
+
+#include "sidestep/sidestep.hpp"
+#include "sidestep/version.hpp"
+
+namespace {
+
+using sidestep::Status;
+
+// ---- the enums mirror the library's, value for value ------------------------------------
+#define SIDESTEP_C_SAME(c, cpp) \
+  static_assert(static_cast<int>(c) == static_cast<int>(cpp), #c " differs from " #cpp)
+SIDESTEP_C_SAME(SIDESTEP_OK, Status::ok);
+SIDESTEP_C_SAME(SIDESTEP_INVALID_JOINT_COUNT, Status::invalid_joint_count);
+SIDESTEP_C_SAME(SIDESTEP_INVALID_DURATION, Status::invalid_duration);
+SIDESTEP_C_SAME(SIDESTEP_INVALID_WINDOW, Status::invalid_window);
+SIDESTEP_C_SAME(SIDESTEP_INVALID_VALUE, Status::invalid_value);
+SIDESTEP_C_SAME(SIDESTEP_INVALID_OBSTACLE, Status::invalid_obstacle);
+SIDESTEP_C_SAME(SIDESTEP_INVALID_LIMITS, Status::invalid_limits);
+SIDESTEP_C_SAME(SIDESTEP_START_OUTSIDE_LIMITS, Status::start_outside_limits);
+SIDESTEP_C_SAME(SIDESTEP_GOAL_OUTSIDE_LIMITS, Status::goal_outside_limits);
+SIDESTEP_C_SAME(SIDESTEP_DURATION_TOO_SHORT, Status::duration_too_short);
+SIDESTEP_C_SAME(SIDESTEP_CAPACITY_EXCEEDED, Status::capacity_exceeded);
+SIDESTEP_C_SAME(SIDESTEP_UNSUPPORTED, Status::unsupported);
+SIDESTEP_C_SAME(SIDESTEP_START_IN_COLLISION, Status::start_in_collision);
+SIDESTEP_C_SAME(SIDESTEP_GOAL_IN_COLLISION, Status::goal_in_collision);
+SIDESTEP_C_SAME(SIDESTEP_NO_FEASIBLE_SOLUTION, Status::no_feasible_solution);
+SIDESTEP_C_SAME(SIDESTEP_LATE_DETECTION, Status::late_detection);
+SIDESTEP_C_SAME(SIDESTEP_NOT_PLANNED, Status::not_planned);
+// A Status added after the last one has a name: the C enum must get it too.
+constexpr bool is_unknown(const char* s) {
+  const char* u = "unknown";
+  for (; *s != '\0' && *s == *u; ++s, ++u) {
+  }
+  return *s == '\0' && *u == '\0';
+}
+static_assert(is_unknown(sidestep::to_string(static_cast<Status>(SIDESTEP_STATUS_COUNT))),
+              "a sidestep::Status the C API lacks: add it to sidestep_status in sidestep.h");
+static_assert(!is_unknown(sidestep::to_string(static_cast<Status>(SIDESTEP_STATUS_COUNT - 1))),
+              "SIDESTEP_STATUS_COUNT");
+SIDESTEP_C_SAME(SIDESTEP_DH_MODIFIED, sidestep::DhConvention::modified);
+SIDESTEP_C_SAME(SIDESTEP_DH_STANDARD, sidestep::DhConvention::standard);
+SIDESTEP_C_SAME(SIDESTEP_AMPLITUDE_RELATIVE, sidestep::Amplitude::relative);
+SIDESTEP_C_SAME(SIDESTEP_AMPLITUDE_ABSOLUTE, sidestep::Amplitude::absolute);
+SIDESTEP_C_SAME(SIDESTEP_WINDOW_CENTRED, sidestep::WindowPolicy::centred);
+SIDESTEP_C_SAME(SIDESTEP_WINDOW_ON_ENTRY, sidestep::WindowPolicy::on_entry);
+SIDESTEP_C_SAME(SIDESTEP_ELLIPSOID_BOUNDING_SPHERE, sidestep::EllipsoidModel::bounding_sphere);
+SIDESTEP_C_SAME(SIDESTEP_ELLIPSOID_EXACT, sidestep::EllipsoidModel::exact);
+SIDESTEP_C_SAME(SIDESTEP_OPTIMISER_NOT_RUN, sidestep::OptimiserStatus::not_run);
+SIDESTEP_C_SAME(SIDESTEP_OPTIMISER_CONVERGED, sidestep::OptimiserStatus::converged);
+SIDESTEP_C_SAME(SIDESTEP_OPTIMISER_ITERATION_LIMIT, sidestep::OptimiserStatus::iteration_limit);
+SIDESTEP_C_SAME(SIDESTEP_OPTIMISER_EVALUATION_LIMIT, sidestep::OptimiserStatus::evaluation_limit);
+static_assert(SIDESTEP_C_MAX_JOINTS == sidestep::kMaxJoints, "sidestep.h capacity");
+static_assert(SIDESTEP_C_MAX_WINDOWS == sidestep::kMaxWindows, "sidestep.h capacity");
+static_assert(SIDESTEP_C_MAX_OBSTACLES == sidestep::kMaxObstacles, "sidestep.h capacity");
+#undef SIDESTEP_C_SAME
+
+// What a sidestep_planner holds: the planner and the API's own state.
+template <typename Scalar>
+struct Impl {
+  static constexpr std::uint32_t kMagic = std::is_same_v<Scalar, double> ? 0x5D5E0D0Bu : 0x5D5E0F10u;
+  std::uint32_t magic = kMagic;
+  bool planned = false;  // the trajectory is a successful plan's: sample/window may read it
+  sidestep::Planner<Scalar> planner;
+};
+
+template <typename Scalar>
+struct StorageOf;
+template <>
+struct StorageOf<double> {
+  using type = sidestep_planner;
+};
+template <>
+struct StorageOf<float> {
+  using type = sidestep_plannerf;
+};
+
+template <typename Scalar>
+constexpr bool fits() {
+  using S = typename StorageOf<Scalar>::type;
+  return sizeof(Impl<Scalar>) <= sizeof(S) && alignof(Impl<Scalar>) <= alignof(S) &&
+         std::is_trivially_destructible_v<Impl<Scalar>>;
+}
+static_assert(fits<double>(),
+              "sidestep_planner is too small or too weakly aligned for Planner<double>: raise "
+              "SIDESTEP_PLANNER_SIZE / SIDESTEP_PLANNER_ALIGN in sidestep.h");
+static_assert(fits<float>(),
+              "sidestep_plannerf is too small or too weakly aligned for Planner<float>: raise "
+              "SIDESTEP_PLANNERF_SIZE / SIDESTEP_PLANNER_ALIGN in sidestep.h");
+static_assert(alignof(sidestep_planner) == SIDESTEP_PLANNER_ALIGN, "sidestep_planner alignment");
+
+sidestep_status to_c(Status s) { return static_cast<sidestep_status>(s); }
+
+template <typename Scalar, typename S>
+Impl<Scalar>* impl(S* storage) {
+  if (storage == nullptr) return nullptr;
+  Impl<Scalar>* p = std::launder(reinterpret_cast<Impl<Scalar>*>(storage));
+  return p->magic == Impl<Scalar>::kMagic ? p : nullptr;
+}
+template <typename Scalar, typename S>
+const Impl<Scalar>* impl(const S* storage) {
+  if (storage == nullptr) return nullptr;
+  const Impl<Scalar>* p = std::launder(reinterpret_cast<const Impl<Scalar>*>(storage));
+  return p->magic == Impl<Scalar>::kMagic ? p : nullptr;
+}
+
+using Settings = sidestep::PlannerSettings<double>;
+using RobotD = sidestep::Robot<double, sidestep::kMaxJoints>;
+
+Settings from_c(const sidestep_settings& c) {
+  Settings s;
+  s.clearance = c.clearance;
+  s.window = c.window;
+  s.samples = c.samples;
+  s.rho_max = c.rho_max;
+  s.amplitude = static_cast<sidestep::Amplitude>(c.amplitude);
+  s.window_policy = static_cast<sidestep::WindowPolicy>(c.window_policy);
+  s.ellipsoid_model = static_cast<sidestep::EllipsoidModel>(c.ellipsoid_model);
+  s.joint_motion_weight = c.joint_motion_weight;
+  s.coarse_samples = c.coarse_samples;
+  s.max_starts = c.max_starts;
+  s.probe_iterations = c.probe_iterations;
+  s.probe_samples = c.probe_samples;
+  s.finalists = c.finalists;
+  s.max_iterations = c.max_iterations;
+  s.max_evaluations = c.max_evaluations;
+  s.max_repairs = c.max_repairs;
+  s.step_tolerance = c.step_tolerance;
+  s.objective_tolerance = c.objective_tolerance;
+  return s;
+}
+
+bool valid_enums(const sidestep_settings& c) {
+  return (c.amplitude == SIDESTEP_AMPLITUDE_RELATIVE || c.amplitude == SIDESTEP_AMPLITUDE_ABSOLUTE) &&
+         (c.window_policy == SIDESTEP_WINDOW_CENTRED || c.window_policy == SIDESTEP_WINDOW_ON_ENTRY) &&
+         (c.ellipsoid_model == SIDESTEP_ELLIPSOID_BOUNDING_SPHERE ||
+          c.ellipsoid_model == SIDESTEP_ELLIPSOID_EXACT);
+}
+
+Status preset_robot(sidestep_robot_preset preset, RobotD& out) {
+  switch (preset) {
+    case SIDESTEP_ROBOT_MELFA_RV1A: out = sidestep::melfa_rv1a<double, sidestep::kMaxJoints>(); return Status::ok;
+    case SIDESTEP_ROBOT_UR5E: out = sidestep::ur5e<double, sidestep::kMaxJoints>(); return Status::ok;
+    case SIDESTEP_ROBOT_PANDA: out = sidestep::panda<double, sidestep::kMaxJoints>(); return Status::ok;
+  }
+  return Status::invalid_value;
+}
+
+// The robot is built in double and cast to Scalar, the settings likewise: the float planner
+// starts from the numbers host_sim and the firmware give Planner<float>.
+template <typename Scalar>
+Status configure_with(Impl<Scalar>& p, const RobotD& robot, const sidestep_settings* settings) {
+  p.planned = false;
+  Settings s;
+  if (settings != nullptr) {
+    if (!valid_enums(*settings)) return Status::invalid_value;
+    s = from_c(*settings);
+  }
+  sidestep::Robot<Scalar, sidestep::kMaxJoints> r;
+  const Status cast = robot.cast_into(r);
+  if (cast != Status::ok) return cast;
+  return p.planner.configure(r, s.cast<Scalar>());
+}
+
+template <typename Scalar, typename S>
+sidestep_status init(S* storage) {
+  if (storage == nullptr) return SIDESTEP_INVALID_VALUE;
+  ::new (static_cast<void*>(storage)) Impl<Scalar>();
+  return SIDESTEP_OK;
+}
+
+template <typename Scalar, typename S>
+sidestep_status configure(S* storage, sidestep_dh_convention convention,
+                          const sidestep_dh_joint* joints, int count, const double* tool,
+                          const sidestep_settings* settings) {
+  Impl<Scalar>* p = impl<Scalar>(storage);
+  if (p == nullptr) return SIDESTEP_INVALID_VALUE;
+  p->planned = false;
+  if (convention != SIDESTEP_DH_MODIFIED && convention != SIDESTEP_DH_STANDARD)
+    return SIDESTEP_INVALID_VALUE;
+  if (count < 1 || count > sidestep::kMaxJoints) return SIDESTEP_INVALID_JOINT_COUNT;
+  if (joints == nullptr) return SIDESTEP_INVALID_VALUE;
+  sidestep::DhJoint<double> rows[sidestep::kMaxJoints];
+  for (int i = 0; i < count; ++i) {
+    const sidestep_dh_joint& j = joints[i];
+    rows[i] = {j.alpha, j.a, j.d, j.offset, j.lower, j.upper, j.max_velocity, j.max_acceleration};
+  }
+  const sidestep::Vec3<double> t =
+      tool != nullptr ? sidestep::Vec3<double>(tool[0], tool[1], tool[2]) : sidestep::Vec3<double>::Zero();
+  RobotD robot;
+  const Status st = robot.configure(static_cast<sidestep::DhConvention>(convention), rows, count, t);
+  if (st != Status::ok) return to_c(st);
+  return to_c(configure_with(*p, robot, settings));
+}
+
+template <typename Scalar, typename S>
+sidestep_status configure_preset(S* storage, sidestep_robot_preset preset,
+                                 const sidestep_settings* settings) {
+  Impl<Scalar>* p = impl<Scalar>(storage);
+  if (p == nullptr) return SIDESTEP_INVALID_VALUE;
+  p->planned = false;
+  RobotD robot;
+  const Status st = preset_robot(preset, robot);
+  if (st != Status::ok) return to_c(st);
+  return to_c(configure_with(*p, robot, settings));
+}
+
+sidestep::Vec3<double> vec3(const double* v) { return {v[0], v[1], v[2]}; }
+
+template <typename Scalar, typename S>
+sidestep_status add_sphere(S* storage, const double* centre, double radius) {
+  Impl<Scalar>* p = impl<Scalar>(storage);
+  if (p == nullptr || centre == nullptr) return SIDESTEP_INVALID_VALUE;
+  return to_c(p->planner.obstacles().add(
+      sidestep::Obstacle<double>::sphere(vec3(centre), radius).template cast<Scalar>()));
+}
+
+template <typename Scalar, typename S>
+sidestep_status add_ellipsoid(S* storage, const double* centre, const double* semi,
+                              const double* rpy) {
+  Impl<Scalar>* p = impl<Scalar>(storage);
+  if (p == nullptr || centre == nullptr || semi == nullptr || rpy == nullptr)
+    return SIDESTEP_INVALID_VALUE;
+  return to_c(p->planner.obstacles().add(
+      sidestep::Obstacle<double>::ellipsoid(vec3(centre), vec3(semi), vec3(rpy))
+          .template cast<Scalar>()));
+}
+
+template <typename Scalar, typename S>
+sidestep_status truncate_obstacles(S* storage, int count) {
+  Impl<Scalar>* p = impl<Scalar>(storage);
+  if (p == nullptr) return SIDESTEP_INVALID_VALUE;
+  if (count < 0) return SIDESTEP_INVALID_VALUE;
+  p->planner.obstacles().truncate(count);
+  return SIDESTEP_OK;
+}
+
+template <typename Scalar, typename S>
+sidestep_status obstacle_count(const S* storage, int* count) {
+  const Impl<Scalar>* p = impl<Scalar>(storage);
+  if (p == nullptr || count == nullptr) return SIDESTEP_INVALID_VALUE;
+  *count = p->planner.obstacles().size();
+  return SIDESTEP_OK;
+}
+
+template <typename Scalar, typename S>
+sidestep_status plan(S* storage, const double* start, const double* goal, int joints,
+                     double duration) {
+  Impl<Scalar>* p = impl<Scalar>(storage);
+  if (p == nullptr) return SIDESTEP_INVALID_VALUE;
+  p->planned = false;
+  if (joints < 1 || joints > sidestep::kMaxJoints || joints != p->planner.robot().joints())
+    return SIDESTEP_INVALID_JOINT_COUNT;
+  if (start == nullptr || goal == nullptr) return SIDESTEP_INVALID_VALUE;
+  using Vector = typename sidestep::Planner<Scalar>::Vector;
+  Vector q0(joints), q1(joints);
+  for (int i = 0; i < joints; ++i) {
+    q0[i] = sidestep::convert<Scalar>(start[i]);
+    q1[i] = sidestep::convert<Scalar>(goal[i]);
+  }
+  const Status st = p->planner.plan(q0, q1, sidestep::convert<Scalar>(duration));
+  p->planned = st == Status::ok;
+  return to_c(st);
+}
+
+template <typename Scalar, typename S>
+sidestep_status replan(S* storage, double earliest) {
+  Impl<Scalar>* p = impl<Scalar>(storage);
+  if (p == nullptr) return SIDESTEP_INVALID_VALUE;
+  return to_c(p->planner.replan(sidestep::convert<Scalar>(earliest)));  // keeps planned as is
+}
+
+template <typename Scalar, typename S>
+sidestep_status sample(const S* storage, double t, double* q, double* qd, double* qdd) {
+  const Impl<Scalar>* p = impl<Scalar>(storage);
+  if (p == nullptr) return SIDESTEP_INVALID_VALUE;
+  if (!p->planned) return SIDESTEP_NOT_PLANNED;
+  if (!std::isfinite(t)) return SIDESTEP_INVALID_VALUE;
+  typename sidestep::Planner<Scalar>::TrajectoryType::State s;
+  p->planner.trajectory().sample(sidestep::convert<Scalar>(t), s);
+  const int n = p->planner.trajectory().joints();
+  for (int i = 0; i < n; ++i) {
+    if (q != nullptr) q[i] = sidestep::convert<double>(s.q[i]);
+    if (qd != nullptr) qd[i] = sidestep::convert<double>(s.qd[i]);
+    if (qdd != nullptr) qdd[i] = sidestep::convert<double>(s.qdd[i]);
+  }
+  return SIDESTEP_OK;
+}
+
+template <typename Scalar, typename S>
+sidestep_status statistics(const S* storage, sidestep_statistics* out) {
+  const Impl<Scalar>* p = impl<Scalar>(storage);
+  if (p == nullptr || out == nullptr) return SIDESTEP_INVALID_VALUE;
+  const sidestep::PlanStatistics<Scalar>& s = p->planner.statistics();
+  out->optimiser = static_cast<sidestep_optimiser_status>(s.optimiser);
+  out->windows = s.windows;
+  out->iterations = s.iterations;
+  out->evaluations = s.evaluations;
+  out->verifications = s.verifications;
+  out->starts = s.starts;
+  out->feasible_starts = s.feasible_starts;
+  out->predesigned_length = sidestep::convert<double>(s.predesigned_length);
+  out->optimised_length = sidestep::convert<double>(s.optimised_length);
+  out->predesigned_min_clearance = sidestep::convert<double>(s.predesigned_min_clearance);
+  out->min_clearance = sidestep::convert<double>(s.min_clearance);
+  out->certified_clearance = sidestep::convert<double>(s.certified_clearance);
+  out->certificate_retries = s.certificate_retries;
+  return SIDESTEP_OK;
+}
+
+template <typename Scalar, typename S>
+sidestep_status joint_count(const S* storage, int* joints) {
+  const Impl<Scalar>* p = impl<Scalar>(storage);
+  if (p == nullptr || joints == nullptr) return SIDESTEP_INVALID_VALUE;
+  *joints = p->planner.robot().joints();
+  return SIDESTEP_OK;
+}
+
+template <typename Scalar, typename S>
+sidestep_status duration(const S* storage, double* d) {
+  const Impl<Scalar>* p = impl<Scalar>(storage);
+  if (p == nullptr || d == nullptr) return SIDESTEP_INVALID_VALUE;
+  if (!p->planned) return SIDESTEP_NOT_PLANNED;
+  *d = sidestep::convert<double>(p->planner.trajectory().duration());
+  return SIDESTEP_OK;
+}
+
+template <typename Scalar, typename S>
+sidestep_status window_count(const S* storage, int* windows) {
+  const Impl<Scalar>* p = impl<Scalar>(storage);
+  if (p == nullptr || windows == nullptr) return SIDESTEP_INVALID_VALUE;
+  if (!p->planned) return SIDESTEP_NOT_PLANNED;
+  *windows = p->planner.trajectory().window_count();
+  return SIDESTEP_OK;
+}
+
+template <typename Scalar, typename S>
+sidestep_status window(const S* storage, int w, double* start, double* dur, double* rho) {
+  const Impl<Scalar>* p = impl<Scalar>(storage);
+  if (p == nullptr) return SIDESTEP_INVALID_VALUE;
+  if (!p->planned) return SIDESTEP_NOT_PLANNED;
+  const auto& traj = p->planner.trajectory();
+  if (w < 0 || w >= traj.window_count()) return SIDESTEP_INVALID_WINDOW;
+  const auto& win = traj.window(w);
+  if (start != nullptr) *start = sidestep::convert<double>(win.start);
+  if (dur != nullptr) *dur = sidestep::convert<double>(win.duration);
+  if (rho != nullptr)
+    for (int j = 0; j < traj.joints(); ++j) rho[j] = sidestep::convert<double>(win.rho[j]);
+  return SIDESTEP_OK;
+}
+
+}  // namespace
+
+extern "C" {
+
+const char* sidestep_status_string(sidestep_status status) {
+  const int v = static_cast<int>(status);
+  if (v < 0 || v >= SIDESTEP_STATUS_COUNT) return "unknown";
+  return sidestep::to_string(static_cast<Status>(v));
+}
+
+const char* sidestep_version(void) { return SIDESTEP_VERSION_STRING; }
+size_t sidestep_planner_size(void) { return sizeof(Impl<double>); }
+size_t sidestep_plannerf_size(void) { return sizeof(Impl<float>); }
+size_t sidestep_planner_align(void) { return alignof(Impl<double>); }
+
+sidestep_status sidestep_dh_joint_default(sidestep_dh_joint* joint) {
+  if (joint == nullptr) return SIDESTEP_INVALID_VALUE;
+  const sidestep::DhJoint<double> d;
+  *joint = {d.alpha, d.a, d.d, d.offset, d.lower, d.upper, d.max_velocity, d.max_acceleration};
+  return SIDESTEP_OK;
+}
+
+sidestep_status sidestep_preset_table(sidestep_robot_preset preset,
+                                      sidestep_dh_convention* convention,
+                                      sidestep_dh_joint rows[SIDESTEP_C_MAX_JOINTS], int* count,
+                                      double tool[3]) {
+  if (convention == nullptr || rows == nullptr || count == nullptr || tool == nullptr)
+    return SIDESTEP_INVALID_VALUE;
+  RobotD robot;
+  const Status st = preset_robot(preset, robot);
+  if (st != Status::ok) return to_c(st);
+  *convention = static_cast<sidestep_dh_convention>(robot.convention());
+  *count = robot.joints();
+  for (int i = 0; i < robot.joints(); ++i) {
+    const sidestep::DhJoint<double>& j = robot.joint(i);
+    rows[i] = {j.alpha, j.a, j.d, j.offset, j.lower, j.upper, j.max_velocity, j.max_acceleration};
+  }
+  for (int k = 0; k < 3; ++k) tool[k] = robot.tool()[k];
+  return SIDESTEP_OK;
+}
+
+sidestep_status sidestep_settings_default(sidestep_settings* c) {
+  if (c == nullptr) return SIDESTEP_INVALID_VALUE;
+  const Settings s;
+  c->clearance = s.clearance;
+  c->window = s.window;
+  c->samples = s.samples;
+  c->rho_max = s.rho_max;
+  c->amplitude = static_cast<sidestep_amplitude>(s.amplitude);
+  c->window_policy = static_cast<sidestep_window_policy>(s.window_policy);
+  c->ellipsoid_model = static_cast<sidestep_ellipsoid_model>(s.ellipsoid_model);
+  c->joint_motion_weight = s.joint_motion_weight;
+  c->coarse_samples = s.coarse_samples;
+  c->max_starts = s.max_starts;
+  c->probe_iterations = s.probe_iterations;
+  c->probe_samples = s.probe_samples;
+  c->finalists = s.finalists;
+  c->max_iterations = s.max_iterations;
+  c->max_evaluations = s.max_evaluations;
+  c->max_repairs = s.max_repairs;
+  c->step_tolerance = s.step_tolerance;
+  c->objective_tolerance = s.objective_tolerance;
+  return SIDESTEP_OK;
+}
+
+// One entry point per call and scalar: the C names over the templates above.
+#define SIDESTEP_C_API(P, S, T)                                                                  \
+  sidestep_status P##configure(S* p, sidestep_dh_convention c, const sidestep_dh_joint* j,      \
+                               int n, const double* tool, const sidestep_settings* s) {         \
+    return configure<T>(p, c, j, n, tool, s);                                                    \
+  }                                                                                              \
+  sidestep_status P##configure_preset(S* p, sidestep_robot_preset r,                             \
+                                      const sidestep_settings* s) {                              \
+    return configure_preset<T>(p, r, s);                                                         \
+  }                                                                                              \
+  sidestep_status P##add_sphere(S* p, const double centre[3], double radius) {                   \
+    return add_sphere<T>(p, centre, radius);                                                     \
+  }                                                                                              \
+  sidestep_status P##add_ellipsoid(S* p, const double centre[3], const double semi[3],           \
+                                   const double rpy[3]) {                                        \
+    return add_ellipsoid<T>(p, centre, semi, rpy);                                               \
+  }                                                                                              \
+  sidestep_status P##clear_obstacles(S* p) { return truncate_obstacles<T>(p, 0); }               \
+  sidestep_status P##truncate_obstacles(S* p, int n) { return truncate_obstacles<T>(p, n); }     \
+  sidestep_status P##obstacle_count(const S* p, int* n) { return obstacle_count<T>(p, n); }      \
+  sidestep_status P##plan(S* p, const double* q0, const double* q1, int n, double d) {           \
+    return plan<T>(p, q0, q1, n, d);                                                             \
+  }                                                                                              \
+  sidestep_status P##replan(S* p, double earliest) { return replan<T>(p, earliest); }            \
+  sidestep_status P##sample(const S* p, double t, double* q, double* qd, double* qdd) {          \
+    return sample<T>(p, t, q, qd, qdd);                                                          \
+  }                                                                                              \
+  sidestep_status P##statistics_get(const S* p, sidestep_statistics* s) {                        \
+    return statistics<T>(p, s);                                                                  \
+  }                                                                                              \
+  sidestep_status P##joint_count(const S* p, int* n) { return joint_count<T>(p, n); }            \
+  sidestep_status P##duration(const S* p, double* d) { return duration<T>(p, d); }               \
+  sidestep_status P##window_count(const S* p, int* n) { return window_count<T>(p, n); }          \
+  sidestep_status P##window(const S* p, int w, double* start, double* d, double* rho) {          \
+    return window<T>(p, w, start, d, rho);                                                       \
+  }
+
+sidestep_status sidestep_planner_init(sidestep_planner* p) { return init<double>(p); }
+sidestep_status sidestep_plannerf_init(sidestep_plannerf* p) { return init<float>(p); }
+SIDESTEP_C_API(sidestep_, sidestep_planner, double)
+SIDESTEP_C_API(sidestep_f_, sidestep_plannerf, float)
+#undef SIDESTEP_C_API
+
+}  // extern "C"

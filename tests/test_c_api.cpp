@@ -1,0 +1,181 @@
+// The C API (sidestep.h) against the C++ planner it wraps: the same plan, replan and samples,
+// bit for bit, in double and float; the status names and values one to one; and the C test's
+// copy of paper_like (tests/c_api/paper_like_fixture.h) against the C++ one.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "c_api/paper_like_fixture.h"
+#include "paper_like_fixture.hpp"
+#include "sidestep.h"
+#include "sidestep/sidestep.hpp"
+
+namespace sidestep {
+namespace {
+
+using fixture::PaperLike;
+
+TEST(CApi, StatusesMirrorTheLibraryOneToOne) {
+  for (int v = 0; v < SIDESTEP_STATUS_COUNT; ++v)
+    EXPECT_STREQ(sidestep_status_string(static_cast<sidestep_status>(v)),
+                 to_string(static_cast<Status>(v)));
+  // The next value past the C enum is past the C++ one too.
+  EXPECT_STREQ(to_string(static_cast<Status>(SIDESTEP_STATUS_COUNT)), "unknown");
+  EXPECT_STREQ(sidestep_version(), SIDESTEP_VERSION_STRING);
+}
+
+TEST(CApi, CFixtureHoldsTheCppFixturesNumbers) {
+  const PaperLike s;
+  for (int j = 0; j < PAPER_LIKE_JOINTS; ++j) {
+    EXPECT_EQ(paper_like_start[j], s.start[j]);
+    EXPECT_EQ(paper_like_goal[j], s.goal[j]);
+  }
+  EXPECT_EQ(PAPER_LIKE_JOINTS, s.start.size());
+  EXPECT_EQ(paper_like_duration, s.duration);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(paper_like_centre[k], s.centre[k]);
+  EXPECT_EQ(paper_like_radius, s.radius);
+}
+
+TEST(CApi, SettingsDefaultsAreTheLibrarys) {
+  sidestep_settings c;
+  ASSERT_EQ(sidestep_settings_default(&c), SIDESTEP_OK);
+  const PlannerSettings<double> s;
+  EXPECT_EQ(c.clearance, s.clearance);
+  EXPECT_EQ(c.window, s.window);
+  EXPECT_EQ(c.samples, s.samples);
+  EXPECT_EQ(c.rho_max, s.rho_max);
+  EXPECT_EQ(c.joint_motion_weight, s.joint_motion_weight);
+  EXPECT_EQ(c.max_starts, s.max_starts);
+  EXPECT_EQ(c.max_evaluations, s.max_evaluations);
+  EXPECT_EQ(c.step_tolerance, s.step_tolerance);
+  EXPECT_EQ(c.objective_tolerance, s.objective_tolerance);
+}
+
+void expect_same_statistics(const sidestep_statistics& c, const PlanStatistics<double>& s) {
+  EXPECT_EQ(static_cast<int>(c.optimiser), static_cast<int>(s.optimiser));
+  EXPECT_EQ(c.windows, s.windows);
+  EXPECT_EQ(c.iterations, s.iterations);
+  EXPECT_EQ(c.evaluations, s.evaluations);
+  EXPECT_EQ(c.verifications, s.verifications);
+  EXPECT_EQ(c.starts, s.starts);
+  EXPECT_EQ(c.feasible_starts, s.feasible_starts);
+  EXPECT_EQ(c.predesigned_length, s.predesigned_length);
+  EXPECT_EQ(c.optimised_length, s.optimised_length);
+  EXPECT_EQ(c.predesigned_min_clearance, s.predesigned_min_clearance);
+  EXPECT_EQ(c.min_clearance, s.min_clearance);
+  EXPECT_EQ(c.certified_clearance, s.certified_clearance);
+  EXPECT_EQ(c.certificate_retries, s.certificate_retries);
+}
+
+template <typename Planner, typename CPlanner, typename SampleFn>
+void expect_same_samples(const Planner& cpp, const CPlanner* c, SampleFn sample) {
+  const int n = cpp.trajectory().joints();
+  for (double t = -0.5; t <= 15.5; t += 0.0625) {
+    double q[SIDESTEP_C_MAX_JOINTS], qd[SIDESTEP_C_MAX_JOINTS], qdd[SIDESTEP_C_MAX_JOINTS];
+    ASSERT_EQ(sample(c, t, q, qd, qdd), SIDESTEP_OK);
+    using Scalar = typename Planner::Vector::Scalar;
+    const auto s = cpp.trajectory().sample(static_cast<Scalar>(t));
+    for (int j = 0; j < n; ++j) {
+      EXPECT_EQ(q[j], static_cast<double>(s.q[j])) << "t = " << t << ", joint " << j;
+      EXPECT_EQ(qd[j], static_cast<double>(s.qd[j]));
+      EXPECT_EQ(qdd[j], static_cast<double>(s.qdd[j]));
+    }
+  }
+}
+
+TEST(CApi, PaperLikePlanAndReplanAreTheCppPlannersBitForBit) {
+  const PaperLike s;
+  static sidestep_planner c;
+  static Planner<double> cpp;
+  ASSERT_EQ(sidestep_planner_init(&c), SIDESTEP_OK);
+  ASSERT_EQ(sidestep_configure_preset(&c, SIDESTEP_ROBOT_MELFA_RV1A, nullptr), SIDESTEP_OK);
+  ASSERT_EQ(sidestep_add_sphere(&c, paper_like_centre, paper_like_radius), SIDESTEP_OK);
+  ASSERT_EQ(sidestep_plan(&c, paper_like_start, paper_like_goal, PAPER_LIKE_JOINTS,
+                          paper_like_duration),
+            SIDESTEP_OK);
+  ASSERT_EQ(cpp.configure(melfa_rv1a<double, kMaxJoints>(), {}), Status::ok);
+  ASSERT_EQ(cpp.obstacles().add(s.sphere()), Status::ok);
+  ASSERT_EQ(cpp.plan(s.start, s.goal, s.duration), Status::ok);
+
+  sidestep_statistics stats;
+  ASSERT_EQ(sidestep_statistics_get(&c, &stats), SIDESTEP_OK);
+  expect_same_statistics(stats, cpp.statistics());
+  EXPECT_NEAR(stats.optimised_length, paper_like_optimised_length, paper_like_length_tolerance);
+  int windows = 0;
+  ASSERT_EQ(sidestep_window_count(&c, &windows), SIDESTEP_OK);
+  ASSERT_EQ(windows, cpp.trajectory().window_count());
+  for (int w = 0; w < windows; ++w) {
+    double start = 0, duration = 0, rho[SIDESTEP_C_MAX_JOINTS];
+    ASSERT_EQ(sidestep_window(&c, w, &start, &duration, rho), SIDESTEP_OK);
+    EXPECT_EQ(start, cpp.trajectory().window(w).start);
+    EXPECT_EQ(duration, cpp.trajectory().window(w).duration);
+    for (int j = 0; j < PAPER_LIKE_JOINTS; ++j) EXPECT_EQ(rho[j], cpp.trajectory().window(w).rho[j]);
+  }
+  expect_same_samples(cpp, &c, sidestep_sample);
+
+  // A second sphere beside the first, reported before the window starts: both replan the same.
+  const double centre2[3] = {paper_like_centre[0], paper_like_centre[1], paper_like_centre[2] + 0.05};
+  ASSERT_EQ(sidestep_add_sphere(&c, centre2, 0.03), SIDESTEP_OK);
+  ASSERT_EQ(cpp.obstacles().add(Obstacle<double>::sphere({centre2[0], centre2[1], centre2[2]}, 0.03)),
+            Status::ok);
+  const Status cpp_replan = cpp.replan(3.0);
+  EXPECT_EQ(static_cast<int>(sidestep_replan(&c, 3.0)), static_cast<int>(cpp_replan));
+  ASSERT_EQ(sidestep_statistics_get(&c, &stats), SIDESTEP_OK);
+  expect_same_statistics(stats, cpp.statistics());
+  expect_same_samples(cpp, &c, sidestep_sample);
+  int count = 0;
+  ASSERT_EQ(sidestep_obstacle_count(&c, &count), SIDESTEP_OK);
+  EXPECT_EQ(count, 2);
+}
+
+TEST(CApi, FloatPlanIsPlannerFloatsBitForBit) {
+  const PaperLike s;
+  static sidestep_plannerf c;
+  static Planner<float> cpp;
+  ASSERT_EQ(sidestep_plannerf_init(&c), SIDESTEP_OK);
+  ASSERT_EQ(sidestep_f_configure_preset(&c, SIDESTEP_ROBOT_MELFA_RV1A, nullptr), SIDESTEP_OK);
+  ASSERT_EQ(sidestep_f_add_sphere(&c, paper_like_centre, paper_like_radius), SIDESTEP_OK);
+  const sidestep_status cs = sidestep_f_plan(&c, paper_like_start, paper_like_goal,
+                                             PAPER_LIKE_JOINTS, paper_like_duration);
+  Robot<float, kMaxJoints> robot;
+  const Robot<double, kMaxJoints> table = melfa_rv1a<double, kMaxJoints>();
+  ASSERT_EQ(table.cast_into(robot), Status::ok);
+  const PlannerSettings<float> settings = PlannerSettings<double>{}.cast<float>();
+  ASSERT_EQ(cpp.configure(robot, settings), Status::ok);
+  ASSERT_EQ(cpp.obstacles().add(s.sphere().cast<float>()), Status::ok);
+  const Status st = cpp.plan(s.start.cast<float>(), s.goal.cast<float>(), 15.0f);
+  ASSERT_EQ(static_cast<int>(cs), static_cast<int>(st));
+  ASSERT_EQ(st, Status::ok);
+  sidestep_statistics stats;
+  ASSERT_EQ(sidestep_f_statistics_get(&c, &stats), SIDESTEP_OK);
+  EXPECT_EQ(stats.optimised_length, static_cast<double>(cpp.statistics().optimised_length));
+  EXPECT_EQ(stats.min_clearance, static_cast<double>(cpp.statistics().min_clearance));
+  EXPECT_EQ(stats.evaluations, cpp.statistics().evaluations);
+  expect_same_samples(cpp, &c, sidestep_f_sample);
+}
+
+TEST(CApi, DhTableRoundTripsThroughThePresetTable) {
+  sidestep_dh_joint rows[SIDESTEP_C_MAX_JOINTS];
+  sidestep_dh_convention convention;
+  int count = 0;
+  double tool[3];
+  ASSERT_EQ(sidestep_preset_table(SIDESTEP_ROBOT_PANDA, &convention, rows, &count, tool), SIDESTEP_OK);
+  const Robot<double, kMaxJoints> panda_robot = panda<double, kMaxJoints>();
+  ASSERT_EQ(count, panda_robot.joints());
+  EXPECT_EQ(convention, SIDESTEP_DH_MODIFIED);
+  for (int i = 0; i < count; ++i) {
+    EXPECT_EQ(rows[i].alpha, panda_robot.joint(i).alpha);
+    EXPECT_EQ(rows[i].lower, panda_robot.joint(i).lower);
+    EXPECT_EQ(rows[i].upper, panda_robot.joint(i).upper);
+    EXPECT_TRUE(std::isinf(rows[i].max_velocity));
+  }
+  EXPECT_EQ(tool[2], 0.107);
+  sidestep_dh_joint d;
+  ASSERT_EQ(sidestep_dh_joint_default(&d), SIDESTEP_OK);
+  EXPECT_TRUE(std::isinf(d.lower) && d.lower < 0 && std::isinf(d.upper) && d.alpha == 0.0);
+  EXPECT_EQ(sidestep_dh_joint_default(nullptr), SIDESTEP_INVALID_VALUE);
+}
+
+}  // namespace
+}  // namespace sidestep
