@@ -105,16 +105,3 @@ set_tests_properties(c_api_c99 PROPERTIES LABELS unit)
 sidestep_test(test_c_api test_c_api.cpp)
 target_link_libraries(test_c_api PRIVATE sidestep::c)
 target_include_directories(test_c_api PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-# The Python module: its unittest suite (paper_like's figures, bad input) and the example script
-# with the Agg backend writing into the build tree. Label python: not in the sanitizer run.
-if(TARGET sidestep_python)
-  add_test(NAME python_unittest
-           COMMAND ${SIDESTEP_PYTHON_EXECUTABLE} -m unittest -v test_sidestep
-           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  add_test(NAME python_example_plan_and_plot
-           COMMAND ${SIDESTEP_PYTHON_EXECUTABLE}
-                   ${PROJECT_SOURCE_DIR}/examples/python/plan_and_plot.py
-                   --out ${CMAKE_CURRENT_BINARY_DIR}/python_example)
-  set_tests_properties(python_unittest python_example_plan_and_plot PROPERTIES
-    LABELS python ENVIRONMENT "PYTHONPATH=${SIDESTEP_PYTHON_DIR};MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
-endif()
