@@ -22,6 +22,7 @@ option(SIDESTEP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${SIDESTE
 option(SIDESTEP_BUILD_HOST_SIM "Build host_sim (needs nlohmann_json, CLI11)" ${SIDESTEP_TOP_LEVEL})
 option(SIDESTEP_WITH_NLOPT "Build the NLopt reference solver (host only)" ${SIDESTEP_TOP_LEVEL})
 option(SIDESTEP_BUILD_EXAMPLES "Build the examples" ${SIDESTEP_TOP_LEVEL})
+option(SIDESTEP_BUILD_PYTHON "Build the Python module (pybind11, host only)" ${SIDESTEP_TOP_LEVEL})
 option(SIDESTEP_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 
 # Warnings that are errors in everything this project compiles itself.
@@ -51,6 +52,9 @@ if(NOT CMAKE_CROSSCOMPILING)
   endif()
   if(SIDESTEP_BUILD_HOST_SIM)
     add_subdirectory(host_sim)
+  endif()
+  if(SIDESTEP_BUILD_PYTHON)
+    add_subdirectory(python)
   endif()
   if(SIDESTEP_BUILD_TESTS)
     enable_testing()

@@ -105,3 +105,31 @@ set_tests_properties(c_api_c99 PROPERTIES LABELS unit)
 sidestep_test(test_c_api test_c_api.cpp)
 target_link_libraries(test_c_api PRIVATE sidestep::c)
 target_include_directories(test_c_api PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The Python module: its unittest suite (paper_like's figures, bad input) and the example script
+# with the Agg backend writing into the build tree. Label python: not in the sanitizer run.
+if(TARGET sidestep_python)
+  add_test(NAME python_unittest
+           COMMAND ${SIDESTEP_PYTHON_EXECUTABLE} -m unittest -v test_sidestep
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  add_test(NAME python_example_plan_and_plot
+           COMMAND ${SIDESTEP_PYTHON_EXECUTABLE}
+                   ${PROJECT_SOURCE_DIR}/examples/python/plan_and_plot.py
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/python_example)
+  set_tests_properties(python_unittest python_example_plan_and_plot PROPERTIES
+    LABELS python ENVIRONMENT "PYTHONPATH=${SIDESTEP_PYTHON_DIR};MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
+endif()
+# The CMake package three ways (docs/cmake-package.md), each a consumer project built -j1 that
+# compiles only the library: find_package against an install of this build tree (plus
+# pkg-config), add_subdirectory and FetchContent of the source tree. Label package: not in the
+# sanitizer run (CMakePresets.json); ctest -LE package skips them.
+find_program(SIDESTEP_PKG_CONFIG pkg-config)
+foreach(mode find_package add_subdirectory fetchcontent)
+  add_test(NAME package_${mode}
+           COMMAND nice -n 10 ${CMAKE_COMMAND} -DMODE=${mode} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_${mode}
+                   -DSIDESTEP_BUILD_DIR=${PROJECT_BINARY_DIR}
+                   -DPKG_CONFIG=${SIDESTEP_PKG_CONFIG} -DC_COMPILER=${CMAKE_C_COMPILER}
+                   -DVERSION=${PROJECT_VERSION}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer.cmake)
+  set_tests_properties(package_${mode} PROPERTIES LABELS package TIMEOUT 900 RUN_SERIAL ON)
+endforeach()
