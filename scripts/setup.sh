@@ -9,7 +9,7 @@ packages=(
   build-essential cmake ninja-build git python3
   libeigen3-dev libnlopt-cxx-dev nlohmann-json3-dev libcli11-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev valgrind
-  python3-matplotlib
+  python3-matplotlib python3-numpy python3-dev pybind11-dev python3-pybind11 pkg-config
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
 )
 missing=()
