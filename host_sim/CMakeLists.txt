@@ -15,7 +15,9 @@ target_compile_options(sidestep_host_sim_core PRIVATE ${SIDESTEP_WARNINGS})
 # directory of them; header.cpp the firmware's scenario header.
 add_executable(host_sim main.cpp run.cpp replay.cpp checks.cpp plots.cpp summary.cpp batch.cpp
   header.cpp)
-target_link_libraries(host_sim PRIVATE sidestep_host_sim_core sidestep_port_host CLI11::CLI11)
+find_package(Threads REQUIRED)  # batch --jobs
+target_link_libraries(host_sim PRIVATE sidestep_host_sim_core sidestep_port_host CLI11::CLI11
+  Threads::Threads)
 target_compile_options(host_sim PRIVATE ${SIDESTEP_WARNINGS})
 # run --plots runs this script (override with $HOST_SIM_PLOTS_SCRIPT).
 target_compile_definitions(host_sim PRIVATE HOST_SIM_PLOTS_PY="${CMAKE_CURRENT_SOURCE_DIR}/plots.py")

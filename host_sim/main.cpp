@@ -1,7 +1,8 @@
 // host_sim: runs scenario files on the host (docs/scenario-format.md section 3).
 //
 //   host_sim run SCENARIO.json --out DIR [--plots] [--repeat N]
-//   host_sim batch SCENARIO_DIR --out DIR
+//   host_sim batch SCENARIO_DIR --out DIR [--jobs N] [--shard K/N]
+//   host_sim merge BATCH_OUT_DIR... --out DIR
 //   host_sim header SCENARIO.json > scenario.hpp
 //
 // Exit status: 0 success (every expect and budget held), 1 a check failed, 2 bad input or usage
@@ -40,6 +41,14 @@ struct BatchCli {
   std::string out;
   double assume = 0.0;
   CLI::Option* assume_opt = nullptr;
+  int jobs = 0;  // 0: every core
+  std::string shard;
+};
+
+struct MergeCli {
+  CLI::App* app = nullptr;
+  std::vector<std::string> inputs;
+  std::string out;
 };
 
 struct HeaderCli {
@@ -78,6 +87,26 @@ void add_batch(CLI::App& app, BatchCli& c) {
   c.assume_opt = c.app->add_option("--assume-plan-us", c.assume, kAssumeHelp)
                      ->check(CLI::NonNegativeNumber)
                      ->type_name("US");
+  c.app->add_option("--jobs,-j", c.jobs,
+                    "Scenarios run at once, a thread each (default: every core, " +
+                        std::to_string(host_sim::default_jobs()) + " here)")
+      ->check(CLI::Range(1, 4096))
+      ->type_name("N");
+  c.app->add_option("--shard", c.shard,
+                    "Run only shard K of N: the files whose place in the sorted listing is K "
+                    "modulo N (merge the shards' summaries with host_sim merge)")
+      ->type_name("K/N");
+}
+
+void add_merge(CLI::App& app, MergeCli& c) {
+  c.app = app.add_subcommand("merge", "Merge the summaries of several batches (e.g. the shards "
+                                      "of a sweep) into one summary.csv and summary.json");
+  c.app->add_option("summaries", c.inputs, "Output directories of host_sim batch")
+      ->required()
+      ->type_name("DIR...");
+  c.app->add_option("--out", c.out, "Where to write the merged summary.csv and summary.json")
+      ->required()
+      ->type_name("DIR");
 }
 
 void add_header(CLI::App& app, HeaderCli& c) {
@@ -101,8 +130,10 @@ int main(int argc, char** argv) {
   RunCli run;
   BatchCli batch;
   HeaderCli header;
+  MergeCli merge;
   add_run(app, run);
   add_batch(app, batch);
+  add_merge(app, merge);
   add_header(app, header);
 
   try {
@@ -121,8 +152,14 @@ int main(int argc, char** argv) {
     if (batch.app->parsed()) {
       host_sim::PlanClock clock;
       if (batch.assume_opt->count() > 0) clock.assumed_us = batch.assume;
-      return host_sim::batch_command(batch.dir, batch.out, clock);
+      host_sim::Shard shard;
+      if (!batch.shard.empty() && !host_sim::parse_shard(batch.shard, shard)) {
+        std::cerr << "host_sim: --shard " << batch.shard << ": expected K/N with 0 <= K < N\n";
+        return host_sim::kExitBadInput;
+      }
+      return host_sim::batch_command(batch.dir, batch.out, clock, batch.jobs, shard);
     }
+    if (merge.app->parsed()) return host_sim::merge_command(merge.inputs, merge.out);
     if (header.app->parsed()) return host_sim::header_command(header.scenario, header.ns);
   } catch (const std::exception& e) {
     std::cerr << "host_sim: " << e.what() << '\n';

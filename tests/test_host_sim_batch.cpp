@@ -129,6 +129,146 @@ TEST(host_sim_batch, failed_check_exits_1_and_bad_file_exits_2) {
             2);
 }
 
+// NLopt's time_us is measured whatever the plan clock: the one wall-clock field of report.json.
+json without_wall_clock(json j) {
+  if (j.is_object()) {
+    j.erase("time_us");
+    for (auto& [key, value] : j.items()) value = without_wall_clock(value);
+  } else if (j.is_array()) {
+    for (json& value : j) value = without_wall_clock(value);
+  }
+  return j;
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+    text.replace(at, from.size(), to);
+  return text;
+}
+
+// --jobs 1, 2 and 5 (more threads than some scenarios need) give the same progress lines, the
+// same summaries and the same files, in the same order; a failing check and a bad file are
+// reported once each, in their place.
+TEST(host_sim_batch, job_count_changes_nothing_but_the_time_taken) {
+  TempDir dir;
+  const fs::path in = dir.path() / "in";
+  fs::create_directories(in);
+  write_file(in / "a_sphere.json", small_scenario("a_sphere", true, 10.0));
+  write_file(in / "b_tight.json", small_scenario("b_tight", true, 0.01));  // check fails
+  write_file(in / "c_bad.json", R"({"robot": "melfa_rv1a", "motoin": {}})");
+  write_file(in / "d_free.json", small_scenario("d_free", false, 10.0));
+  write_file(in / "e_sphere.json", small_scenario("e_sphere", true, 10.0));
+  const char* stems[] = {"a_sphere", "b_tight", "c_bad", "d_free", "e_sphere"};
+  const int jobs[] = {1, 2, 5};
+  std::string first_log, first_csv;
+  json first_summary;
+  std::vector<json> first_reports;
+  std::vector<std::string> first_trajectories;
+  for (const int j : jobs) {
+    const fs::path out = dir.path() / ("out_" + std::to_string(j));
+    const fs::path log = dir.path() / ("log_" + std::to_string(j));
+    EXPECT_EQ(host_sim_cli("batch '" + in.string() + "' --out '" + out.string() +
+                               "' --assume-plan-us 100 --jobs " + std::to_string(j),
+                           log),
+              2)
+        << read_file(log);
+    const std::string text = replaced(read_file(log), out.string(), "OUT");
+    const std::string csv = read_file(out / "summary.csv");
+    const json summary = json::parse(read_file(out / "summary.json"));
+    std::vector<json> reports;
+    std::vector<std::string> trajectories;
+    for (const char* stem : stems) {
+      if (std::string(stem) == "c_bad") {
+        EXPECT_FALSE(fs::exists(out / stem / "report.json"));
+        continue;
+      }
+      reports.push_back(without_wall_clock(json::parse(read_file(out / stem / "report.json"))));
+      trajectories.push_back(read_file(out / stem / "trajectory.csv"));
+    }
+    // Each scenario once, in file order, with its outcome.
+    ASSERT_EQ(summary["rows"].size(), 5u) << text;
+    for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(summary["rows"][i]["name"], stems[i]);
+    EXPECT_EQ(summary["rows"][1]["checks_ok"], false);
+    EXPECT_EQ(summary["rows"][2]["status"], "error");
+    EXPECT_EQ(summary["passed"], 3);
+    EXPECT_EQ(summary["failed"], 1);
+    EXPECT_EQ(summary["errors"], 1);
+    EXPECT_EQ(lines(text).size(), 6u) << text;  // five progress lines and the summary line
+    for (std::size_t i = 0; i < 5; ++i)
+      EXPECT_EQ(lines(text)[i].rfind("[" + std::to_string(i + 1) + "/5] " + stems[i] + ":", 0), 0u)
+          << text;
+    if (j == jobs[0]) {
+      first_log = text;
+      first_csv = csv;
+      first_summary = summary;
+      first_reports = reports;
+      first_trajectories = trajectories;
+      continue;
+    }
+    EXPECT_EQ(text, first_log) << "--jobs " << j;
+    EXPECT_EQ(csv, first_csv) << "--jobs " << j;
+    EXPECT_EQ(summary, first_summary) << "--jobs " << j;
+    ASSERT_EQ(reports.size(), first_reports.size());
+    for (std::size_t i = 0; i < reports.size(); ++i) {
+      EXPECT_EQ(reports[i], first_reports[i]) << "--jobs " << j << ", report " << i;
+      EXPECT_EQ(trajectories[i], first_trajectories[i]) << "--jobs " << j << ", trajectory " << i;
+    }
+  }
+}
+
+// A sweep in shards (--shard K/N, as a Slurm array or GNU parallel would run it) merged with
+// host_sim merge: the same summaries as one batch over everything; a shard missing or given
+// twice is refused.
+TEST(host_sim_batch, shards_merge_into_the_whole_batch) {
+  TempDir dir;
+  const fs::path in = dir.path() / "in";
+  fs::create_directories(in);
+  write_file(in / "a_sphere.json", small_scenario("a_sphere", true, 10.0));
+  write_file(in / "b_tight.json", small_scenario("b_tight", true, 0.01));  // check fails
+  write_file(in / "c_bad.json", R"({"robot": "melfa_rv1a", "motoin": {}})");
+  write_file(in / "d_free.json", small_scenario("d_free", false, 10.0));
+  const std::string common = " --assume-plan-us 100 --jobs 2";
+  const fs::path whole = dir.path() / "whole";
+  EXPECT_EQ(host_sim_cli("batch '" + in.string() + "' --out '" + whole.string() + "'" + common,
+                         dir.path() / "log"),
+            2);
+  std::string shards;
+  for (int k = 0; k < 3; ++k) {
+    const fs::path out = dir.path() / ("shard_" + std::to_string(k));
+    const int code = host_sim_cli("batch '" + in.string() + "' --out '" + out.string() +
+                                      "' --shard " + std::to_string(k) + "/3" + common,
+                                  dir.path() / "log");
+    // Round robin over the sorted files: a_sphere and d_free, b_tight (fails), c_bad (bad).
+    EXPECT_EQ(code, k) << read_file(dir.path() / "log");
+    const json s = json::parse(read_file(out / "summary.json"));
+    EXPECT_EQ(s["shard"]["index"], k);
+    EXPECT_EQ(s["shard"]["count"], 3);
+    shards += " '" + out.string() + "'";
+  }
+  const fs::path merged = dir.path() / "merged";
+  EXPECT_EQ(host_sim_cli("merge" + shards + " --out '" + merged.string() + "'", dir.path() / "log"), 2)
+      << read_file(dir.path() / "log");
+  EXPECT_EQ(read_file(merged / "summary.csv"), read_file(whole / "summary.csv"));
+  EXPECT_EQ(json::parse(read_file(merged / "summary.json")),
+            json::parse(read_file(whole / "summary.json")));
+  EXPECT_EQ(lines(read_file(merged / "summary.csv")).size(), 5u);
+
+  const std::string shard0 = " '" + (dir.path() / "shard_0").string() + "'";
+  const std::string shard1 = " '" + (dir.path() / "shard_1").string() + "'";
+  const fs::path refused = dir.path() / "refused";
+  EXPECT_EQ(host_sim_cli("merge" + shard0 + shard1 + " --out '" + refused.string() + "'",
+                         dir.path() / "log"),
+            2);  // shard 2 missing
+  EXPECT_NE(read_file(dir.path() / "log").find("not 0..2 once each"), std::string::npos);
+  EXPECT_EQ(host_sim_cli("merge" + shard0 + shard0 + shard1 + " --out '" + refused.string() + "'",
+                         dir.path() / "log"),
+            2);  // shard 0 twice
+  EXPECT_FALSE(fs::exists(refused / "summary.json"));
+  EXPECT_EQ(host_sim_cli("batch '" + in.string() + "' --out '" + refused.string() + "' --shard 3/3",
+                         dir.path() / "log"),
+            2);
+}
+
 // trajectory.csv re-derived: x,y,z = tip_position(robot, q); x0,y0,z0 = the tip of the
 // pre-designed trajectory at t; sum |x_k - x_{k-1}| = report.json path_length.optimised.
 TEST(host_sim_batch, trajectory_csv_rederived) {
