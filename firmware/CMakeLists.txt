@@ -1,6 +1,7 @@
 # sidestep_firmware: a bare-metal Cortex-M image (only configured when cross-compiling, see
 # toolchains/). It plans the scenario of SIDESTEP_FIRMWARE_SCENARIO (a header written by
-# `host_sim header`, committed under scenarios/) with sidestep::Planner, runs a simulated servo
+# `host_sim header`, committed under scenarios/) with sidestep::Planner (and, in double, once
+# more through the C API, sidestep.h, compared bit for bit), runs a simulated servo
 # loop over the planned motion, prints instruction counts and memory figures, and compares its
 # results with the host's reference results recorded in the header.
 #
@@ -11,6 +12,7 @@
 #   firmware_run_systick_wraps  the same image with SysTick wrapping every 1024 ticks (tests
 #                             the port's 64-bit extension of the 24-bit counter)
 #   firmware_no_heap_symbols  nm -C on the library archive: no malloc/free/new/delete/__cxa_/_Unwind_
+#   firmware_no_heap_symbols_c_api  the same on the C API's archive (sidestep_c)
 #   firmware_memory_report    code in the image by origin (library, libm, newlib, ...), from the map
 #   firmware_stack_static     worst static stack depth of plan() from GCC's call graphs
 #                             (-fcallgraph-info=su, set by the toolchain files)
@@ -36,6 +38,12 @@ function(sidestep_add_firmware name port)
     -Wl,--wrap=malloc,--wrap=free,--wrap=calloc,--wrap=realloc
     -Wl,--wrap=_malloc_r,--wrap=_free_r,--wrap=_calloc_r,--wrap=_realloc_r
     -Wl,-Map=$<TARGET_FILE_DIR:${name}>/${name}.map)
+  # The double images also plan once through the C API (sidestep.h) and compare the result with
+  # the C++ plan (a float image would run the double planner in software floating point).
+  if(SIDESTEP_FIRMWARE_SCALAR STREQUAL "double")
+    target_link_libraries(${name} PRIVATE sidestep::c)
+    target_compile_definitions(${name} PRIVATE SIDESTEP_FIRMWARE_C_API=1)
+  endif()
 endfunction()
 
 sidestep_add_firmware(sidestep_firmware sidestep_port_cortex_m)
@@ -77,4 +85,8 @@ set_tests_properties(firmware_run firmware_run_systick_wraps PROPERTIES TIMEOUT 
 add_test(NAME firmware_no_heap_symbols
   COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DFILE=$<TARGET_FILE:sidestep>
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_no_heap_symbols.cmake)
-set_tests_properties(firmware_no_heap_symbols PROPERTIES LABELS firmware)
+add_test(NAME firmware_no_heap_symbols_c_api
+  COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DFILE=$<TARGET_FILE:sidestep_c>
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_no_heap_symbols.cmake)
+set_tests_properties(firmware_no_heap_symbols firmware_no_heap_symbols_c_api PROPERTIES
+  LABELS firmware)

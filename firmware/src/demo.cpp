@@ -16,6 +16,14 @@
 #include "sidestep/sidestep.hpp"
 #include "sidestep_port/port.hpp"
 
+// The C API (sidestep.h, library sidestep::c): the double images plan once through it too.
+#ifndef SIDESTEP_FIRMWARE_C_API
+#  define SIDESTEP_FIRMWARE_C_API 0
+#endif
+#if SIDESTEP_FIRMWARE_C_API
+#  include "sidestep.h"
+#endif
+
 #ifndef SIDESTEP_FIRMWARE_SCALAR
 #  error "define SIDESTEP_FIRMWARE_SCALAR to float or double"
 #endif
@@ -518,6 +526,81 @@ void check_replay_and_platform(const HostReplay& replay, const HeapFigures& heap
     v.fail("the counter did not advance (DWT under QEMU?)");
 }
 
+#if SIDESTEP_FIRMWARE_C_API
+// The C API's planner: its own static storage (sidestep_planner, SIDESTEP_PLANNER_SIZE bytes).
+sidestep_planner g_c_planner;
+
+// The scenario planned once more through the C API, from its DH table, settings and obstacles as
+// a C caller would pass them, then compared with the C++ plan of the same target: the same
+// status, statistics, windows and samples, bit for bit. Must run before the replay below
+// overwrites the C++ planner's amplitudes.
+void check_c_api(const PlannerType& planner, Verdict& v) {
+  static_assert(std::is_same_v<Scalar, double>, "the C API check compares with Planner<double>");
+  sidestep_dh_joint rows[SIDESTEP_C_MAX_JOINTS];
+  for (int i = 0; i < scenario::kJoints; ++i) {
+    const scenario::DhRow& r = scenario::kDh[i];
+    rows[i] = {r.alpha, r.a, r.d, r.offset, r.lower, r.upper, r.max_velocity, r.max_acceleration};
+  }
+  sidestep_settings settings;
+  sidestep_status st = sidestep_settings_default(&settings);
+  settings.clearance = scenario::kClearance;
+  settings.window = scenario::kWindow;
+  settings.samples = scenario::kSamples;
+  settings.rho_max = scenario::kRhoMax;
+  settings.amplitude = static_cast<sidestep_amplitude>(scenario::kAmplitude);
+  settings.window_policy = static_cast<sidestep_window_policy>(scenario::kWindowPolicy);
+  settings.ellipsoid_model = static_cast<sidestep_ellipsoid_model>(scenario::kEllipsoidModel);
+  settings.joint_motion_weight = scenario::kJointMotionWeight;
+  if (st == SIDESTEP_OK) st = sidestep_planner_init(&g_c_planner);
+  if (st == SIDESTEP_OK)
+    st = sidestep_configure(&g_c_planner, static_cast<sidestep_dh_convention>(scenario::kConvention),
+                            rows, scenario::kJoints, scenario::kTool, &settings);
+  for (int i = 0; st == SIDESTEP_OK && i < scenario::kObstacleCount; ++i) {
+    const scenario::ObstacleRow& o = scenario::kObstacles[i];
+    st = o.shape == ObstacleShape::sphere
+             ? sidestep_add_sphere(&g_c_planner, o.center, o.semi_axes[0])
+             : sidestep_add_ellipsoid(&g_c_planner, o.center, o.semi_axes, o.rpy);
+  }
+  const HeapCalls before = heap_calls();
+  const std::uint64_t t0 = port::now();
+  if (st == SIDESTEP_OK)
+    st = sidestep_plan(&g_c_planner, scenario::kStart, scenario::kGoal, scenario::kJoints,
+                       scenario::kDuration);
+  const std::uint64_t t1 = port::now();
+  const bool no_heap = heap_calls().total() == before.total();
+  sidestep_statistics c;
+  const sidestep_status got = sidestep_statistics_get(&g_c_planner, &c);
+  const PlanStatistics<double>& s = planner.statistics();
+  bool same = got == SIDESTEP_OK && static_cast<int>(st) == static_cast<int>(planner.status()) &&
+              c.windows == s.windows && c.evaluations == s.evaluations &&
+              c.iterations == s.iterations && c.optimised_length == s.optimised_length &&
+              c.min_clearance == s.min_clearance &&
+              c.certified_clearance == s.certified_clearance;
+  int windows = 0;
+  same = same && sidestep_window_count(&g_c_planner, &windows) == SIDESTEP_OK &&
+         windows == planner.trajectory().window_count();
+  // Samples every 1/16 of the motion: q, q', q'' as the servo loop would read them.
+  for (int k = 0; same && k <= 16; ++k) {
+    const double t = scenario::kDuration * k / 16.0;
+    double q[SIDESTEP_C_MAX_JOINTS], qd[SIDESTEP_C_MAX_JOINTS], qdd[SIDESTEP_C_MAX_JOINTS];
+    same = sidestep_sample(&g_c_planner, t, q, qd, qdd) == SIDESTEP_OK;
+    const Traj::State x = planner.trajectory().sample(t);
+    for (int j = 0; same && j < scenario::kJoints; ++j)
+      same = q[j] == x.q[j] && qd[j] == x.qd[j] && qdd[j] == x.qdd[j];
+  }
+  print("C API (sidestep.h %s, sidestep_planner %lu of %lu bytes): plan %s, %d window(s), "
+        "optimised %.16e m, %.0f %s; the same as the C++ plan bit for bit: %s\n",
+        sidestep_version(), ul(static_cast<std::uint32_t>(sidestep_planner_size())),
+        ul(static_cast<std::uint32_t>(sizeof(sidestep_planner))), sidestep_status_string(st),
+        c.windows, c.optimised_length,
+        static_cast<double>(t1 - t0) * static_cast<double>(port::counter_info().units_per_tick),
+        port::counter_info().unit, same ? "yes" : "NO");
+  if (st != SIDESTEP_OK) v.fail("the plan through the C API did not return ok");
+  if (!same) v.fail("the plan through the C API differs from the C++ plan");
+  if (!no_heap) v.fail("heap calls in the plan through the C API");
+}
+#endif
+
 int run_with() {
   const port::CounterInfo counter = port::counter_info();
   print_banner(counter);
@@ -540,6 +623,9 @@ int run_with() {
   heap.after_plan = heap_calls();
   const ServoRun servo = run_servo_loop(planner);
   heap.after = heap_calls();
+#if SIDESTEP_FIRMWARE_C_API
+  check_c_api(planner, v);
+#endif
 
   const PlanFigures figures = print_plan(planner, plan.status);
   print_measurements(planner, plan, servo, heap, counter, overhead);

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <new>
 #include <type_traits>
 
@@ -99,6 +100,19 @@ static_assert(alignof(sidestep_planner) == SIDESTEP_PLANNER_ALIGN, "sidestep_pla
 
 sidestep_status to_c(Status s) { return static_cast<sidestep_status>(s); }
 
+// The value of a C enum the caller passed, read as its bytes: a C caller may pass any int, and
+// in C++ loading an enum object whose value is outside the enum's range is undefined (UBSan's
+// -fsanitize=enum reports it), so every enum argument is checked as an int first.
+// (The size of a C enum is the ABI's: int on x86-64, one byte under arm-none-eabi's short enums.)
+template <typename E>
+int raw(const E& e) {
+  using U = std::underlying_type_t<E>;
+  U v{};
+  static_assert(sizeof v == sizeof e, "an enum and its underlying type");
+  std::memcpy(&v, &e, sizeof v);
+  return sidestep::convert<int>(v);
+}
+
 template <typename Scalar, typename S>
 Impl<Scalar>* impl(S* storage) {
   if (storage == nullptr) return nullptr;
@@ -139,19 +153,19 @@ Settings from_c(const sidestep_settings& c) {
 }
 
 bool valid_enums(const sidestep_settings& c) {
-  return (c.amplitude == SIDESTEP_AMPLITUDE_RELATIVE || c.amplitude == SIDESTEP_AMPLITUDE_ABSOLUTE) &&
-         (c.window_policy == SIDESTEP_WINDOW_CENTRED || c.window_policy == SIDESTEP_WINDOW_ON_ENTRY) &&
-         (c.ellipsoid_model == SIDESTEP_ELLIPSOID_BOUNDING_SPHERE ||
-          c.ellipsoid_model == SIDESTEP_ELLIPSOID_EXACT);
+  const int amplitude = raw(c.amplitude), policy = raw(c.window_policy), model = raw(c.ellipsoid_model);
+  return (amplitude == SIDESTEP_AMPLITUDE_RELATIVE || amplitude == SIDESTEP_AMPLITUDE_ABSOLUTE) &&
+         (policy == SIDESTEP_WINDOW_CENTRED || policy == SIDESTEP_WINDOW_ON_ENTRY) &&
+         (model == SIDESTEP_ELLIPSOID_BOUNDING_SPHERE || model == SIDESTEP_ELLIPSOID_EXACT);
 }
 
-Status preset_robot(sidestep_robot_preset preset, RobotD& out) {
-  switch (preset) {
+Status preset_robot(const sidestep_robot_preset& preset, RobotD& out) {
+  switch (raw(preset)) {
     case SIDESTEP_ROBOT_MELFA_RV1A: out = sidestep::melfa_rv1a<double, sidestep::kMaxJoints>(); return Status::ok;
     case SIDESTEP_ROBOT_UR5E: out = sidestep::ur5e<double, sidestep::kMaxJoints>(); return Status::ok;
     case SIDESTEP_ROBOT_PANDA: out = sidestep::panda<double, sidestep::kMaxJoints>(); return Status::ok;
+    default: return Status::invalid_value;
   }
-  return Status::invalid_value;
 }
 
 // The robot is built in double and cast to Scalar, the settings likewise: the float planner
@@ -178,14 +192,14 @@ sidestep_status init(S* storage) {
 }
 
 template <typename Scalar, typename S>
-sidestep_status configure(S* storage, sidestep_dh_convention convention,
+sidestep_status configure(S* storage, const sidestep_dh_convention& convention,
                           const sidestep_dh_joint* joints, int count, const double* tool,
                           const sidestep_settings* settings) {
   Impl<Scalar>* p = impl<Scalar>(storage);
   if (p == nullptr) return SIDESTEP_INVALID_VALUE;
   p->planned = false;
-  if (convention != SIDESTEP_DH_MODIFIED && convention != SIDESTEP_DH_STANDARD)
-    return SIDESTEP_INVALID_VALUE;
+  const int conv = raw(convention);
+  if (conv != SIDESTEP_DH_MODIFIED && conv != SIDESTEP_DH_STANDARD) return SIDESTEP_INVALID_VALUE;
   if (count < 1 || count > sidestep::kMaxJoints) return SIDESTEP_INVALID_JOINT_COUNT;
   if (joints == nullptr) return SIDESTEP_INVALID_VALUE;
   sidestep::DhJoint<double> rows[sidestep::kMaxJoints];
@@ -196,13 +210,13 @@ sidestep_status configure(S* storage, sidestep_dh_convention convention,
   const sidestep::Vec3<double> t =
       tool != nullptr ? sidestep::Vec3<double>(tool[0], tool[1], tool[2]) : sidestep::Vec3<double>::Zero();
   RobotD robot;
-  const Status st = robot.configure(static_cast<sidestep::DhConvention>(convention), rows, count, t);
+  const Status st = robot.configure(static_cast<sidestep::DhConvention>(conv), rows, count, t);
   if (st != Status::ok) return to_c(st);
   return to_c(configure_with(*p, robot, settings));
 }
 
 template <typename Scalar, typename S>
-sidestep_status configure_preset(S* storage, sidestep_robot_preset preset,
+sidestep_status configure_preset(S* storage, const sidestep_robot_preset& preset,
                                  const sidestep_settings* settings) {
   Impl<Scalar>* p = impl<Scalar>(storage);
   if (p == nullptr) return SIDESTEP_INVALID_VALUE;
@@ -362,7 +376,7 @@ sidestep_status window(const S* storage, int w, double* start, double* dur, doub
 extern "C" {
 
 const char* sidestep_status_string(sidestep_status status) {
-  const int v = static_cast<int>(status);
+  const int v = raw(status);
   if (v < 0 || v >= SIDESTEP_STATUS_COUNT) return "unknown";
   return sidestep::to_string(static_cast<Status>(v));
 }
