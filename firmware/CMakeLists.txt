@@ -90,3 +90,13 @@ add_test(NAME firmware_no_heap_symbols_c_api
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_no_heap_symbols.cmake)
 set_tests_properties(firmware_no_heap_symbols firmware_no_heap_symbols_c_api PROPERTIES
   LABELS firmware)
+
+# The cross-compiled package consumed as a host project would consume it: this build tree
+# installed into a prefix, tests/package/consumer configured with the same toolchain file and
+# built against it with find_package (built, not run). Label package.
+add_test(NAME package_find_package_cross
+  COMMAND ${CMAKE_COMMAND} -DMODE=find_package -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_find_package_cross
+          -DSIDESTEP_BUILD_DIR=${PROJECT_BINARY_DIR} -DTOOLCHAIN_FILE=${CMAKE_TOOLCHAIN_FILE}
+          -P ${PROJECT_SOURCE_DIR}/tests/package/run_consumer.cmake)
+set_tests_properties(package_find_package_cross PROPERTIES LABELS package TIMEOUT 600 RUN_SERIAL ON)

@@ -2,7 +2,11 @@
 #
 #   cmake -DMODE=find_package|add_subdirectory|fetchcontent -DSOURCE_DIR=<sidestep source>
 #         -DWORK_DIR=<scratch dir> [-DSIDESTEP_BUILD_DIR=<built tree to install, find_package>]
-#         [-DPKG_CONFIG=<pkg-config> -DC_COMPILER=<cc> -DVERSION=<x.y.z>] -P run_consumer.cmake
+#         [-DPKG_CONFIG=<pkg-config> -DC_COMPILER=<cc> -DVERSION=<x.y.z>]
+#         [-DTOOLCHAIN_FILE=<toolchain file>] -P run_consumer.cmake
+#
+# With TOOLCHAIN_FILE (a cross build tree in SIDESTEP_BUILD_DIR) the consumer is configured with
+# that toolchain file and built, not run.
 #
 # find_package installs SIDESTEP_BUILD_DIR into WORK_DIR/prefix first; with PKG_CONFIG it also
 # compiles the C consumer with `cc $(pkg-config --cflags --libs sidestep)`. Every build is -j1.
@@ -25,6 +29,9 @@ file(MAKE_DIRECTORY ${WORK_DIR})
 set(consumer_build ${WORK_DIR}/consumer)
 set(configure_args -S ${SOURCE_DIR}/tests/package/consumer -B ${consumer_build}
   -DCMAKE_BUILD_TYPE=Release -DSIDESTEP_CONSUMER_MODE=${MODE})
+if(TOOLCHAIN_FILE)
+  list(APPEND configure_args -DCMAKE_TOOLCHAIN_FILE=${TOOLCHAIN_FILE})
+endif()
 if(MODE STREQUAL "find_package")
   if(NOT DEFINED SIDESTEP_BUILD_DIR)
     message(FATAL_ERROR "find_package needs -DSIDESTEP_BUILD_DIR")
@@ -44,6 +51,10 @@ else()
 endif()
 run(${CMAKE_COMMAND} ${configure_args})
 run(${CMAKE_COMMAND} --build ${consumer_build} -j1)
+if(TOOLCHAIN_FILE)
+  message(STATUS "package consumer (${MODE}, cross): built")
+  return()
+endif()
 run(${consumer_build}/consumer_cpp)
 run(${consumer_build}/consumer_c)
 

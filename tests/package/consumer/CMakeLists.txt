@@ -44,3 +44,9 @@ add_executable(consumer_c main.c)
 set_target_properties(consumer_c PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_link_libraries(consumer_c PRIVATE sidestep::c)
 target_compile_definitions(consumer_c PRIVATE EXPECTED_VERSION="${expected_version}")
+# Cross-compiled (a bare-metal toolchain file): newlib's stubs for the system calls, so that the
+# programs link; they are built, not run.
+if(CMAKE_CROSSCOMPILING)
+  target_link_options(consumer_cpp PRIVATE --specs=nosys.specs)
+  target_link_options(consumer_c PRIVATE --specs=nosys.specs)
+endif()
