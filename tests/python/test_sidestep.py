@@ -112,7 +112,11 @@ class Presets(unittest.TestCase):
         tip = sidestep.Robot.melfa_rv1a().tip([0, 0, math.pi / 2, 0, 0, 0])
         np.testing.assert_allclose(tip, [0.232, 0.0, 0.640], atol=1e-12)
         self.assertEqual(sidestep.Status.invalid_limits.value, 6)
-        self.assertEqual(len(sidestep.Status.__members__), 17)
+        # Every sidestep::Status, values 0 .. n-1 with the library's names.
+        values = sorted(s.value for s in sidestep.Status.__members__.values())
+        self.assertEqual(values, list(range(len(values))))
+        self.assertGreaterEqual(len(values), 17)
+        self.assertEqual(sidestep.Status.not_planned.value, 16)
 
 
 if __name__ == "__main__":
