@@ -129,12 +129,6 @@ Outcome<Scalar> plan_in(const Scenario& s, sidestep::EllipsoidModel model) {
   return out;
 }
 
-bool has_ellipsoid(const Scenario& s) {
-  for (const ObstacleD& o : s.obstacles)
-    if (o.shape == sidestep::ObstacleShape::ellipsoid) return true;
-  return false;
-}
-
 std::string status_name(sidestep::Status st) {
   return std::string("sidestep::Status::") + sidestep::to_string(st);
 }
@@ -176,17 +170,8 @@ int header_command(const std::string& path, const std::string& ns) {
     return 2;
   }
 
-  // The same model rule as `run`: spheres are exact under either model.
-  sidestep::EllipsoidModel model = s.avoidance.ellipsoid_model;
-  if (model == sidestep::EllipsoidModel::exact && !has_ellipsoid(s))
-    model = sidestep::EllipsoidModel::bounding_sphere;
-
+  const sidestep::EllipsoidModel model = s.avoidance.ellipsoid_model;
   const Outcome<double> d = plan_in<double>(s, model);
-  if (d.status == sidestep::Status::unsupported && std::string(d.stage) == "avoidance") {
-    std::cerr << s.file << ": avoidance.ellipsoid_model: \"" << sidestep::to_string(model)
-              << "\" is not supported by this build of the library\n";
-    return 2;
-  }
   if (d.status != sidestep::Status::ok && std::string(d.stage) != "plan") {
     std::cerr << s.file << ": " << d.stage << ": rejected by the library: "
               << sidestep::to_string(d.status) << '\n';

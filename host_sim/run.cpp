@@ -73,12 +73,6 @@ struct Samples {
   std::optional<SampledTrajectory> uniform;  // with --plots, when the baseline is feasible
 };
 
-bool has_ellipsoid(const Scenario& s) {
-  for (const ObstacleD& o : s.obstacles)
-    if (o.shape == sidestep::ObstacleShape::ellipsoid) return true;
-  return false;
-}
-
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -95,17 +89,7 @@ std::vector<double> row(const JointVec& v) {
 // The pre-designed trajectory and the obstacle set. Empty on success, else the message.
 std::string make_geometry(const Scenario& s, Setup& u) {
   u.model = s.avoidance.ellipsoid_model;
-  sidestep::Status st = make_obstacle_set(s, u.obstacles);
-  if (st == sidestep::Status::unsupported && !has_ellipsoid(s)) {
-    // Spheres are modelled exactly either way: the bounding-sphere set gives the same distances.
-    Scenario spheres = s;
-    u.model = spheres.avoidance.ellipsoid_model = sidestep::EllipsoidModel::bounding_sphere;
-    st = make_obstacle_set(spheres, u.obstacles);
-  }
-  if (st == sidestep::Status::unsupported)
-    return cat() << s.file << ": avoidance.ellipsoid_model: \""
-                 << sidestep::to_string(s.avoidance.ellipsoid_model)
-                 << "\" is not supported by this build of the library";
+  const sidestep::Status st = make_obstacle_set(s, u.obstacles);
   if (st != sidestep::Status::ok)
     return cat() << s.file << ": obstacles: rejected by the library: " << sidestep::to_string(st);
   return "";

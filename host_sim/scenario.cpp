@@ -532,6 +532,13 @@ Scenario parse_root(const json& root, const std::string& file) {
   s.motion = parse_motion(required_member(root, "", "motion"), s.robot);
   if (const json* v = optional_member(root, "obstacles")) parse_obstacles(*v, s);
   if (const json* v = optional_member(root, "avoidance")) s.avoidance = parse_avoidance(*v);
+  // The exact model signs the distance by the ellipsoid's inside: a flat one has none.
+  if (s.avoidance.ellipsoid_model == sidestep::EllipsoidModel::exact)
+    for (std::size_t i = 0; i < s.obstacles.size(); ++i)
+      if (s.obstacles[i].shape == sidestep::ObstacleShape::ellipsoid &&
+          !(s.obstacles[i].semi_axes.minCoeff() > 0.0))
+        fail(member(element("obstacles", i), "semi_axes"),
+             "every semi-axis must be > 0 with avoidance.ellipsoid_model \"exact\"");
   if (const json* v = optional_member(root, "control")) {
     const double r = single_setting(*v, "control", "rate_hz");
     if (r > 0.0) s.rate_hz = r;

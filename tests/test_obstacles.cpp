@@ -25,7 +25,23 @@ TEST(Obstacles, EllipsoidUsesItsBoundingSphereByDefault) {
   ASSERT_EQ(s.add(Obstacle<double>::ellipsoid({1, 1, 1}, {0.06, 0.036, 0.024}, rpy)), Status::ok);
   EXPECT_EQ(s.model(), EllipsoidModel::bounding_sphere);
   EXPECT_NEAR(s.clearance({1, 1, 2}), 1.0 - 0.06, 1e-15);
-  EXPECT_EQ(s.set_model(EllipsoidModel::exact), Status::unsupported);
+  // The exact model: the true surface distance, here along the semi-axis 0.06 (no rotation needed
+  // to see it: the point lies on the body x axis).
+  ASSERT_EQ(s.set_model(EllipsoidModel::exact), Status::ok);
+  const Vec3<double> along = Vec3<double>(1, 1, 1) + s[0].rotation.col(1) * 0.5;
+  EXPECT_NEAR(s.clearance(along), 0.5 - 0.036, 1e-13);
+  EXPECT_NEAR(s.clearance({1, 1, 2}), ellipsoid_distance(s[0].center, s[0].semi_axes, s[0].rotation,
+                                                         Vec3<double>(1, 1, 2)).distance, 0.0);
+  EXPECT_GT(s.clearance({1, 1, 2}), 1.0 - 0.06);  // never nearer than the bounding sphere
+  // A flat ellipsoid has no inside to sign by: refused under the exact model, either way round.
+  Set flat;
+  ASSERT_EQ(flat.add(Obstacle<double>::ellipsoid({0, 0, 0}, {0.1, 0.05, 0.0}, rpy)), Status::ok);
+  EXPECT_EQ(flat.set_model(EllipsoidModel::exact), Status::invalid_obstacle);
+  EXPECT_EQ(flat.model(), EllipsoidModel::bounding_sphere);
+  flat.clear();
+  ASSERT_EQ(flat.set_model(EllipsoidModel::exact), Status::ok);
+  EXPECT_EQ(flat.add(Obstacle<double>::ellipsoid({0, 0, 0}, {0.1, 0.05, 0.0}, rpy)), Status::invalid_obstacle);
+  ASSERT_EQ(s.set_model(EllipsoidModel::bounding_sphere), Status::ok);
   // The rotation from rpy is proper and orthonormal.
   const Mat3<double> R = s[0].rotation;
   EXPECT_LT((R.transpose() * R - Mat3<double>::Identity()).norm(), 1e-14);

@@ -155,7 +155,12 @@ static void check_bad_input(void) {
                SIDESTEP_INVALID_VALUE);
   settings.ellipsoid_model = SIDESTEP_ELLIPSOID_EXACT;
   CHECK_STATUS(sidestep_configure_preset(&planner, SIDESTEP_ROBOT_MELFA_RV1A, &settings),
-               SIDESTEP_UNSUPPORTED);
+               SIDESTEP_OK);
+  {
+    /* The exact model signs the distance by the inside: a flat ellipsoid has none. */
+    const double flat[3] = {0.1, 0.05, 0.0}, rpy[3] = {0.0, 0.0, 0.0};
+    CHECK_STATUS(sidestep_add_ellipsoid(&planner, centre, flat, rpy), SIDESTEP_INVALID_OBSTACLE);
+  }
   CHECK_STATUS(sidestep_settings_default(&settings), SIDESTEP_OK);
   settings.clearance = -0.1;
   CHECK_STATUS(sidestep_configure_preset(&planner, SIDESTEP_ROBOT_MELFA_RV1A, &settings),

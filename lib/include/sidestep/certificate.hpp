@@ -5,6 +5,9 @@
 // For one obstacle m with centre c and (model) radius R, d(t) = |x(t) - c| - R is smooth while
 // x != c, with
 //     |d''| <= |x''| + |x'|^2 / |x - c|.
+// For an exact ellipsoid d is the distance to a convex set: outside it, d is 1-Lipschitz and its
+// Hessian has eigenvalues in [0, 1 / d] (the level set at distance d is the set's outer parallel
+// surface, whose curvatures k / (1 + d k) are below 1 / d), so |d''| <= |x''| + |x'|^2 / d.
 // If |d''| <= M on [t0, t1] (dt = t1 - t0), then d lies above the chord through its ends less
 // M (t - t0)(t1 - t) / 2, so
 //     d(t) >= min(d(t0), d(t1)) - M dt^2 / 8        for every t in [t0, t1],
@@ -159,6 +162,19 @@ Scalar certified_interval_clearance(const ObstacleSet<Scalar, MaxObstacles>& obs
   Scalar out = std::numeric_limits<Scalar>::infinity();
   const Scalar drift = Scalar(0.5) * b.speed * dt;  // the tip is this close to an end
   for (int m = 0; m < obstacles.size(); ++m) {
+    if (obstacles.exact_ellipsoid(m)) {
+      // The distance to a convex set is 1-Lipschitz, and outside the set its Hessian has
+      // eigenvalues in [0, 1 / d]: |d''| <= |x''| + |x'|^2 / d, with d bounded below on the
+      // interval by the ends' less the drift.
+      const Scalar d0 = obstacles.distance_to(m, x0), d1 = obstacles.distance_to(m, x1);
+      const Scalar ends = d0 < d1 ? d0 : d1;
+      const Scalar low = ends - drift;
+      if (!(low > Scalar(0))) return -std::numeric_limits<Scalar>::infinity();
+      const Scalar M = b.acceleration + b.speed * b.speed / low;
+      const Scalar v = ends - M * dt * dt / Scalar(8);
+      if (v < out) out = v;
+      continue;
+    }
     const Vec3<Scalar>& c = obstacles[m].center;
     const Scalar r0 = (x0 - c).norm(), r1 = (x1 - c).norm();
     const Scalar radius = obstacles[m].bounding_radius();

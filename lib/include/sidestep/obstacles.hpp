@@ -2,14 +2,14 @@
 //
 // Clearance is the least signed distance from a point to any obstacle surface, negative inside.
 // Ellipsoids use the paper's model by default: the bounding sphere of radius max(semi-axes)
-// ("represented only by their major semi-axis"). EllipsoidModel::exact is reserved for the exact
-// surface distance; this version reports it as Status::unsupported rather than approximating it
-// silently.
+// ("represented only by their major semi-axis"). EllipsoidModel::exact uses the exact distance
+// to the ellipsoid's surface (ellipsoid_distance.hpp); spheres are the same under both.
 #pragma once
 
 #include <cmath>
 #include <limits>
 
+#include "sidestep/ellipsoid_distance.hpp"
 #include "sidestep/status.hpp"
 #include "sidestep/types.hpp"
 
@@ -84,7 +84,7 @@ class ObstacleSet {
 
   Status add(const Obstacle<Scalar>& o) {
     if (count_ >= MaxObstacles) return Status::capacity_exceeded;
-    if (!o.valid()) return Status::invalid_obstacle;
+    if (!o.valid() || (model_ == EllipsoidModel::exact && !exact_ready(o))) return Status::invalid_obstacle;
     obstacles_[count_++] = o;
     return Status::ok;
   }
@@ -94,8 +94,12 @@ class ObstacleSet {
     if (count >= 0 && count < count_) count_ = count;
   }
 
+  // The exact model needs every ellipsoid's semi-axes > 0 (a flat one has no inside to sign
+  // the distance by): invalid_obstacle names one that has not, and the model stays as it was.
   Status set_model(EllipsoidModel m) {
-    if (m == EllipsoidModel::exact) return Status::unsupported;
+    if (m == EllipsoidModel::exact)
+      for (int i = 0; i < count_; ++i)
+        if (!exact_ready(obstacles_[i])) return Status::invalid_obstacle;
     model_ = m;
     return Status::ok;
   }
@@ -104,15 +108,26 @@ class ObstacleSet {
   const Obstacle<Scalar>& operator[](int i) const { return obstacles_[i]; }
   EllipsoidModel model() const { return model_; }
 
+  // True when obstacle i's distance is the exact one to an ellipsoid (not a sphere's).
+  bool exact_ellipsoid(int i) const {
+    return model_ == EllipsoidModel::exact && obstacles_[i].shape == ObstacleShape::ellipsoid;
+  }
+
   // Signed distance of x to obstacle i's surface under the current model.
   Scalar distance_to(int i, const Vec3<Scalar>& x) const {
     const Obstacle<Scalar>& o = obstacles_[i];
+    if (exact_ellipsoid(i)) return ellipsoid_distance(o.center, o.semi_axes, o.rotation, x).distance;
     return (x - o.center).norm() - o.bounding_radius();
   }
 
-  // Signed distance to obstacle i and its gradient (the outward normal; +z at the centre).
+  // Signed distance to obstacle i and its gradient (the outward normal; +z at a sphere's
+  // centre).
   ClearanceValue<Scalar> distance_gradient(int i, const Vec3<Scalar>& x) const {
     const Obstacle<Scalar>& o = obstacles_[i];
+    if (exact_ellipsoid(i)) {
+      const EllipsoidDistance<Scalar> e = ellipsoid_distance(o.center, o.semi_axes, o.rotation, x);
+      return {e.distance, e.gradient, i};
+    }
     const Vec3<Scalar> r = x - o.center;
     const Scalar len = r.norm();
     return {len - o.bounding_radius(),
@@ -130,24 +145,21 @@ class ObstacleSet {
   }
 
   // Least signed distance and its gradient. The gradient is the outward unit normal of the
-  // closest obstacle at x; at an obstacle's exact centre it is undefined and +z is returned.
+  // closest obstacle at x; at a sphere's exact centre it is undefined and +z is returned.
   ClearanceValue<Scalar> clearance_gradient(const Vec3<Scalar>& x) const {
     ClearanceValue<Scalar> out{std::numeric_limits<Scalar>::infinity(), Vec3<Scalar>::Zero(), -1};
     for (int i = 0; i < count_; ++i) {
-      const Obstacle<Scalar>& o = obstacles_[i];
-      const Vec3<Scalar> r = x - o.center;
-      const Scalar len = r.norm();
-      const Scalar d = len - o.bounding_radius();
-      if (d < out.distance) {
-        out.distance = d;
-        out.obstacle = i;
-        out.gradient = len > Scalar(0) ? Vec3<Scalar>(r / len) : Vec3<Scalar>::UnitZ();
-      }
+      const ClearanceValue<Scalar> c = distance_gradient(i, x);
+      if (c.distance < out.distance) out = c;
     }
     return out;
   }
 
  private:
+  static bool exact_ready(const Obstacle<Scalar>& o) {
+    return o.shape == ObstacleShape::sphere || o.semi_axes.minCoeff() > Scalar(0);
+  }
+
   Obstacle<Scalar> obstacles_[static_cast<std::size_t>(MaxObstacles)];
   int count_ = 0;
   EllipsoidModel model_ = EllipsoidModel::bounding_sphere;

@@ -4,6 +4,7 @@
 #include "sidestep/baseline.hpp"
 #include "sidestep/bump.hpp"
 #include "sidestep/certificate.hpp"
+#include "sidestep/ellipsoid_distance.hpp"
 #include "sidestep/instantiations.hpp"
 #include "sidestep/inverse_kinematics.hpp"
 #include "sidestep/kinematics.hpp"
