@@ -97,9 +97,14 @@ TEST(Certificate, IntervalBoundNeverAboveTheDenseClearance) {
     const Vec3<double> xm = tip_position(robot, traj.position(0.5 * (t0 + t1)));
     ObstacleSet<double, O> obstacles;
     const double radius = rng.uniform(0.01, 0.08);
-    EXPECT_EQ(obstacles.add(Obstacle<double>::sphere(
-                  xm + rng.vec3(-1, 1).normalized() * (radius + rng.uniform(0.0, 0.05)), radius)),
-              Status::ok);
+    const Vec3<double> centre = xm + rng.vec3(-1, 1).normalized() * (radius + rng.uniform(0.0, 0.05));
+    if (trial % 2 == 1) {  // an exact ellipsoid: the convex-distance curvature bound
+      ASSERT_EQ(obstacles.set_model(EllipsoidModel::exact), Status::ok);
+      const Vec3<double> semi(radius, rng.uniform(0.3, 1.0) * radius, rng.uniform(0.1, 1.0) * radius);
+      EXPECT_EQ(obstacles.add(Obstacle<double>::ellipsoid(centre, semi, rng.vec3(-3, 3))), Status::ok);
+    } else {
+      EXPECT_EQ(obstacles.add(Obstacle<double>::sphere(centre, radius)), Status::ok);
+    }
     double dense = std::numeric_limits<double>::infinity();
     for (int i = 0; i <= 200; ++i)
       dense = std::min(dense, obstacles.clearance(tip_position(robot, traj.position(t0 + dt * i / 200.0))));
@@ -129,6 +134,8 @@ TEST(Certificate, OkPlansKeepTheClearanceOnAFiftyTimesFinerGrid) {
       const int n = robot.joints();
       PlannerSettings<double> settings;
       settings.samples = samples;
+      const bool ellipsoid = trial % 2 == 1;  // exact-model ellipsoids on every other trial
+      if (ellipsoid) settings.ellipsoid_model = EllipsoidModel::exact;
       auto planner = std::make_unique<Planner<double>>();
       ASSERT_EQ(planner->configure(robot, settings), Status::ok);
       Vec start(n), goal(n);
@@ -139,8 +146,12 @@ TEST(Certificate, OkPlansKeepTheClearanceOnAFiftyTimesFinerGrid) {
       TrajD pre;
       ASSERT_EQ(pre.configure(start, goal, 15.0), Status::ok);
       const Vec3<double> x = tip_position(robot, pre.position(rng.uniform(5.0, 10.0)));
-      ASSERT_EQ(planner->obstacles().add(Obstacle<double>::sphere(
-                    x + rng.vec3(-1, 1).normalized() * rng.uniform(0.0, 0.05), rng.uniform(0.02, 0.06))),
+      const Vec3<double> centre = x + rng.vec3(-1, 1).normalized() * rng.uniform(0.0, 0.05);
+      const double radius = rng.uniform(0.02, 0.06);
+      ASSERT_EQ(planner->obstacles().add(
+                    ellipsoid ? Obstacle<double>::ellipsoid(
+                                    centre, Vec3<double>(radius, 0.6 * radius, 0.3 * radius), rng.vec3(-3, 3))
+                              : Obstacle<double>::sphere(centre, radius)),
                 Status::ok);
       const Status st = planner->plan(start, goal, 15.0);
       ++planned;

@@ -379,6 +379,12 @@ TEST_P(host_sim_bad_scenario, fails_with_key_path) {
 }
 
 const BadCase kBadCases[] = {
+    {"flat_ellipsoid_under_the_exact_model",
+     [](json& j) {
+       j["avoidance"]["ellipsoid_model"] = "exact";
+       j["obstacles"][1]["semi_axes"] = {0.05, 0.03, 0.0};
+     },
+     "obstacles[1].semi_axes", "every semi-axis must be > 0 with avoidance.ellipsoid_model"},
     {"start_and_start_position",
      [](json& j) { j["motion"]["start_position"] = {0.2, 0.1, 0.5}; }, "motion.start_position",
      "give either start or start_position, not both"},

@@ -168,14 +168,22 @@ struct Distribution {
 // library failed is feasible at all.
 constexpr int kRandomStarts = 8;
 
+// Exact-model plans against the bounding-sphere model's on the same scenarios (both ok):
+// exact length / bounding-sphere length.
+Ratios g_exact_over_bounding;
+
 // Seeded scenarios on one robot: random start and goal inside the limits (0.1 rad margin),
-// T = 15 s, one sphere near the pre-designed tip path at a random time in [5, 10] s.
-Distribution run_robot(const char* name, const RobotD& robot, std::uint32_t seed) {
+// T = 15 s, one sphere near the pre-designed tip path at a random time in [5, 10] s; with
+// `ellipsoids`, an ellipsoid there instead (semi-axes 2-8, 1-5 and 1-3 cm, a random
+// orientation), planned with the exact model.
+Distribution run_robot(const char* name, const RobotD& robot, std::uint32_t seed,
+                       bool ellipsoids = false) {
   Distribution d;
   d.name = name;
   Rng rng(seed);
   const int n = robot.joints();
-  const PlannerSettings<double> settings{};
+  PlannerSettings<double> settings{};
+  if (ellipsoids) settings.ellipsoid_model = EllipsoidModel::exact;
   const double a = settings.clearance;
   int nlopt_evaluations = 0, attempts = 0, planned = 0;
   reference::NloptOptions random_options;
@@ -196,10 +204,25 @@ Distribution run_robot(const char* name, const RobotD& robot, std::uint32_t seed
     const Vec3<double> x = tip_position(robot, pre.position(tc));
     const double r = rng.uniform(0.02, 0.06);
     const Vec3<double> centre = x + rng.vec3(-1, 1).normalized() * rng.uniform(0.0, 0.5 * a);
+    Obstacle<double> obstacle = Obstacle<double>::sphere(centre, r);
+    if (ellipsoids) {
+      const Vec3<double> semi(rng.uniform(0.02, 0.08), rng.uniform(0.01, 0.05), rng.uniform(0.01, 0.03));
+      obstacle = Obstacle<double>::ellipsoid(centre, semi, rng.vec3(-3, 3));
+    }
     auto planner = std::make_unique<PlannerD>();
     EXPECT_EQ(planner->configure(robot, settings), Status::ok);
-    EXPECT_EQ(planner->obstacles().add(Obstacle<double>::sphere(centre, r)), Status::ok);
+    EXPECT_EQ(planner->obstacles().add(obstacle), Status::ok);
     const Status st = planner->plan(start, goal, 15.0);
+    if (ellipsoids && st == Status::ok) {
+      PlannerSettings<double> bounding = settings;
+      bounding.ellipsoid_model = EllipsoidModel::bounding_sphere;
+      auto sphere_planner = std::make_unique<PlannerD>();
+      EXPECT_EQ(sphere_planner->configure(robot, bounding), Status::ok);
+      EXPECT_EQ(sphere_planner->obstacles().add(obstacle), Status::ok);
+      if (sphere_planner->plan(start, goal, 15.0) == Status::ok)
+        g_exact_over_bounding.values.push_back(planner->statistics().optimised_length /
+                                               sphere_planner->statistics().optimised_length);
+    }
     ++planned;
     if (st == Status::start_in_collision || st == Status::goal_in_collision) continue;
     ++d.scenarios;
@@ -309,6 +332,76 @@ TEST(Parity, EverySeededScenarioPlansAndEveryOkIsFeasible) {
   }
   EXPECT_GT(ok, planned / 2);
   std::printf("seeded scenarios: %d planned, %d ok\n", planned, ok);
+}
+
+// Exact-model ellipsoids, planned by the library alone (the sanitizer build's sweep of that code):
+// every ok plan feasible at every instant, within its evaluation bound.
+TEST(Parity, EverySeededEllipsoidScenarioPlansAndEveryOkIsFeasible) {
+  const RobotD robots[3] = {melfa_rv1a<double, J>(), panda<double, J>(), ur5e<double, J>()};
+  Rng rng(9100);
+  PlannerSettings<double> settings;
+  settings.ellipsoid_model = EllipsoidModel::exact;
+  int planned = 0, ok = 0;
+  for (int i = 0; i < 60; ++i) {
+    const RobotD& robot = robots[i % 3];
+    const int n = robot.joints();
+    Vec start(n), goal(n);
+    for (int j = 0; j < n; ++j) {
+      start[j] = rng.uniform(robot.joint(j).lower + 0.1, robot.joint(j).upper - 0.1);
+      goal[j] = rng.uniform(robot.joint(j).lower + 0.1, robot.joint(j).upper - 0.1);
+    }
+    TrajD pre;
+    ASSERT_EQ(pre.configure(start, goal, 15.0), Status::ok);
+    const Vec3<double> x = tip_position(robot, pre.position(rng.uniform(5.0, 10.0)));
+    const Vec3<double> semi(rng.uniform(0.02, 0.08), rng.uniform(0.01, 0.05), rng.uniform(0.01, 0.03));
+    auto planner = std::make_unique<PlannerD>();
+    ASSERT_EQ(planner->configure(robot, settings), Status::ok);
+    ASSERT_EQ(planner->obstacles().add(Obstacle<double>::ellipsoid(
+                  x + rng.vec3(-1, 1).normalized() * rng.uniform(0.0, 0.05), semi, rng.vec3(-3, 3))),
+              Status::ok);
+    const Status st = planner->plan(start, goal, 15.0);
+    ++planned;
+    if (st != Status::ok) continue;
+    ++ok;
+    EXPECT_TRUE(planner->feasible()) << "scenario " << i;
+    EXPECT_LE(planner->statistics().evaluations, planner->worst_case_evaluations());
+  }
+  EXPECT_GT(ok, planned / 2);
+  std::printf("seeded exact-ellipsoid scenarios: %d planned, %d ok\n", planned, ok);
+}
+
+// The same bars on exact ellipsoids: NLopt solves the same problem (the planner's own distance),
+// so parity means the same problem. Also how much shorter the exact model's paths are than the
+// bounding sphere's on the same scenarios.
+TEST(Parity, ExactEllipsoidScenariosMatchNlopt) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "sanitizer build: the NLopt comparison runs in the normal build";
+#endif
+  std::printf("parity on exact ellipsoids, %d scenarios per robot\n", scenarios_per_robot());
+  g_exact_over_bounding.values.clear();
+  std::vector<Distribution> per_robot;
+  per_robot.push_back(run_robot("melfa_rv1a", melfa_rv1a<double, J>(), 9101, true));
+  per_robot.push_back(run_robot("panda", panda<double, J>(), 9102, true));
+  per_robot.push_back(run_robot("ur5e", ur5e<double, J>(), 9103, true));
+  Distribution all;
+  all.name = "overall";
+  for (const Distribution& d : per_robot) {
+    d.print();
+    all.add(d);
+  }
+  all.print();
+  const Ratios& e = g_exact_over_bounding;
+  std::printf("  exact / bounding-sphere path length (both ok, n %zu): median %.4f, p95 %.4f, "
+              "max %.4f, min %.4f\n",
+              e.values.size(), e.quantile(0.5), e.quantile(0.95), e.max(),
+              e.values.empty() ? 0.0 : *std::min_element(e.values.begin(), e.values.end()));
+  ASSERT_FALSE(all.parity.values.empty());
+  EXPECT_GE(all.parity.within(kParityRatio), kParityFraction);
+  EXPECT_LE(all.parity.max(), kWorstRatio);
+  EXPECT_LE(all.library_only_failure_fraction(), kMaxLibraryOnlyFailures);
+  // The exact model is the smaller obstacle: shorter paths on the whole.
+  ASSERT_FALSE(e.values.empty());
+  EXPECT_LT(e.quantile(0.5), 1.0);
 }
 
 TEST(Parity, RandomScenariosMatchNlopt) {
