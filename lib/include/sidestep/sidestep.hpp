@@ -14,6 +14,7 @@
 #include "sidestep/presets.hpp"
 #include "sidestep/profile.hpp"
 #include "sidestep/robot.hpp"
+#include "sidestep/segment_distance.hpp"
 #include "sidestep/status.hpp"
 #include "sidestep/trajectory.hpp"
 #include "sidestep/types.hpp"
