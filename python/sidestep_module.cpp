@@ -7,6 +7,7 @@
 #include <pybind11/stl.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -113,14 +114,15 @@ class PyPlanner {
   void truncate_obstacles(int count) { planner_.obstacles().truncate(count); }
   int obstacle_count() const { return planner_.obstacles().size(); }
 
+  // duration None: the planner chooses it from the rate limits (Planner::plan(start, goal)).
   Status plan(const py::array_t<double, py::array::c_style | py::array::forcecast>& start,
               const py::array_t<double, py::array::c_style | py::array::forcecast>& goal,
-              double duration, bool raise_on_failure) {
+              std::optional<double> duration, bool raise_on_failure) {
     const Vector q0 = joint_vector(start, "start"), q1 = joint_vector(goal, "goal");
     Status s;
     {
       py::gil_scoped_release release;  // plan() touches no Python object
-      s = planner_.plan(q0, q1, duration);
+      s = duration ? planner_.plan(q0, q1, *duration) : planner_.plan(q0, q1);
     }
     planned_ = s == Status::ok;
     if (raise_on_failure) check("Planner.plan", s);
@@ -279,7 +281,28 @@ class SidestepError(RuntimeError):
         if (v.size() != r.joints()) raise_status("Robot.tip", Status::invalid_joint_count);
         const sidestep::Vec3<double> p = sidestep::tip_position(r, v);
         return std::vector<double>{p[0], p[1], p[2]};
-      });
+      })
+      .def("inverse_kinematics",
+           [](const RobotD& r, const std::vector<double>& position,
+              const py::array_t<double, py::array::c_style | py::array::forcecast>& seed,
+              std::optional<std::vector<double>> rpy) {
+             if (position.size() != 3 || (rpy && rpy->size() != 3))
+               raise_status("Robot.inverse_kinematics", Status::invalid_value);
+             sidestep::IkTarget<double> target;
+             target.position = {position[0], position[1], position[2]};
+             if (rpy) {
+               target.has_orientation = true;
+               target.orientation = sidestep::rotation_from_rpy<double>({(*rpy)[0], (*rpy)[1], (*rpy)[2]});
+             }
+             Vector q;
+             const sidestep::IkResult<double> res = sidestep::inverse_kinematics(
+                 r, target, joint_vector(seed, "seed"), sidestep::IkSettings<double>{}, q);
+             check("Robot.inverse_kinematics", res.status);  // unreachable raises, with the status
+             return to_array(q);
+           },
+           py::arg("position"), py::arg("seed"), py::arg("rpy") = py::none(),
+           "joint angles within the limits putting the tool point at `position` (and the last "
+           "frame at `rpy`); SidestepError with Status.unreachable when none does");
 
   py::class_<Settings>(m, "Settings", "PlannerSettings<double>: the problem and the budget")
       .def(py::init<>())
@@ -343,8 +366,20 @@ class SidestepError(RuntimeError):
       .def("clear_obstacles", &PyPlanner::clear_obstacles)
       .def("truncate_obstacles", &PyPlanner::truncate_obstacles, py::arg("count"))
       .def_property_readonly("obstacle_count", &PyPlanner::obstacle_count)
-      .def("plan", &PyPlanner::plan, py::arg("start"), py::arg("goal"), py::arg("duration"),
-           py::arg("raise_on_failure") = true)
+      .def("plan", &PyPlanner::plan, py::arg("start"), py::arg("goal"), py::arg("duration") = py::none(),
+           py::arg("raise_on_failure") = true,
+           "duration None: the shortest T whose plan keeps every rate limit (see duration_choice)")
+      .def_property_readonly("duration_choice", [](const PyPlanner& p) {
+        const sidestep::DurationChoice<double>& c = p.planner().duration_choice();
+        py::dict d;
+        d["chosen"] = c.chosen;
+        d["duration"] = c.duration;
+        d["without_avoidance"] = c.unavoided.duration;
+        d["binding_joint"] = c.unavoided.joint;
+        d["binding_limit"] = sidestep::to_string(c.unavoided.limit);
+        d["plans"] = c.plans;
+        return d;
+      })
       .def("replan", &PyPlanner::replan, py::arg("earliest"), py::arg("raise_on_failure") = true)
       .def_property_readonly("statistics", [](const PyPlanner& p) { return p.planner().statistics(); })
       .def_property_readonly("status", [](const PyPlanner& p) { return p.planner().status(); })

@@ -232,6 +232,11 @@ sidestep_status sidestep_obstacle_count(const sidestep_planner* planner, int* co
 /* start and goal hold `joints` values each (the robot's joint count). */
 sidestep_status sidestep_plan(sidestep_planner* planner, const double* start, const double* goal,
                               int joints, double duration);
+/* No duration: the shortest T whose plan keeps every joint's rate limits (a bounded search from
+ * the shortest T of the motion without avoidance; sidestep_duration() reads the T chosen).
+ * SIDESTEP_INVALID_DURATION when no joint that moves has a rate limit. */
+sidestep_status sidestep_plan_within_limits(sidestep_planner* planner, const double* start,
+                                            const double* goal, int joints);
 /* Keeps the windows that start before `earliest` and plans new ones for the obstacles as they
  * are now; transactional: a refused replan leaves the running trajectory as it was. */
 sidestep_status sidestep_replan(sidestep_planner* planner, double earliest);
@@ -270,6 +275,8 @@ sidestep_status sidestep_f_truncate_obstacles(sidestep_plannerf* planner, int co
 sidestep_status sidestep_f_obstacle_count(const sidestep_plannerf* planner, int* count);
 sidestep_status sidestep_f_plan(sidestep_plannerf* planner, const double* start,
                                 const double* goal, int joints, double duration);
+sidestep_status sidestep_f_plan_within_limits(sidestep_plannerf* planner, const double* start,
+                                              const double* goal, int joints);
 sidestep_status sidestep_f_replan(sidestep_plannerf* planner, double earliest);
 sidestep_status sidestep_f_sample(const sidestep_plannerf* planner, double t, double* q,
                                   double* qd, double* qdd);

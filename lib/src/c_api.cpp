@@ -268,7 +268,7 @@ sidestep_status obstacle_count(const S* storage, int* count) {
 
 template <typename Scalar, typename S>
 sidestep_status plan(S* storage, const double* start, const double* goal, int joints,
-                     double duration) {
+                     double duration, bool choose_duration = false) {
   Impl<Scalar>* p = impl<Scalar>(storage);
   if (p == nullptr) return SIDESTEP_INVALID_VALUE;
   p->planned = false;
@@ -281,7 +281,8 @@ sidestep_status plan(S* storage, const double* start, const double* goal, int jo
     q0[i] = sidestep::convert<Scalar>(start[i]);
     q1[i] = sidestep::convert<Scalar>(goal[i]);
   }
-  const Status st = p->planner.plan(q0, q1, sidestep::convert<Scalar>(duration));
+  const Status st = choose_duration ? p->planner.plan(q0, q1)
+                                    : p->planner.plan(q0, q1, sidestep::convert<Scalar>(duration));
   p->planned = st == Status::ok;
   return to_c(st);
 }
@@ -459,6 +460,9 @@ sidestep_status sidestep_settings_default(sidestep_settings* c) {
   sidestep_status P##obstacle_count(const S* p, int* n) { return obstacle_count<T>(p, n); }      \
   sidestep_status P##plan(S* p, const double* q0, const double* q1, int n, double d) {           \
     return plan<T>(p, q0, q1, n, d);                                                             \
+  }                                                                                              \
+  sidestep_status P##plan_within_limits(S* p, const double* q0, const double* q1, int n) {       \
+    return plan<T>(p, q0, q1, n, 0.0, true);                                                     \
   }                                                                                              \
   sidestep_status P##replan(S* p, double earliest) { return replan<T>(p, earliest); }            \
   sidestep_status P##sample(const S* p, double t, double* q, double* qd, double* qdd) {          \

@@ -186,10 +186,39 @@ static void check_bad_input(void) {
                SIDESTEP_INVALID_VALUE);
 }
 
+/* paper_like with drive limits of 0.5 rad/s and 0.2 rad/s^2 on every joint and no duration
+ * (host_sim/scenarios/duration_chosen.json): the planner chooses T = 18.158 s. */
+static void check_duration_from_limits(void) {
+  sidestep_dh_convention convention;
+  sidestep_dh_joint rows[SIDESTEP_C_MAX_JOINTS];
+  int count = 0, j;
+  double tool[3], duration = 0.0;
+  sidestep_settings settings;
+  CHECK_STATUS(sidestep_settings_default(&settings), SIDESTEP_OK);
+  CHECK_STATUS(sidestep_preset_table(SIDESTEP_ROBOT_MELFA_RV1A, &convention, rows, &count, tool),
+               SIDESTEP_OK);
+  CHECK_STATUS(sidestep_configure(&planner, convention, rows, count, tool, &settings), SIDESTEP_OK);
+  CHECK_STATUS(sidestep_plan_within_limits(&planner, paper_like_start, paper_like_goal, count),
+               SIDESTEP_INVALID_DURATION); /* no rate limit: nothing bounds T */
+  for (j = 0; j < count; ++j) {
+    rows[j].max_velocity = 0.5;
+    rows[j].max_acceleration = 0.2;
+  }
+  CHECK_STATUS(sidestep_configure(&planner, convention, rows, count, tool, &settings), SIDESTEP_OK);
+  CHECK_STATUS(sidestep_clear_obstacles(&planner), SIDESTEP_OK); /* configure keeps them */
+  CHECK_STATUS(sidestep_add_sphere(&planner, paper_like_centre, paper_like_radius), SIDESTEP_OK);
+  CHECK_STATUS(sidestep_plan_within_limits(&planner, paper_like_start, paper_like_goal, count),
+               SIDESTEP_OK);
+  CHECK_STATUS(sidestep_duration(&planner, &duration), SIDESTEP_OK);
+  CHECK(fabs(duration - 18.158) < 1e-3);
+  printf("duration from the limits through the C API: T = %.4f s\n", duration);
+}
+
 int main(void) {
   check_names();
   check_paper_like();
   check_bad_input();
+  check_duration_from_limits();
   if (failures != 0) {
     printf("test_c_api: %d check(s) failed\n", failures);
     return 1;

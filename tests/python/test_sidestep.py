@@ -2,7 +2,9 @@
 
 Run by ctest with the built module on PYTHONPATH: python3 -m unittest test_sidestep
 """
+import json
 import math
+import os
 import unittest
 
 import numpy as np
@@ -101,6 +103,38 @@ class BadInput(unittest.TestCase):
                          sidestep.Status.start_outside_limits)
         self.assertStatus(sidestep.Status.start_outside_limits, planner.plan, outside, GOAL,
                           DURATION)
+
+
+class LimitsAndGoals(unittest.TestCase):
+    def test_cartesian_goal(self):
+        arm = sidestep.Robot.melfa_rv1a()
+        # The paper_like goal as a tool point: the inverse kinematics reaches it (checked by FK).
+        target = arm.tip(GOAL)
+        q = arm.inverse_kinematics(target, START)
+        np.testing.assert_allclose(arm.tip(q), target, atol=1e-6)
+        self.assertTrue(np.all(q >= arm.lower) and np.all(q <= arm.upper))
+        with self.assertRaises(sidestep.SidestepError) as caught:
+            arm.inverse_kinematics([2.0, 0.0, 0.5], START)  # out of reach
+        self.assertEqual(caught.exception.status, sidestep.Status.unreachable)
+
+    def test_duration_from_the_limits(self):
+        # No duration and no rate limit: nothing bounds T.
+        with self.assertRaises(sidestep.SidestepError) as caught:
+            paper_like_planner().plan(START, GOAL)
+        self.assertEqual(caught.exception.status, sidestep.Status.invalid_duration)
+        # The recorded scenario duration_chosen: the same choice as host_sim's (its description).
+        here = os.path.dirname(os.path.abspath(__file__))
+        with open(os.path.join(here, "..", "..", "host_sim", "scenarios", "duration_chosen.json")) as f:
+            scenario = json.load(f)
+        arm = sidestep.Robot.dh(scenario["robot"]["joints"], convention="modified")
+        planner = sidestep.Planner(arm, sidestep.Settings())
+        planner.add_obstacle(sidestep.Obstacle.sphere(CENTRE, RADIUS))
+        self.assertEqual(planner.plan(START, GOAL), sidestep.Status.ok)
+        choice = planner.duration_choice
+        self.assertTrue(choice["chosen"])
+        self.assertAlmostEqual(choice["without_avoidance"], 12.35475, delta=1e-5)
+        self.assertAlmostEqual(choice["duration"], 18.158, delta=1e-3)
+        self.assertAlmostEqual(planner.duration, choice["duration"], delta=0.0)
 
 
 class Presets(unittest.TestCase):
