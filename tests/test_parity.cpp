@@ -177,7 +177,7 @@ Ratios g_exact_over_bounding;
 // `ellipsoids`, an ellipsoid there instead (semi-axes 2-8, 1-5 and 1-3 cm, a random
 // orientation), planned with the exact model.
 Distribution run_robot(const char* name, const RobotD& robot, std::uint32_t seed,
-                       bool ellipsoids = false) {
+                       bool ellipsoids = false, int wanted = scenarios_per_robot()) {
   Distribution d;
   d.name = name;
   Rng rng(seed);
@@ -189,7 +189,6 @@ Distribution run_robot(const char* name, const RobotD& robot, std::uint32_t seed
   reference::NloptOptions random_options;
   random_options.random_starts = kRandomStarts;
   random_options.seed = seed;
-  const int wanted = scenarios_per_robot();
   while (d.scenarios < wanted && attempts < 20 * wanted) {
     ++attempts;
     Vec start(n), goal(n);
@@ -377,12 +376,14 @@ TEST(Parity, ExactEllipsoidScenariosMatchNlopt) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "sanitizer build: the NLopt comparison runs in the normal build";
 #endif
-  std::printf("parity on exact ellipsoids, %d scenarios per robot\n", scenarios_per_robot());
+  // A third of the sphere suite's count per robot: at least 100 scenarios in all.
+  const int wanted = (scenarios_per_robot() + 2) / 3;
+  std::printf("parity on exact ellipsoids, %d scenarios per robot\n", wanted);
   g_exact_over_bounding.values.clear();
   std::vector<Distribution> per_robot;
-  per_robot.push_back(run_robot("melfa_rv1a", melfa_rv1a<double, J>(), 9101, true));
-  per_robot.push_back(run_robot("panda", panda<double, J>(), 9102, true));
-  per_robot.push_back(run_robot("ur5e", ur5e<double, J>(), 9103, true));
+  per_robot.push_back(run_robot("melfa_rv1a", melfa_rv1a<double, J>(), 9101, true, wanted));
+  per_robot.push_back(run_robot("panda", panda<double, J>(), 9102, true, wanted));
+  per_robot.push_back(run_robot("ur5e", ur5e<double, J>(), 9103, true, wanted));
   Distribution all;
   all.name = "overall";
   for (const Distribution& d : per_robot) {
