@@ -282,6 +282,22 @@ Distribution run_robot(const char* name, const RobotD& robot, std::uint32_t seed
   return d;
 }
 
+// The three presets in turn (seeds base + 1, 2, 3), each printed, and their sum (printed).
+Distribution run_presets(std::uint32_t base, bool ellipsoids, int wanted) {
+  Distribution all;
+  all.name = "overall";
+  const Distribution per_robot[3] = {
+      run_robot("melfa_rv1a", melfa_rv1a<double, J>(), base + 1, ellipsoids, wanted),
+      run_robot("panda", panda<double, J>(), base + 2, ellipsoids, wanted),
+      run_robot("ur5e", ur5e<double, J>(), base + 3, ellipsoids, wanted)};
+  for (const Distribution& d : per_robot) {
+    d.print();
+    all.add(d);
+  }
+  all.print();
+  return all;
+}
+
 // Every seeded scenario of the comparison below, planned by the library alone and each ok plan
 // checked feasible on every sample: in the sanitizer build (where the NLopt comparison is too
 // slow to run) this is the sweep that must leave no report; in the normal build it is cheap.
@@ -380,17 +396,7 @@ TEST(Parity, ExactEllipsoidScenariosMatchNlopt) {
   const int wanted = (scenarios_per_robot() + 2) / 3;
   std::printf("parity on exact ellipsoids, %d scenarios per robot\n", wanted);
   g_exact_over_bounding.values.clear();
-  std::vector<Distribution> per_robot;
-  per_robot.push_back(run_robot("melfa_rv1a", melfa_rv1a<double, J>(), 9101, true, wanted));
-  per_robot.push_back(run_robot("panda", panda<double, J>(), 9102, true, wanted));
-  per_robot.push_back(run_robot("ur5e", ur5e<double, J>(), 9103, true, wanted));
-  Distribution all;
-  all.name = "overall";
-  for (const Distribution& d : per_robot) {
-    d.print();
-    all.add(d);
-  }
-  all.print();
+  const Distribution all = run_presets(9100, true, wanted);
   const Ratios& e = g_exact_over_bounding;
   std::printf("  exact / bounding-sphere path length (both ok, n %zu): median %.4f, p95 %.4f, "
               "max %.4f, min %.4f\n",
@@ -412,17 +418,7 @@ TEST(Parity, RandomScenariosMatchNlopt) {
 #endif
   std::printf("parity: library length / NLopt LD_SLSQP length (best of rho = 0 and the library's "
               "rho), %d scenarios per robot\n", scenarios_per_robot());
-  std::vector<Distribution> per_robot;
-  per_robot.push_back(run_robot("melfa_rv1a", melfa_rv1a<double, J>(), 8101));
-  per_robot.push_back(run_robot("panda", panda<double, J>(), 8102));
-  per_robot.push_back(run_robot("ur5e", ur5e<double, J>(), 8103));
-  Distribution all;
-  all.name = "overall";
-  for (const Distribution& d : per_robot) {
-    d.print();
-    all.add(d);
-  }
-  all.print();
+  const Distribution all = run_presets(8100, false, scenarios_per_robot());
   ASSERT_FALSE(all.parity.values.empty());
   EXPECT_GE(all.parity.within(kParityRatio), kParityFraction)
       << "fewer than " << 100 * kParityFraction << " % of the scenarios within " << kParityRatio;
