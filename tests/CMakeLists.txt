@@ -121,8 +121,8 @@ if(TARGET sidestep_python)
   set_tests_properties(python_unittest python_example_plan_and_plot PROPERTIES
     LABELS python ENVIRONMENT "PYTHONPATH=${SIDESTEP_PYTHON_DIR};MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
 endif()
-# The CMake package three ways (docs/cmake-package.md), each a consumer project built -j1 that
-# compiles only the library: find_package against an install of this build tree (plus
+# The CMake package three ways (docs/cmake-package.md), each a consumer project that compiles
+# only the library (-j2: the tests run serially, so the two cores are theirs): find_package against an install of this build tree (plus
 # pkg-config), add_subdirectory and FetchContent of the source tree. Label package: not in the
 # sanitizer run (CMakePresets.json); ctest -LE package skips them.
 find_program(SIDESTEP_PKG_CONFIG pkg-config)
@@ -132,7 +132,7 @@ foreach(mode find_package add_subdirectory fetchcontent)
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_${mode}
                    -DSIDESTEP_BUILD_DIR=${PROJECT_BINARY_DIR}
                    -DPKG_CONFIG=${SIDESTEP_PKG_CONFIG} -DC_COMPILER=${CMAKE_C_COMPILER}
-                   -DVERSION=${PROJECT_VERSION}
+                   -DVERSION=${PROJECT_VERSION} -DJOBS=2
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer.cmake)
   set_tests_properties(package_${mode} PROPERTIES LABELS package TIMEOUT 900 RUN_SERIAL ON)
 endforeach()

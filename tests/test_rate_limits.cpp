@@ -250,6 +250,9 @@ TEST(DurationFromLimits, NoRateLimitNoDuration) {
 // it. Cases where the bumps need a longer T than T0 are what the search is for: the test
 // asserts there are some.
 TEST(DurationFromLimits, ChosenDurationAgainstABruteForceScan) {
+  // The scan's step, a fraction of T0: each refused T spends a plan's whole budget, so a finer
+  // step costs minutes under the sanitizers.
+  constexpr double kScanStep = 0.01;
   Rng rng(2027);
   const Arm arms[] = {{"melfa_rv1a", melfa_rv1a<double, J>()}, {"ur5e", ur5e<double, J>()},
                       {"panda", panda<double, J>()}};
@@ -293,8 +296,8 @@ TEST(DurationFromLimits, ChosenDurationAgainstABruteForceScan) {
       continue;
     }
     double scanned = 0;
-    for (int k = 0; T0 * (1 + 0.005 * k) <= growth_limit; ++k) {
-      const double T = T0 * (1 + 0.005 * k);
+    for (int k = 0; T0 * (1 + kScanStep * k) <= growth_limit; ++k) {
+      const double T = T0 * (1 + kScanStep * k);
       if (planner.plan(start, goal, T) == Status::ok) {
         scanned = T;
         break;
@@ -306,11 +309,11 @@ TEST(DurationFromLimits, ChosenDurationAgainstABruteForceScan) {
     if (c.duration > T0) ++longer;
     EXPECT_EQ(planner.plan(start, goal, c.duration), Status::ok);  // the chosen T plans ok
     // Within the search's resolution (a quarter / 2^refine of the bracket) and the scan's step.
-    const double resolution = 0.25 / (1 << settings.duration_refine_steps) + 0.005;
+    const double resolution = 0.25 / (1 << settings.duration_refine_steps) + kScanStep;
     EXPECT_LE(c.duration, scanned * (1 + resolution)) << arm.name << " " << trial;
     // An ok T below the scan's first ok can only lie within one step of it.
-    EXPECT_GE(c.duration, scanned - 0.005 * T0) << arm.name << " " << trial;
-    if (c.duration <= scanned * (1 + resolution) && c.duration >= scanned - 0.005 * T0) ++matched;
+    EXPECT_GE(c.duration, scanned - kScanStep * T0) << arm.name << " " << trial;
+    if (c.duration <= scanned * (1 + resolution) && c.duration >= scanned - kScanStep * T0) ++matched;
   }
   std::printf("duration search: %d cases, %d needed more than T0, %d matched the scan\n", cases,
               longer, matched);

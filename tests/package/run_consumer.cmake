@@ -3,13 +3,13 @@
 #   cmake -DMODE=find_package|add_subdirectory|fetchcontent -DSOURCE_DIR=<sidestep source>
 #         -DWORK_DIR=<scratch dir> [-DSIDESTEP_BUILD_DIR=<built tree to install, find_package>]
 #         [-DPKG_CONFIG=<pkg-config> -DC_COMPILER=<cc> -DVERSION=<x.y.z>]
-#         [-DTOOLCHAIN_FILE=<toolchain file>] -P run_consumer.cmake
+#         [-DTOOLCHAIN_FILE=<toolchain file>] [-DJOBS=<build jobs, default 1>] -P run_consumer.cmake
 #
 # With TOOLCHAIN_FILE (a cross build tree in SIDESTEP_BUILD_DIR) the consumer is configured with
 # that toolchain file and built, not run.
 #
 # find_package installs SIDESTEP_BUILD_DIR into WORK_DIR/prefix first; with PKG_CONFIG it also
-# compiles the C consumer with `cc $(pkg-config --cflags --libs sidestep)`. Every build is -j1.
+# compiles the C consumer with `cc $(pkg-config --cflags --libs sidestep)`. Builds run -jJOBS.
 foreach(v MODE SOURCE_DIR WORK_DIR)
   if(NOT DEFINED ${v})
     message(FATAL_ERROR "run_consumer.cmake: -D${v}=... is required")
@@ -50,7 +50,10 @@ else()
   list(APPEND configure_args -DSIDESTEP_SOURCE_DIR=${SOURCE_DIR})
 endif()
 run(${CMAKE_COMMAND} ${configure_args})
-run(${CMAKE_COMMAND} --build ${consumer_build} -j1)
+if(NOT DEFINED JOBS)
+  set(JOBS 1)
+endif()
+run(${CMAKE_COMMAND} --build ${consumer_build} -j${JOBS})
 if(TOOLCHAIN_FILE)
   message(STATUS "package consumer (${MODE}, cross): built")
   return()
