@@ -108,10 +108,14 @@ TEST(Certificate, IntervalBoundNeverAboveTheDenseClearance) {
     double dense = std::numeric_limits<double>::infinity();
     for (int i = 0; i <= 200; ++i)
       dense = std::min(dense, obstacles.clearance(tip_position(robot, traj.position(t0 + dt * i / 200.0))));
-    const double bound =
-        certified_interval_clearance(obstacles, x0, x1, dt, tip_bounds(traj, reach, t0, t1));
-    const double halved =
-        certify_interval(robot, obstacles, traj, reach, t0, x0, t1, x1, 1e9, kCertificateDepth);
+    const ArmBodies<double, J> tip_only;
+    ArmPose<double, J> p0, p1;
+    arm_pose(robot, traj.position(t0), p0);
+    arm_pose(robot, traj.position(t1), p1);
+    const double bound = certified_interval_clearance(obstacles, tip_only, p0, p1, dt,
+                                                      tip_bounds(traj, reach, t0, t1));
+    const double halved = certify_interval(robot, obstacles, tip_only, traj, reach, t0, p0, t1, p1,
+                                           1e9, kCertificateDepth);
     ++tried;
     EXPECT_LE(bound, dense + 1e-12) << "trial " << trial;
     EXPECT_LE(halved, dense + 1e-12) << "trial " << trial;

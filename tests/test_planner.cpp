@@ -51,10 +51,10 @@ TEST(WindowProblem, GradientsMatchFiniteDifferences) {
         // three samples): its gradient against differences of the dip value itself, and the
         // dip against the plain distance at its samples (the vertex is never above them).
         for (int i = 0; i < e.constraints; ++i) {
-          const int k = e.site[i].sample, m = e.site[i].obstacle;
-          const double fd = (p.dip(k, m, rp, nullptr) - p.dip(k, m, rm, nullptr)) / (2 * h);
+          const int k = e.site[i].sample, m = e.site[i].obstacle, b = e.site[i].body;
+          const double fd = (p.dip(k, m, b, rp, nullptr) - p.dip(k, m, b, rm, nullptr)) / (2 * h);
           EXPECT_NEAR(e.constraint_gradient[i][j], fd, 1e-6) << "constraint " << i;
-          EXPECT_NEAR(p.dip_gradient(k, m, rho)[j], e.constraint_gradient[i][j], 1e-12);
+          EXPECT_NEAR(p.dip_gradient(k, m, b, rho)[j], e.constraint_gradient[i][j], 1e-12);
           for (int kk = std::max(k - 1, p.first_sample()); kk <= std::min(k + 1, p.last_sample()); ++kk) {
             Vec3<double> x;
             p.tip_at(kk, rho, x, nullptr);

@@ -90,10 +90,11 @@ typedef enum sidestep_status {
   SIDESTEP_GOAL_IN_COLLISION = 14,
   SIDESTEP_NO_FEASIBLE_SOLUTION = 15,
   SIDESTEP_LATE_DETECTION = 16,     /* replanning: a hazard starts before a window may start */
-  SIDESTEP_NOT_PLANNED = 17         /* replan/sample/window without a successful plan */
+  SIDESTEP_NOT_PLANNED = 17,        /* replan/sample/window without a successful plan */
+  SIDESTEP_NO_LINK_CAPSULES = 18    /* link collisions on, but no joint has a link radius */
 } sidestep_status;
 
-#define SIDESTEP_STATUS_COUNT 18
+#define SIDESTEP_STATUS_COUNT 19
 
 /* The status's name as sidestep::to_string spells it ("ok", "invalid_limits", ...); "unknown"
  * for a value outside the enum. Never null. */

@@ -37,6 +37,7 @@ SIDESTEP_C_SAME(SIDESTEP_GOAL_IN_COLLISION, Status::goal_in_collision);
 SIDESTEP_C_SAME(SIDESTEP_NO_FEASIBLE_SOLUTION, Status::no_feasible_solution);
 SIDESTEP_C_SAME(SIDESTEP_LATE_DETECTION, Status::late_detection);
 SIDESTEP_C_SAME(SIDESTEP_NOT_PLANNED, Status::not_planned);
+SIDESTEP_C_SAME(SIDESTEP_NO_LINK_CAPSULES, Status::no_link_capsules);
 // A Status added after the last one has a name: the C enum must get it too.
 constexpr bool is_unknown(const char* s) {
   const char* u = "unknown";

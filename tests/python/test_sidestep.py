@@ -151,7 +151,7 @@ class Presets(unittest.TestCase):
         self.assertEqual(values, list(range(len(values))))
         self.assertGreaterEqual(len(values), 18)
         self.assertIn("unreachable", sidestep.Status.__members__)
-        self.assertEqual(sidestep.Status.not_planned.value, len(values) - 1)
+        self.assertEqual(sidestep.Status.no_link_capsules.value, len(values) - 1)
 
 
 if __name__ == "__main__":

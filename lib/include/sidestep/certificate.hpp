@@ -1,5 +1,5 @@
 // Clearance between the samples (docs/algorithm.md section 11): a rigorous lower bound on the
-// tip's clearance over every instant of a sample interval, from the clearances at its two ends
+// clearance of the tip (and, with link collisions, of every link capsule) over every instant of a sample interval, from the clearances at its two ends
 // and analytic bounds on how fast the tip can move and turn in between.
 //
 // For one obstacle m with centre c and (model) radius R, d(t) = |x(t) - c| - R is smooth while
@@ -33,6 +33,7 @@
 #include <cmath>
 #include <limits>
 
+#include "sidestep/arm_bodies.hpp"
 #include "sidestep/kinematics.hpp"
 #include "sidestep/obstacles.hpp"
 #include "sidestep/robot.hpp"
@@ -152,37 +153,42 @@ TipBounds<Scalar> tip_bounds(const Trajectory<Scalar, MaxJoints, MaxWindows>& tr
   return out;
 }
 
-// The certified clearance over [t0, t1] (length dt) from the two end points x0, x1: at most
-// min over obstacles of min(d(t0), d(t1)) - M dt^2 / 8 (see the top of this file). -infinity
-// when an obstacle's centre may be reached within the interval (no curvature bound there).
-template <typename Scalar, int MaxObstacles>
+// The certified clearance over [t0, t1] (length dt) from the arm's poses p0, p1 at its ends: at
+// most min over bodies and obstacles of min(d(t0), d(t1)) - M dt^2 / 8 (see the top of this
+// file). -infinity when a body may reach an obstacle's centre (sphere) or its surface
+// (ellipsoid) within the interval (no curvature bound there).
+//
+// A capsule's distance is the least over its axis points P(s) = A + s (B - A) of each point's
+// distance. Each point obeys the tip's speed and acceleration bounds (the lever arm of any frame
+// point about a joint is at most the tool point's: the links between them are a part of those
+// after the joint), so each point's distance obeys the bound with M from those; taking the least
+// over s on both sides keeps it, with min over s at the two ends, which is the capsule's distance
+// there. The drift bound holds point by point too.
+template <typename Scalar, int MaxJoints, int MaxObstacles>
 Scalar certified_interval_clearance(const ObstacleSet<Scalar, MaxObstacles>& obstacles,
-                                    const Vec3<Scalar>& x0, const Vec3<Scalar>& x1, Scalar dt,
+                                    const ArmBodies<Scalar, MaxJoints>& bodies,
+                                    const ArmPose<Scalar, MaxJoints>& p0,
+                                    const ArmPose<Scalar, MaxJoints>& p1, Scalar dt,
                                     const TipBounds<Scalar>& b) {
   Scalar out = std::numeric_limits<Scalar>::infinity();
-  const Scalar drift = Scalar(0.5) * b.speed * dt;  // the tip is this close to an end
-  for (int m = 0; m < obstacles.size(); ++m) {
-    if (obstacles.exact_ellipsoid(m)) {
-      // The distance to a convex set is 1-Lipschitz, and outside the set its Hessian has
-      // eigenvalues in [0, 1 / d]: |d''| <= |x''| + |x'|^2 / d, with d bounded below on the
-      // interval by the ends' less the drift.
-      const Scalar d0 = obstacles.distance_to(m, x0), d1 = obstacles.distance_to(m, x1);
+  const Scalar drift = Scalar(0.5) * b.speed * dt;  // every point is this close to an end's
+  for (int body = 0; body < bodies.count(); ++body) {
+    for (int m = 0; m < obstacles.size(); ++m) {
+      const Scalar d0 = body_distance(obstacles, m, bodies, body, p0).distance;
+      const Scalar d1 = body_distance(obstacles, m, bodies, body, p1).distance;
       const Scalar ends = d0 < d1 ? d0 : d1;
-      const Scalar low = ends - drift;
+      // Sphere: the axis point's distance to the centre, ends + lift, stays above low, and
+      // d = |x - c| - R has |d''| <= |x''| + |x'|^2 / |x - c|. Exact ellipsoid: the distance to
+      // a convex set is 1-Lipschitz and outside it its Hessian has eigenvalues in [0, 1 / d]:
+      // |d''| <= |x''| + |x'|^2 / d, with d >= low on the interval.
+      const Scalar lift =
+          bodies.radius(body) + (obstacles.exact_ellipsoid(m) ? Scalar(0) : obstacles[m].bounding_radius());
+      const Scalar low = ends + lift - drift;
       if (!(low > Scalar(0))) return -std::numeric_limits<Scalar>::infinity();
       const Scalar M = b.acceleration + b.speed * b.speed / low;
       const Scalar v = ends - M * dt * dt / Scalar(8);
       if (v < out) out = v;
-      continue;
     }
-    const Vec3<Scalar>& c = obstacles[m].center;
-    const Scalar r0 = (x0 - c).norm(), r1 = (x1 - c).norm();
-    const Scalar radius = obstacles[m].bounding_radius();
-    const Scalar low = (r0 < r1 ? r0 : r1) - drift;  // <= |x(t) - c| on the interval
-    if (!(low > Scalar(0))) return -std::numeric_limits<Scalar>::infinity();
-    const Scalar M = b.acceleration + b.speed * b.speed / low;
-    const Scalar v = (r0 < r1 ? r0 : r1) - radius - M * dt * dt / Scalar(8);
-    if (v < out) out = v;
   }
   return out;
 }
@@ -196,20 +202,23 @@ Scalar certified_interval_clearance(const ObstacleSet<Scalar, MaxObstacles>& obs
 template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
 Scalar certify_interval(const Robot<Scalar, MaxJoints>& robot,
                         const ObstacleSet<Scalar, MaxObstacles>& obstacles,
+                        const ArmBodies<Scalar, MaxJoints>& bodies,
                         const Trajectory<Scalar, MaxJoints, MaxWindows>& traj,
                         const JointVector<Scalar, MaxJoints>& reach, Scalar t0,
-                        const Vec3<Scalar>& x0, Scalar t1, const Vec3<Scalar>& x1, Scalar target,
-                        int depth) {
-  const Scalar c =
-      certified_interval_clearance(obstacles, x0, x1, t1 - t0, tip_bounds(traj, reach, t0, t1));
+                        const ArmPose<Scalar, MaxJoints>& p0, Scalar t1,
+                        const ArmPose<Scalar, MaxJoints>& p1, Scalar target, int depth) {
+  const Scalar c = certified_interval_clearance(obstacles, bodies, p0, p1, t1 - t0,
+                                                tip_bounds(traj, reach, t0, t1));
   if (c >= target || depth <= 0) return c;
-  const Scalar c0 = obstacles.clearance(x0), c1 = obstacles.clearance(x1);
+  const Scalar c0 = arm_clearance(obstacles, bodies, p0).distance;
+  const Scalar c1 = arm_clearance(obstacles, bodies, p1).distance;
   const Scalar ends = c0 < c1 ? c0 : c1;
   if (!(ends > target)) return c;
   const Scalar tm = Scalar(0.5) * (t0 + t1);
-  const Vec3<Scalar> xm = tip_position(robot, traj.position(tm));
-  const Scalar left = certify_interval(robot, obstacles, traj, reach, t0, x0, tm, xm, target, depth - 1);
-  const Scalar right = certify_interval(robot, obstacles, traj, reach, tm, xm, t1, x1, target, depth - 1);
+  ArmPose<Scalar, MaxJoints> pm;
+  arm_pose(robot, traj.position(tm), pm);
+  const Scalar left = certify_interval(robot, obstacles, bodies, traj, reach, t0, p0, tm, pm, target, depth - 1);
+  const Scalar right = certify_interval(robot, obstacles, bodies, traj, reach, tm, pm, t1, p1, target, depth - 1);
   const Scalar split = left < right ? left : right;
   return split > c ? split : c;  // both are lower bounds: the larger is the better one
 }
@@ -229,10 +238,10 @@ class TrajectoryCertifier {
  public:
   using Traj = Trajectory<Scalar, MaxJoints, MaxWindows>;
   TrajectoryCertifier(const Robot<Scalar, MaxJoints>& robot,
-                      const ObstacleSet<Scalar, MaxObstacles>& obstacles, const Traj& traj,
-                      Scalar target)
-      : robot_(robot), obstacles_(obstacles), traj_(traj), reach_(joint_reach(robot)),
-        target_(target) {
+                      const ObstacleSet<Scalar, MaxObstacles>& obstacles,
+                      const ArmBodies<Scalar, MaxJoints>& bodies, const Traj& traj, Scalar target)
+      : robot_(robot), obstacles_(obstacles), bodies_(bodies), traj_(traj),
+        reach_(joint_reach(robot)), target_(target) {
     // |q'_j| <= |D_j| max S' / T + sum_w |A_wj| (4 / T_w) max|B'| with max|B'| = 2.
     const int n = traj.joints();
     const Scalar s1 = detail::max_profile_d1(Scalar(0), Scalar(1)) / traj.duration();
@@ -246,9 +255,10 @@ class TrajectoryCertifier {
     }
   }
 
-  // [t0, t1] with its ends x0, x1 and their clearances c0, c1.
-  Scalar interval(Scalar t0, const Vec3<Scalar>& x0, Scalar c0, Scalar t1, const Vec3<Scalar>& x1,
-                  Scalar c1) const {
+  // [t0, t1] with the arm's poses p0, p1 at its ends and their clearances c0, c1 (over every
+  // body; the tool point's alone without link collisions).
+  Scalar interval(Scalar t0, const ArmPose<Scalar, MaxJoints>& p0, Scalar c0, Scalar t1,
+                  const ArmPose<Scalar, MaxJoints>& p1, Scalar c1) const {
     Scalar speed = predesigned_speed_;
     for (int w = 0; w < traj_.window_count(); ++w)
       if (t1 > traj_.window(w).start && t0 < traj_.window(w).end()) speed += window_speed_[w];
@@ -257,13 +267,14 @@ class TrajectoryCertifier {
     // An end below the target fails the interval whatever the bound: the first-order one is a
     // true lower bound too, and costs nothing more.
     if (first_order >= target_ || !(ends >= target_)) return first_order;
-    return certify_interval(robot_, obstacles_, traj_, reach_, t0, x0, t1, x1, target_,
+    return certify_interval(robot_, obstacles_, bodies_, traj_, reach_, t0, p0, t1, p1, target_,
                             kCertificateDepth);
   }
 
  private:
   const Robot<Scalar, MaxJoints>& robot_;
   const ObstacleSet<Scalar, MaxObstacles>& obstacles_;
+  const ArmBodies<Scalar, MaxJoints>& bodies_;
   const Traj& traj_;
   JointVector<Scalar, MaxJoints> reach_;
   Scalar target_;

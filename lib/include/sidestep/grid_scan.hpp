@@ -1,6 +1,7 @@
 // The scan of a trajectory on the N-sample grid (docs/algorithm.md sections 6, 7 and 11).
 //
-// At each sample: the tip point, its clearance and the joint-limit check (position, and velocity
+// At each sample: the tip point, the least clearance of the arm's bodies (the tip, and with link
+// collisions the link capsules) and the joint-limit check (position, and velocity
 // and acceleration when the robot has rate limits); for the interval that
 // ends there: its segment length and its certified clearance (certificate.hpp). Window placement,
 // the planner's last check and measure() all read the motion through this one loop and fold
@@ -9,6 +10,7 @@
 
 #include <utility>
 
+#include "sidestep/arm_bodies.hpp"
 #include "sidestep/certificate.hpp"
 #include "sidestep/kinematics.hpp"
 #include "sidestep/obstacles.hpp"
@@ -22,7 +24,8 @@ struct GridPoint {
   int k = 0;                                // sample index
   Scalar t = Scalar(0);                     // t_k
   Vec3<Scalar> x = Vec3<Scalar>::Zero();    // tip point
-  Scalar clearance = Scalar(0);             // of the tip at t_k
+  Scalar clearance = Scalar(0);             // least over the bodies (ArmBodies) at t_k
+  int body = 0, obstacle = -1;              // the closest pair there
   bool within_limits = true;                // q, q', q'' at t_k keep the joint's limits
   // The interval [t_{k-1}, t_k]; none at sample 0.
   bool has_interval = false;
@@ -50,15 +53,23 @@ SIDESTEP_NOINLINE JointVector<Scalar, MaxJoints> position_within_rate_limits(
 template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles, typename Visit>
 void scan_grid(const Robot<Scalar, MaxJoints>& robot,
                const ObstacleSet<Scalar, MaxObstacles>& obstacles,
+               const ArmBodies<Scalar, MaxJoints>& bodies,
                const Trajectory<Scalar, MaxJoints, MaxWindows>& traj,
                const TrajectoryCertifier<Scalar, MaxJoints, MaxWindows, MaxObstacles>& certifier,
                const SampleGrid<Scalar>& grid, int k0, int k1, Visit&& visit) {
   GridPoint<Scalar> p;
+  // The poses of the interval's two ends (the certificate needs both).
+  ArmPose<Scalar, MaxJoints> poses[2];
+  int now = 0;
   if (k0 > 0) {
     p.k = k0 - 1;
     p.t = grid.time(k0 - 1);
-    p.x = tip_position(robot, traj.position(p.t));
-    p.clearance = obstacles.clearance(p.x);
+    arm_pose(robot, traj.position(p.t), poses[now]);
+    p.x = poses[now].tip();
+    const ArmClearance<Scalar> c = arm_clearance(obstacles, bodies, poses[now]);
+    p.clearance = c.distance;
+    p.body = c.body;
+    p.obstacle = c.obstacle;
   }
   const bool rates = robot.rate_limited();
   for (int k = k0; k < k1; ++k) {
@@ -67,18 +78,23 @@ void scan_grid(const Robot<Scalar, MaxJoints>& robot,
     bool within = true;
     const JointVector<Scalar, MaxJoints> q =
         rates ? detail::position_within_rate_limits(robot, traj, t, within) : traj.position(t);
-    const Vec3<Scalar> x = tip_position(robot, q);
-    const Scalar c = obstacles.clearance(x);
+    const int next = 1 - now;
+    arm_pose(robot, q, poses[next]);
+    const Vec3<Scalar>& x = poses[next].tip();
+    const ArmClearance<Scalar> c = arm_clearance(obstacles, bodies, poses[next]);
     p.has_interval = k > 0;
     if (p.has_interval) {
       p.segment = (x - p.x).norm();
       p.previous_clearance = p.clearance;
-      p.certified = certifier.interval(p.t, p.x, p.clearance, t, x, c);
+      p.certified = certifier.interval(p.t, poses[now], p.clearance, t, poses[next], c.distance);
     }
+    now = next;
     p.k = k;
     p.t = t;
     p.x = x;
-    p.clearance = c;
+    p.clearance = c.distance;
+    p.body = c.body;
+    p.obstacle = c.obstacle;
     p.within_limits = within && robot.within_limits(q);
     visit(std::as_const(p));
   }

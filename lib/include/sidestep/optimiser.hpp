@@ -187,7 +187,7 @@ class WindowOptimiser {
         consider(p, s, rho, check, best);
         break;
       }
-      if (repair >= s.max_repairs || !p.pin(check.worst_sample, check.worst_obstacle)) break;
+      if (repair >= s.max_repairs || !p.pin(check.worst_sample, check.worst_obstacle, check.worst_body)) break;
       descend(p, s, budget, ws, rho, best, s.max_iterations);
     }
     if (best.feasible && !feasible_before) ++budget.feasible_starts;
@@ -370,7 +370,7 @@ class WindowOptimiser {
         if (gradient) *gradient = trial.constraint_gradient[j];
         return trial.value[j];
       }
-    return p.dip(e.site[i].sample, e.site[i].obstacle, at, gradient);
+    return p.dip(e.site[i].sample, e.site[i].obstacle, e.site[i].body, at, gradient);
   }
   static Vector constraint_gradient_at(const Problem& p, const Evaluation& e, int i,
                                        const Evaluation& trial, const Vector& at) {
@@ -421,8 +421,9 @@ class WindowOptimiser {
   }
 
   // Starting points aimed to pass the obstacle on different sides: at the hazard's least-clearance
-  // sample, the tip is asked to move in a direction e perpendicular to the path until it is clear
-  // of every obstacle's clearance shell, and rho is the regularised least-squares answer to that
+  // sample, the closest body's closest point (the tip, or a point on a link capsule's axis) is
+  // asked to move in a direction e perpendicular to its path until it is clear of every
+  // obstacle's clearance shell, and rho is the regularised least-squares answer to that
   // linearised request. Then the pre-designed point, then seeded random points.
   static int starting_points(const Problem& p, const ObstacleSet<Scalar, MaxObstacles>& obstacles,
                              int hazard_sample, const PlannerSettings<Scalar>& s,
@@ -437,16 +438,31 @@ class WindowOptimiser {
     if (k > p.last_sample()) k = p.last_sample();
     Vec3<Scalar> x, xn;
     PositionJacobian<Scalar, MaxJoints> G(3, n);
-    p.tip_at(k, zero, x, &G);
-    p.tip_at(k + 1 <= p.last_sample() ? k + 1 : k - 1, zero, xn, nullptr);
-    const ClearanceValue<Scalar> c = obstacles.clearance_gradient(x);
     zero_start = 0;
-    if (c.obstacle < 0) {
+    // The closest (body, obstacle) pair at the hazard sample.
+    int body = 0, closest_obstacle = -1;
+    Scalar least = std::numeric_limits<Scalar>::infinity();
+    for (int b = 0; b < p.bodies().count(); ++b)
+      for (int m = 0; m < obstacles.size(); ++m) {
+        const Scalar d = p.body_at(k, m, b, zero, nullptr);
+        if (d < least) {
+          least = d;
+          body = b;
+          closest_obstacle = m;
+        }
+      }
+    if (closest_obstacle < 0) {
       starts[0] = zero;
       return 1;
     }
+    // The closest point x with d x / d rho, and the body's closest point one sample on: the
+    // direction it travels.
+    p.body_at(k, closest_obstacle, body, zero, nullptr, &x, &G);
+    p.body_at(k + 1 <= p.last_sample() ? k + 1 : k - 1, closest_obstacle, body, zero, nullptr, &xn);
     Vec3<Scalar> tangent = xn - x;
     if (tangent.norm() > Scalar(0)) tangent.normalize();
+    // The outward normal at x: the distance's gradient with respect to the point.
+    const ClearanceValue<Scalar> c = obstacles.distance_gradient(closest_obstacle, x);
     Vec3<Scalar> normal = c.gradient - tangent * tangent.dot(c.gradient);
     if (!(normal.norm() > Scalar(1e-6))) normal = tangent.unitOrthogonal();
     normal.normalize();
@@ -469,7 +485,7 @@ class WindowOptimiser {
       Scalar reach = Scalar(0);
       for (int m = 0; m < obstacles.size(); ++m) {
         const Vec3<Scalar> rel = x - obstacles[m].center;
-        const Scalar R = obstacles[m].bounding_radius() + p.target();
+        const Scalar R = obstacles[m].bounding_radius() + p.target() + p.bodies().radius(body);
         const Scalar bq = rel.dot(dirs[i]), cq = rel.squaredNorm() - R * R;
         const Scalar disc = bq * bq - cq;
         if (disc > Scalar(0)) reach = std::max(reach, -bq + std::sqrt(disc));

@@ -47,8 +47,11 @@ class Planner {
         s.duration_growth_steps < 0 || s.duration_refine_steps < 0 ||
         !(s.objective_tolerance >= Scalar(0)))
       return Status::invalid_value;
+    if (!std::isfinite(s.link_clearance)) return Status::invalid_value;
     const Status m = obstacles_.set_model(s.ellipsoid_model);
     if (m != Status::ok) return m;
+    const Status b = bodies_.configure(robot, s.link_collisions, s.clearance, s.links_clearance());
+    if (b != Status::ok) return b;
     robot_ = robot;
     settings_ = settings;
     return Status::ok;
@@ -57,6 +60,8 @@ class Planner {
   Obstacles& obstacles() { return obstacles_; }
   const Obstacles& obstacles() const { return obstacles_; }
   const RobotType& robot() const { return robot_; }
+  // What keeps the clearance: the tool point, and with link collisions the link capsules.
+  const ArmBodies<Scalar, MaxJoints>& bodies() const { return bodies_; }
   const Settings& settings() const { return settings_; }
   const TrajectoryType& trajectory() const { return trajectory_; }
   const Statistics& statistics() const { return stats_; }
@@ -194,7 +199,7 @@ class Planner {
   };
   Measurement measure() const { return measure(trajectory_); }
   Measurement measure(const TrajectoryType& traj) const {
-    const Certifier certifier(robot_, obstacles_, traj, settings_.clearance);
+    const Certifier certifier(robot_, obstacles_, bodies_, traj, settings_.clearance);
     Measurement m = empty_measurement();
     scan(traj, certifier, 0, settings_.samples, m);
     return m;
@@ -250,7 +255,7 @@ class Planner {
   void scan(const TrajectoryType& traj, const Certifier& certifier, int k0, int k1,
             Measurement& m) const {
     const SampleGrid<Scalar> grid{settings_.samples, traj.duration()};
-    scan_grid(robot_, obstacles_, traj, certifier, grid, k0, k1, [&m](const GridPoint<Scalar>& p) {
+    scan_grid(robot_, obstacles_, bodies_, traj, certifier, grid, k0, k1, [&m](const GridPoint<Scalar>& p) {
       m.within_limits = m.within_limits && p.within_limits;
       if (p.has_interval) {
         m.length += p.segment;
@@ -278,7 +283,7 @@ class Planner {
       for (int b = first / blocks.size; first <= last && b <= last / blocks.size; ++b)
         changed[b] = true;
     }
-    const Certifier certifier(robot_, obstacles_, traj, settings_.clearance);
+    const Certifier certifier(robot_, obstacles_, bodies_, traj, settings_.clearance);
     Measurement m = empty_measurement();
     for (int b = 0; b < blocks.count; ++b) {
       if (changed[b]) {
@@ -324,7 +329,7 @@ class Planner {
   // certificate between samples asked for more.
   void window_problem(const TrajectoryType& traj, int w, Problem& p, int coarse_samples,
                       Scalar raise = Scalar(0)) const {
-    p.setup(robot_, obstacles_, traj, w, settings_.samples, coarse_samples, settings_.clearance,
+    p.setup(robot_, obstacles_, bodies_, traj, w, settings_.samples, coarse_samples, settings_.clearance,
             margin() + raise, settings_.rho_max, settings_.joint_motion_weight);
   }
 
@@ -341,7 +346,7 @@ class Planner {
     const int kept = traj.window_count();
     Status st = Status::ok;
     stats = Statistics{};
-    place_windows(robot_, obstacles_, traj, settings_, earliest, min_start, placement);
+    place_windows(robot_, obstacles_, bodies_, traj, settings_, earliest, min_start, placement);
     stats.predesigned_length = placement.path_length;
     stats.predesigned_min_clearance = placement.min_clearance;
     stats.optimised_length = placement.path_length;
@@ -411,6 +416,7 @@ class Planner {
   RobotType robot_;
   Settings settings_;
   Obstacles obstacles_;
+  ArmBodies<Scalar, MaxJoints> bodies_;
   TrajectoryType trajectory_;
   Placement placement_;
   Statistics stats_;

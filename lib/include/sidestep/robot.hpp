@@ -36,6 +36,10 @@ struct DhJoint {
   // The drive's limits on |q'| (rad/s) and |q''| (rad/s^2); infinity: none.
   Scalar max_velocity = std::numeric_limits<Scalar>::infinity();
   Scalar max_acceleration = std::numeric_limits<Scalar>::infinity();
+  // Radius (m) of the capsule around the link after this joint: from this joint's frame origin
+  // to the next frame's (the last joint's ends at the tool point). Negative: the link is not
+  // checked. Used only with link collisions on (ProblemSettings::link_collisions).
+  Scalar link_radius = Scalar(-1);
 };
 
 template <typename Scalar, int MaxJoints>
@@ -54,7 +58,8 @@ class Robot {
     for (int i = 0; i < count; ++i) {
       const DhJoint<Scalar>& j = joints[i];
       if (!std::isfinite(j.alpha) || !std::isfinite(j.a) || !std::isfinite(j.d) ||
-          !std::isfinite(j.offset) || std::isnan(j.lower) || std::isnan(j.upper))
+          !std::isfinite(j.offset) || std::isnan(j.lower) || std::isnan(j.upper) ||
+          !std::isfinite(j.link_radius))
         return Status::invalid_value;
       if (j.lower > j.upper) return Status::invalid_limits;
       if (!(j.max_velocity > Scalar(0)) || !(j.max_acceleration > Scalar(0)))
@@ -103,6 +108,9 @@ class Robot {
   }
   bool rate_limited() const { return rate_limited_; }  // some joint has a rate limit
 
+  // The link after joint i has a capsule (link_radius >= 0).
+  bool has_capsule(int i) const { return joints_[i].link_radius >= Scalar(0); }
+
   // True when every joint's |q'| and |q''| are within its limits.
   bool within_rate_limits(const Vector& qd, const Vector& qdd) const {
     for (int i = 0; i < count_; ++i)
@@ -128,7 +136,8 @@ class Robot {
       const DhJoint<Scalar>& j = joints_[i];
       rows[i] = {convert<T>(j.alpha),  convert<T>(j.a),     convert<T>(j.d),
                  convert<T>(j.offset), convert<T>(j.lower), convert<T>(j.upper),
-                 convert<T>(j.max_velocity), convert<T>(j.max_acceleration)};
+                 convert<T>(j.max_velocity), convert<T>(j.max_acceleration),
+                 convert<T>(j.link_radius)};
     }
     return out.configure(convention_, rows, count_, tool_.template cast<T>());
   }

@@ -25,11 +25,20 @@ struct ProblemSettings {
   WindowPolicy window_policy = WindowPolicy::centred;
   EllipsoidModel ellipsoid_model = EllipsoidModel::bounding_sphere;
   Scalar joint_motion_weight = Scalar(0.001);  // lambda (m/rad^2)
+  // Whole-arm clearance (docs/algorithm.md section 5): every link capsule (DhJoint::link_radius)
+  // keeps link_clearance from every obstacle too, besides the tool point's a. Self-collision
+  // between links is not checked.
+  bool link_collisions = false;
+  Scalar link_clearance = Scalar(-1);  // m; negative: the same as clearance
+
+  // The clearance the links keep.
+  Scalar links_clearance() const { return link_clearance < Scalar(0) ? clearance : link_clearance; }
 
   template <typename T>
   ProblemSettings<T> cast() const {
     return {convert<T>(clearance), convert<T>(window), samples, convert<T>(rho_max), amplitude,
-            window_policy, ellipsoid_model, convert<T>(joint_motion_weight)};
+            window_policy, ellipsoid_model, convert<T>(joint_motion_weight), link_collisions,
+            convert<T>(link_clearance)};
   }
 };
 

@@ -27,6 +27,8 @@ enum class [[nodiscard]] Status : std::uint8_t {
   no_feasible_solution,    // no amplitudes found that satisfy every constraint
   late_detection,          // replanning: a hazard starts before a new window may start
   not_planned,             // replan() without a successful plan() to start from
+  // Later additions keep the numbers above (the C API's values).
+  no_link_capsules,        // link collisions on, but no joint has a link radius
 };
 
 constexpr const char* to_string(Status s) {
@@ -49,6 +51,7 @@ constexpr const char* to_string(Status s) {
     case Status::no_feasible_solution: return "no_feasible_solution";
     case Status::late_detection: return "late_detection";
     case Status::not_planned: return "not_planned";
+    case Status::no_link_capsules: return "no_link_capsules";
   }
   return "unknown";
 }

@@ -23,6 +23,9 @@
 #include <cmath>
 #include <limits>
 
+#include <utility>
+
+#include "sidestep/arm_bodies.hpp"
 #include "sidestep/kinematics.hpp"
 #include "sidestep/obstacles.hpp"
 #include "sidestep/sample_grid.hpp"
@@ -35,11 +38,15 @@ namespace sidestep {
 inline constexpr int kMaxActiveConstraints = 8;
 inline constexpr int kMaxPinned = 4;
 
-// Where a clearance constraint sits: a full-grid sample and the obstacle it keeps away from.
+// Where a clearance constraint sits: a full-grid sample, the obstacle it keeps away from and the
+// body that keeps away (ArmBodies: 0 the tool point, 1 + i capsule i).
 struct ConstraintSite {
   int sample = 0;
   int obstacle = 0;
-  bool operator==(const ConstraintSite& o) const { return sample == o.sample && obstacle == o.obstacle; }
+  int body = 0;
+  bool operator==(const ConstraintSite& o) const {
+    return sample == o.sample && obstacle == o.obstacle && body == o.body;
+  }
 };
 
 template <typename Scalar, int MaxJoints>
@@ -71,6 +78,7 @@ struct WindowCheck {
   Scalar min_clearance = Scalar(0);  // least clearance over the window's samples
   int worst_sample = -1;             // least-clearance sample
   int worst_obstacle = -1;           // and the obstacle closest there
+  int worst_body = 0;                // and the body
 };
 
 template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
@@ -83,11 +91,12 @@ class WindowProblem {
   // traj holds every window (w among them); points outside window w are read from it as they
   // are, so windows solved earlier are seen at their solution.
   void setup(const Robot<Scalar, MaxJoints>& robot,
-             const ObstacleSet<Scalar, MaxObstacles>& obstacles, const Traj& traj, int w,
-             int samples, int coarse_samples, Scalar clearance, Scalar margin, Scalar rho_max,
-             Scalar lambda) {
+             const ObstacleSet<Scalar, MaxObstacles>& obstacles,
+             const ArmBodies<Scalar, MaxJoints>& bodies, const Traj& traj, int w, int samples,
+             int coarse_samples, Scalar clearance, Scalar margin, Scalar rho_max, Scalar lambda) {
     robot_ = &robot;
     obstacles_ = &obstacles;
+    bodies_ = &bodies;
     traj_ = &traj;
     window_ = w;
     grid_ = SampleGrid<Scalar>{samples, traj.duration()};
@@ -129,10 +138,11 @@ class WindowProblem {
   const Vector& upper() const { return upper_; }
   const Vector& scale() const { return scale_; }
   Scalar target() const { return target_; }
+  const ArmBodies<Scalar, MaxJoints>& bodies() const { return *bodies_; }
 
   // Pins a full-grid sample as a permanent constraint (after a failed check). False when full.
-  bool pin(int k, int m) {
-    const ConstraintSite site{k, m};
+  bool pin(int k, int m, int body = 0) {
+    const ConstraintSite site{k, m, body};
     for (int i = 0; i < pinned_; ++i)
       if (pinned_site_[i] == site) return true;
     if (pinned_ >= kMaxPinned) return false;
@@ -157,26 +167,75 @@ class WindowProblem {
     for (int j = 0; j < q.size(); ++j) G->col(j) *= scale_[j] * b;
   }
 
+  // q at full-grid sample k for amplitudes rho: only window w moves it.
+  Vector configuration(int k, const Vector& rho) const {
+    const Scalar t = grid_.time(k);
+    return traj_->predesigned(t) + scale_.cwiseProduct(rho) * traj_->window_shape(window_, t);
+  }
+
+  // Body `body`'s distance to obstacle m at full-grid sample k for amplitudes rho, with
+  // d distance / d rho, and the body's closest point with d point / d rho (3 x n) when asked.
+  Scalar body_at(int k, int m, int body, const Vector& rho, Vector* gradient,
+                 Vec3<Scalar>* closest = nullptr,
+                 PositionJacobian<Scalar, MaxJoints>* closest_jacobian = nullptr) const {
+    if (body == 0) {
+      Vec3<Scalar> x;
+      PositionJacobian<Scalar, MaxJoints> G(3, joints());
+      const bool jac = gradient != nullptr || closest_jacobian != nullptr;
+      tip_at(k, rho, x, jac ? &G : nullptr);
+      if (closest) *closest = x;
+      if (closest_jacobian) *closest_jacobian = G;
+      if (!jac) return obstacles_->distance_to(m, x);
+      const ClearanceValue<Scalar> cv = obstacles_->distance_gradient(m, x);
+      if (gradient) *gradient = G.transpose() * cv.gradient;
+      return cv.distance;
+    }
+    const Scalar t = grid_.time(k);
+    const Scalar b = traj_->window_shape(window_, t);
+    const Vector q = traj_->predesigned(t) + scale_.cwiseProduct(rho) * b;
+    const int n = joints();
+    if (gradient == nullptr && closest == nullptr && closest_jacobian == nullptr) {
+      ArmPose<Scalar, MaxJoints> pose;
+      arm_pose(*robot_, q, pose);
+      return body_distance(*obstacles_, m, *bodies_, body, pose).distance;
+    }
+    Frames<Scalar, MaxJoints> f;
+    forward_kinematics(*robot_, q, f);
+    Vector gq;
+    const Scalar d = body_distance_gradient(*obstacles_, m, *bodies_, body, f, n, gq, closest,
+                                            closest_jacobian);
+    const Vector chain = scale_ * b;  // d q / d rho, joint by joint
+    if (gradient) *gradient = gq.cwiseProduct(chain);
+    if (closest_jacobian)
+      for (int j = 0; j < n; ++j) closest_jacobian->col(j) *= chain[j];
+    return d;
+  }
+
+  // The least clearance over every body and obstacle at full-grid sample k (the NLopt
+  // reference's constraint), with its gradient (that of the closest pair).
+  Scalar sample_clearance(int k, const Vector& rho, Vector* gradient) const {
+    ArmPose<Scalar, MaxJoints> pose;
+    arm_pose(*robot_, configuration(k, rho), pose);
+    const ArmClearance<Scalar> c = arm_clearance(*obstacles_, *bodies_, pose);
+    if (gradient && c.obstacle >= 0) body_at(k, c.obstacle, c.body, rho, gradient);
+    if (gradient && c.obstacle < 0) gradient->setZero(joints());
+    return c.distance;
+  }
+
   // The clearance constraint of the dip around full-grid sample k, as a smooth function of rho:
   // the vertex of the parabola through samples k-1, k, k+1 (the continuous-time minimum between
   // samples), with its exact gradient. The lowest sample of a dip jumps from sample to sample as
   // rho changes, so constraining one sample is only piecewise smooth and stalls an SQP; the
   // vertex moves smoothly, and it is never above the lowest of the three samples, so keeping it
   // at the target keeps every sample there too.
-  Scalar dip(int k, int m, const Vector& rho, Vector* gradient) const {
-    const int n = joints();
+  Scalar dip(int k, int m, int body, const Vector& rho, Vector* gradient) const {
     Scalar c[3];
     Vector g[3];
     int count = 0;
     for (int o = -1; o <= 1; ++o) {
       const int kk = k + o;
       if (kk < first_ || kk > last_) continue;
-      Vec3<Scalar> x;
-      PositionJacobian<Scalar, MaxJoints> G(3, n);
-      tip_at(kk, rho, x, gradient ? &G : nullptr);
-      const ClearanceValue<Scalar> cv = obstacles_->distance_gradient(m, x);
-      c[count] = cv.distance - target_;
-      if (gradient) g[count] = G.transpose() * cv.gradient;
+      c[count] = body_at(kk, m, body, rho, gradient ? &g[count] : nullptr) - target_;
       ++count;
     }
     if (count == 3) {
@@ -201,9 +260,9 @@ class WindowProblem {
     return c[best];
   }
 
-  Vector dip_gradient(int k, int m, const Vector& rho) const {
+  Vector dip_gradient(int k, int m, int body, const Vector& rho) const {
     Vector g;
-    dip(k, m, rho, &g);
+    dip(k, m, body, rho, &g);
     return g;
   }
 
@@ -220,33 +279,49 @@ class WindowProblem {
     PositionJacobian<Scalar, MaxJoints> prev_g = PositionJacobian<Scalar, MaxJoints>::Zero(3, n);
     PositionJacobian<Scalar, MaxJoints> g(3, n);
     Vec3<Scalar> x;
-    // Coarse distance history per obstacle for local-minimum detection: c[k-2], c[k-1]. Each
-    // obstacle has its own dips: where two obstacles' distances cross, the least of them has a
-    // kink that no smooth model follows, while each distance alone is smooth.
+    // Coarse distance history per (body, obstacle) pair for local-minimum detection: c[k-2],
+    // c[k-1] (pair b M + m). Each pair has its own dips: where two distances cross, the least of
+    // them has a kink that no smooth model follows, while each distance alone is smooth.
     const int m_count = obstacles_->size();
-    Scalar c_prev2[static_cast<std::size_t>(MaxObstacles)], c_prev[static_cast<std::size_t>(MaxObstacles)];
-    for (int m = 0; m < m_count; ++m) c_prev2[m] = c_prev[m] = std::numeric_limits<Scalar>::infinity();
+    const int b_count = bodies_->count();
+    const int pairs = m_count * b_count;
+    Scalar* c_prev2 = history_[0];
+    Scalar* c_prev = history_[1];
+    for (int i = 0; i < pairs; ++i) c_prev2[i] = c_prev[i] = std::numeric_limits<Scalar>::infinity();
     int k_prev = -1;
     Candidates cand;
+    ArmPose<Scalar, MaxJoints> pose;
     for (int i = 0; i < coarse_; ++i) {
       const int k = coarse_index(i);
-      tip_at(k, rho, x, &g);
+      if (bodies_->links()) {
+        pose_at(k, rho, pose, g);
+        x = pose.tip();
+      } else {
+        tip_at(k, rho, x, &g);
+      }
       accumulate_segment(x - prev_x, g - prev_g, length, e, with_curvature);
       prev_x = x;
       prev_g = g;
-      for (int m = 0; m < m_count; ++m) {
-        const Scalar c = obstacles_->distance_to(m, x) - target_;
-        if (k_prev >= 0 && c_prev[m] <= c && c_prev[m] <= c_prev2[m])
-          cand.add(k_prev, m, c_prev[m], c_prev2[m], c);
-        c_prev2[m] = c_prev[m];
-        c_prev[m] = c;
+      for (int b = 0; b < b_count; ++b) {
+        for (int m = 0; m < m_count; ++m) {
+          const int pr = b * m_count + m;
+          const Scalar c =
+              (b == 0 ? obstacles_->distance_to(m, x)
+                      : body_distance(*obstacles_, m, *bodies_, b, pose).distance) -
+              target_;
+          if (k_prev >= 0 && c_prev[pr] <= c && c_prev[pr] <= c_prev2[pr])
+            cand.add(k_prev, m, b, c_prev[pr], c_prev2[pr], c);
+          c_prev2[pr] = c_prev[pr];
+          c_prev[pr] = c;
+        }
       }
       k_prev = k;
     }
     // The last coarse sample is a candidate when clearance still falls towards the window end.
-    for (int m = 0; m < m_count && k_prev >= 0; ++m)
-      if (c_prev[m] <= c_prev2[m])
-        cand.add(k_prev, m, c_prev[m], c_prev2[m], std::numeric_limits<Scalar>::infinity());
+    for (int pr = 0; pr < pairs && k_prev >= 0; ++pr)
+      if (c_prev[pr] <= c_prev2[pr])
+        cand.add(k_prev, pr % m_count, pr / m_count, c_prev[pr], c_prev2[pr],
+                 std::numeric_limits<Scalar>::infinity());
     accumulate_segment(after_ - prev_x, -prev_g, length, e, with_curvature);
     e.objective = length - base_length_;
     const Vector amp = scale_.cwiseProduct(rho);
@@ -257,9 +332,9 @@ class WindowProblem {
     e.curvature.diagonal() += Scalar(2) * lambda_ * scale_.cwiseProduct(scale_);
     // Refine every candidate minimum on the full grid, then add the pinned samples.
     for (int i = 0; i < cand.count; ++i)
-      add_constraint(refine(cand.item[i]), cand.item[i].site.obstacle, rho, e);
+      add_constraint(refine(cand.item[i]), cand.item[i].site.obstacle, cand.item[i].site.body, rho, e);
     for (int i = 0; i < pinned_; ++i)
-      add_constraint(pinned_site_[i].sample, pinned_site_[i].obstacle, rho, e);
+      add_constraint(pinned_site_[i].sample, pinned_site_[i].obstacle, pinned_site_[i].body, rho, e);
   }
 
   // Full-grid check of window w at rho: clearance >= a at every sample (joint limits hold by the
@@ -268,12 +343,13 @@ class WindowProblem {
     WindowCheck<Scalar> out;
     out.min_clearance = std::numeric_limits<Scalar>::infinity();
     out.length = polyline(rho, last_ - first_ + 1, [this](int i) { return first_ + i; },
-                          [this, &out](int k, const Vec3<Scalar>& x) {
-                            const ClearanceValue<Scalar> c = obstacles_->clearance_gradient(x);
+                          [this, &out](int k, const ArmPose<Scalar, MaxJoints>& pose) {
+                            const ArmClearance<Scalar> c = arm_clearance(*obstacles_, *bodies_, pose);
                             if (c.distance < out.min_clearance) {
                               out.min_clearance = c.distance;
                               out.worst_sample = k;
                               out.worst_obstacle = c.obstacle;
+                              out.worst_body = c.body;
                             }
                           });
     out.feasible = !(out.min_clearance < clearance_) && within_box(rho);
@@ -299,7 +375,7 @@ class WindowProblem {
   struct Candidates {
     int count = 0;
     Candidate item[kMaxActiveConstraints - kMaxPinned];
-    void add(int k, int m, Scalar ck, Scalar cl, Scalar cr) {
+    void add(int k, int m, int b, Scalar ck, Scalar cl, Scalar cr) {
       int slot = count;
       if (count == kMaxActiveConstraints - kMaxPinned) {  // full: replace the shallowest
         slot = 0;
@@ -309,7 +385,7 @@ class WindowProblem {
       } else {
         ++count;
       }
-      item[slot] = Candidate{ConstraintSite{k, m}, ck, cl, cr};
+      item[slot] = Candidate{ConstraintSite{k, m, b}, ck, cl, cr};
     }
   };
 
@@ -357,24 +433,32 @@ class WindowProblem {
     return centre < first_ ? first_ : (centre > last_ ? last_ : centre);
   }
 
-  // Obstacle m's distance at full-grid sample k (tip only).
-  Scalar distance_at(int k, int m, const Vector& rho) const {
-    Vec3<Scalar> x;
-    tip_at(k, rho, x, nullptr);
-    return obstacles_->distance_to(m, x);
+  // Body b's distance to obstacle m at full-grid sample k.
+  Scalar distance_at(int k, int m, int b, const Vector& rho) const {
+    return body_at(k, m, b, rho, nullptr);
+  }
+
+  // The pose at full-grid sample k and d tip / d rho (3 x n), in one walk along the chain.
+  void pose_at(int k, const Vector& rho, ArmPose<Scalar, MaxJoints>& pose,
+               PositionJacobian<Scalar, MaxJoints>& G) const {
+    const Scalar t = grid_.time(k);
+    const Scalar b = traj_->window_shape(window_, t);
+    const Vector q = traj_->predesigned(t) + scale_.cwiseProduct(rho) * b;
+    arm_pose_jacobian(*robot_, q, pose, G);
+    for (int j = 0; j < q.size(); ++j) G.col(j) *= scale_[j] * b;
   }
 
   // The full-grid local minimum of obstacle m's distance next to sample k: the coarse vertex
   // aims within a few samples of it, and the dip model (three neighbouring samples) only
   // follows the minimum when it brackets it. Walks downhill, at most about one coarse spacing.
-  int settle(int k, int m, const Vector& rho) const {
+  int settle(int k, int m, int b, const Vector& rho) const {
     if (full_grid()) return k;
-    Scalar ck = distance_at(k, m, rho);
+    Scalar ck = distance_at(k, m, b, rho);
     int dir = 0;
     Scalar cn = Scalar(0);
-    if (k < last_ && (cn = distance_at(k + 1, m, rho)) < ck) {
+    if (k < last_ && (cn = distance_at(k + 1, m, b, rho)) < ck) {
       dir = 1;
-    } else if (k > first_ && (cn = distance_at(k - 1, m, rho)) < ck) {
+    } else if (k > first_ && (cn = distance_at(k - 1, m, b, rho)) < ck) {
       dir = -1;
     }
     const int limit = static_cast<int>(spacing_) + 1;
@@ -383,43 +467,50 @@ class WindowProblem {
       ck = cn;
       const int next = k + dir;
       if (next < first_ || next > last_) break;
-      cn = distance_at(next, m, rho);
+      cn = distance_at(next, m, b, rho);
       if (!(cn < ck)) break;
     }
     return k;
   }
 
-  void add_constraint(int k, int m, const Vector& rho, Evaluation& e) const {
-    const ConstraintSite site{settle(k, m, rho), m};
+  void add_constraint(int k, int m, int b, const Vector& rho, Evaluation& e) const {
+    const ConstraintSite site{settle(k, m, b, rho), m, b};
     for (int i = 0; i < e.constraints; ++i)
       if (e.site[i] == site) return;
     if (e.constraints >= kMaxActiveConstraints) return;
     const int i = e.constraints++;
     e.site[i] = site;
-    e.value[i] = dip(site.sample, m, rho, &e.constraint_gradient[i]);
+    e.value[i] = dip(site.sample, m, b, rho, &e.constraint_gradient[i]);
   }
 
   // The window's tip polyline at rho: from the fixed point before the window through samples
-  // index(0) .. index(count - 1) to the fixed point after it. Returns its length; visit(k, x)
-  // sees each sample's point. (evaluate() walks the coarse samples itself: it needs the
-  // Jacobians too.)
+  // index(0) .. index(count - 1) to the fixed point after it. Returns its length; visit(k, pose)
+  // sees each sample's pose (the tip alone is filled without link collisions). (evaluate()
+  // walks the coarse samples itself: it needs the Jacobians too.)
   template <typename Index, typename Visit>
   Scalar polyline(const Vector& rho, int count, Index index, Visit visit) const {
     Scalar length = Scalar(0);
-    Vec3<Scalar> prev = before_, x;
+    Vec3<Scalar> prev = before_;
+    ArmPose<Scalar, MaxJoints> pose;
+    pose.joints = joints();
     for (int i = 0; i < count; ++i) {
       const int k = index(i);
-      tip_at(k, rho, x, nullptr);
+      if (bodies_->links()) {
+        arm_pose(*robot_, configuration(k, rho), pose);
+      } else {
+        tip_at(k, rho, pose.point[pose.joints + 1], nullptr);
+      }
+      const Vec3<Scalar>& x = pose.tip();
       length += (x - prev).norm();
       prev = x;
-      visit(k, x);
+      visit(k, std::as_const(pose));
     }
     return length + (after_ - prev).norm();
   }
 
   Scalar coarse_length(const Vector& rho) const {
     return polyline(rho, coarse_, [this](int i) { return coarse_index(i); },
-                    [](int, const Vec3<Scalar>&) {});
+                    [](int, const ArmPose<Scalar, MaxJoints>&) {});
   }
 
   // The exact box from |rho| <= rho_max and the joint limits at every window sample.
@@ -478,6 +569,7 @@ class WindowProblem {
 
   const Robot<Scalar, MaxJoints>* robot_ = nullptr;
   const ObstacleSet<Scalar, MaxObstacles>* obstacles_ = nullptr;
+  const ArmBodies<Scalar, MaxJoints>* bodies_ = nullptr;
   const Traj* traj_ = nullptr;
   int window_ = 0;
   SampleGrid<Scalar> grid_;
@@ -490,6 +582,9 @@ class WindowProblem {
   Vec3<Scalar> before_ = Vec3<Scalar>::Zero(), after_ = Vec3<Scalar>::Zero();
   int pinned_ = 0;
   ConstraintSite pinned_site_[kMaxPinned];
+  // evaluate()'s distance history per (body, obstacle) pair: here, not on its stack.
+  static constexpr int kMaxPairs = MaxObstacles * ArmBodies<Scalar, MaxJoints>::kMaxBodies;
+  mutable Scalar history_[2][static_cast<std::size_t>(kMaxPairs)] = {};
 };
 
 }  // namespace sidestep

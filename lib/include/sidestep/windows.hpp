@@ -1,7 +1,7 @@
 // Window placement (docs/algorithm.md section 7).
 //
-// The pre-designed tip path is scanned on the N-sample grid; each maximal run of samples with
-// clearance < a is a hazard interval [t_s, t_e] with its least-clearance sample t_c.
+// The pre-designed motion is scanned on the N-sample grid; each maximal run of samples with
+// clearance < a (the tip's, and with link collisions every capsule's) is a hazard interval [t_s, t_e] with its least-clearance sample t_c.
 //   centred (default): duration max(T_w, 1.2 (t_e - t_s)), centred on t_c, shifted (not shrunk)
 //                      into [0, T]; [0, T] if longer than T.
 //   on_entry (paper):  starts at t_s and lasts T_w (shifted back inside [0, T] if needed).
@@ -137,6 +137,7 @@ void place_for_hazard(const SampleGrid<Scalar>& grid, const HazardInterval<Scala
 template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
 void place_windows(const Robot<Scalar, MaxJoints>& robot,
                    const ObstacleSet<Scalar, MaxObstacles>& obstacles,
+                   const ArmBodies<Scalar, MaxJoints>& bodies,
                    const Trajectory<Scalar, MaxJoints, MaxWindows>& traj,
                    const PlannerSettings<Scalar>& s, Scalar earliest, Scalar min_start,
                    WindowPlacement<Scalar, MaxWindows>& out) {
@@ -148,8 +149,8 @@ void place_windows(const Robot<Scalar, MaxJoints>& robot,
   const Scalar a = s.clearance;
   out.min_clearance = std::numeric_limits<Scalar>::infinity();
   out.certified_clearance = std::numeric_limits<Scalar>::infinity();
-  const TrajectoryCertifier<Scalar, MaxJoints, MaxWindows, MaxObstacles> certifier(robot, obstacles,
-                                                                                 traj, a);
+  const TrajectoryCertifier<Scalar, MaxJoints, MaxWindows, MaxObstacles> certifier(
+      robot, obstacles, bodies, traj, a);
   HazardInterval<Scalar> h;
   bool in_hazard = false;
   Scalar hazard_min = Scalar(0);
@@ -162,7 +163,7 @@ void place_windows(const Robot<Scalar, MaxJoints>& robot,
     blocks.min_clearance[b] = blocks.certified_clearance[b] = std::numeric_limits<Scalar>::infinity();
     blocks.within_limits[b] = true;
   }
-  scan_grid(robot, obstacles, traj, certifier, grid, 0, grid.samples, [&](const GridPoint<Scalar>& p) {
+  scan_grid(robot, obstacles, bodies, traj, certifier, grid, 0, grid.samples, [&](const GridPoint<Scalar>& p) {
     const int k = p.k;
     const int b = k / blocks.size;
     blocks.within_limits[b] = blocks.within_limits[b] && p.within_limits;

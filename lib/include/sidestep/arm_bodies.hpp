@@ -1,0 +1,209 @@
+// The parts of the arm that keep clearance (docs/algorithm.md section 5): the tool point always,
+// and with link collisions every link capsule.
+//
+// Body 0 is the tool point. Body 1 + i is capsule i: the segment between two points of the arm's
+// pose (frame origins, or the tool point) swept by a ball of the link's radius. Joint j's capsule
+// (DhJoint::link_radius >= 0) runs from frame j+1's origin to frame j+2's, the last joint's to the
+// tool point (frames counted as in Frames: origin[0] is the base, origin[i] the frame after joint
+// i-1 in 0-based joints); the base link below frame 1 is never checked.
+//
+// Every body's clearance is compared with the one clearance a: a capsule's radius is inflated by
+// link_clearance - a, so "capsule clearance >= link_clearance" reads "inflated clearance >= a",
+// and the constraints, the scan and the certificate treat all bodies alike.
+//
+// Gradients with respect to q: a point f of the pose moves with joint i (when i < f) at
+// z_i x (p_f - p_i); a capsule's distance has the gradients grad_a and grad_b with respect to its
+// two ends (segment_distance.hpp, by the envelope theorem), so
+//     d distance / d q_i = grad_a . (z_i x (A - p_i)) + grad_b . (z_i x (B - p_i)).
+#pragma once
+
+#include <limits>
+
+#include "sidestep/kinematics.hpp"
+#include "sidestep/segment_distance.hpp"
+
+namespace sidestep {
+
+// The points of one configuration the bodies are made of: the frame origins 0 .. n and the tool
+// point (index n + 1).
+template <typename Scalar, int MaxJoints>
+struct ArmPose {
+  static constexpr int kPoints = MaxJoints + 2;
+  Vec3<Scalar> point[static_cast<std::size_t>(kPoints)];
+  int joints = 0;
+  const Vec3<Scalar>& tip() const { return point[joints + 1]; }
+};
+
+template <typename Scalar, int MaxJoints>
+void arm_pose(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scalar, MaxJoints>& q,
+              ArmPose<Scalar, MaxJoints>& out) {
+  const int n = robot.joints();
+  out.joints = n;
+  out.point[0].setZero();
+  Mat3<Scalar> R;
+  out.point[n + 1] = detail::walk_chain(
+      robot, q, R,
+      [&out](int i, const Vec3<Scalar>&, const Vec3<Scalar>&, const Vec3<Scalar>& origin) {
+        out.point[i + 1] = origin;
+      });
+}
+
+// The pose and the tip's 3 x n position Jacobian, in one walk along the chain.
+template <typename Scalar, int MaxJoints>
+void arm_pose_jacobian(const Robot<Scalar, MaxJoints>& robot,
+                       const JointVector<Scalar, MaxJoints>& q, ArmPose<Scalar, MaxJoints>& out,
+                       PositionJacobian<Scalar, MaxJoints>& J) {
+  const int n = robot.joints();
+  Vec3<Scalar> axis[static_cast<std::size_t>(MaxJoints)];
+  Vec3<Scalar> on_axis[static_cast<std::size_t>(MaxJoints)];
+  out.joints = n;
+  out.point[0].setZero();
+  Mat3<Scalar> R;
+  const Vec3<Scalar> tip = detail::walk_chain(
+      robot, q, R,
+      [&](int i, const Vec3<Scalar>& z, const Vec3<Scalar>& p, const Vec3<Scalar>& origin) {
+        axis[i] = z;
+        on_axis[i] = p;
+        out.point[i + 1] = origin;
+      });
+  out.point[n + 1] = tip;
+  J.resize(3, n);
+  for (int i = 0; i < n; ++i) J.col(i) = axis[i].cross(tip - on_axis[i]);
+}
+
+// Pose point f of a full FK result (the same numbering as ArmPose).
+template <typename Scalar, int MaxJoints>
+const Vec3<Scalar>& frame_point(const Frames<Scalar, MaxJoints>& f, int joints, int index) {
+  return index <= joints ? f.origin[index] : f.tip;
+}
+
+// The distance of a body to one obstacle and where it is closest: the tool point itself, or the
+// capsule's axis point A + s (B - A).
+template <typename Scalar>
+struct BodyDistance {
+  Scalar distance = Scalar(0);  // signed, less the (inflated) radius
+  Scalar s = Scalar(0);         // along the capsule's axis; 0 for the tool point
+};
+
+template <typename Scalar, int MaxJoints>
+class ArmBodies {
+ public:
+  static constexpr int kMaxBodies = MaxJoints + 1;
+
+  struct Capsule {
+    int from = 0, to = 0;      // pose points of the axis' ends
+    int joint = 0;             // the joint whose link it is
+    Scalar radius = Scalar(0); // inflated: link_radius + link_clearance - clearance
+  };
+
+  // The tool point only, or with link_collisions every capsule the robot has (no_link_capsules
+  // when it has none: a check asked for must not be a silent no-op).
+  Status configure(const Robot<Scalar, MaxJoints>& robot, bool link_collisions,
+                   Scalar clearance, Scalar link_clearance) {
+    capsules_ = 0;
+    inflation_ = Scalar(0);
+    if (!link_collisions) return Status::ok;
+    if (!std::isfinite(link_clearance) || link_clearance < Scalar(0)) return Status::invalid_value;
+    const int n = robot.joints();
+    for (int j = 0; j < n; ++j) {
+      if (!robot.has_capsule(j)) continue;
+      Capsule& c = capsule_[capsules_++];
+      c.from = j + 1;
+      c.to = j + 2;  // n + 1 for the last joint: the tool point
+      c.joint = j;
+      c.radius = robot.joint(j).link_radius + link_clearance - clearance;
+    }
+    if (capsules_ == 0) return Status::no_link_capsules;
+    inflation_ = link_clearance - clearance;
+    return Status::ok;
+  }
+
+  int count() const { return 1 + capsules_; }  // bodies: the tool point and the capsules
+  int capsules() const { return capsules_; }
+  bool links() const { return capsules_ > 0; }
+  const Capsule& capsule(int i) const { return capsule_[i]; }
+  // What a capsule's clearance, as the bodies compute it, lacks of the physical one.
+  Scalar inflation() const { return inflation_; }
+  // Body b's clearance as the user reads it: the capsule's from its physical radius.
+  Scalar physical(int b, Scalar clearance) const { return b == 0 ? clearance : clearance + inflation_; }
+  // Body b's (inflated) radius: 0 for the tool point.
+  Scalar radius(int b) const { return b == 0 ? Scalar(0) : capsule_[b - 1].radius; }
+  // The joint a capsule body belongs to (-1 for the tool point).
+  int joint_of(int b) const { return b == 0 ? -1 : capsule_[b - 1].joint; }
+
+ private:
+  Capsule capsule_[static_cast<std::size_t>(MaxJoints)];
+  int capsules_ = 0;
+  Scalar inflation_ = Scalar(0);
+};
+
+// Body b's distance to obstacle m at pose p.
+template <typename Scalar, int MaxJoints, int MaxObstacles>
+BodyDistance<Scalar> body_distance(const ObstacleSet<Scalar, MaxObstacles>& obstacles, int m,
+                                   const ArmBodies<Scalar, MaxJoints>& bodies, int b,
+                                   const ArmPose<Scalar, MaxJoints>& p) {
+  if (b == 0) return {obstacles.distance_to(m, p.tip()), Scalar(0)};
+  const typename ArmBodies<Scalar, MaxJoints>::Capsule& c = bodies.capsule(b - 1);
+  const SegmentDistance<Scalar> d = segment_distance(obstacles, m, p.point[c.from], p.point[c.to]);
+  return {d.distance - c.radius, d.s};
+}
+
+// The least clearance over every body and obstacle at pose p, and which pair it is.
+template <typename Scalar>
+struct ArmClearance {
+  Scalar distance = std::numeric_limits<Scalar>::infinity();
+  int body = 0;
+  int obstacle = -1;
+};
+
+template <typename Scalar, int MaxJoints, int MaxObstacles>
+ArmClearance<Scalar> arm_clearance(const ObstacleSet<Scalar, MaxObstacles>& obstacles,
+                                   const ArmBodies<Scalar, MaxJoints>& bodies,
+                                   const ArmPose<Scalar, MaxJoints>& p) {
+  ArmClearance<Scalar> out;
+  for (int b = 0; b < bodies.count(); ++b)
+    for (int m = 0; m < obstacles.size(); ++m) {
+      const Scalar d = body_distance(obstacles, m, bodies, b, p).distance;
+      if (d < out.distance) out = {d, b, m};
+    }
+  return out;
+}
+
+// Body b's distance to obstacle m at the configuration of frames f, with its gradient with
+// respect to q (n entries) and the body's closest point with d point / d q (3 x n).
+template <typename Scalar, int MaxJoints, int MaxObstacles>
+Scalar body_distance_gradient(const ObstacleSet<Scalar, MaxObstacles>& obstacles, int m,
+                              const ArmBodies<Scalar, MaxJoints>& bodies, int b,
+                              const Frames<Scalar, MaxJoints>& f, int joints,
+                              JointVector<Scalar, MaxJoints>& gradient,
+                              Vec3<Scalar>* closest = nullptr,
+                              PositionJacobian<Scalar, MaxJoints>* closest_jacobian = nullptr) {
+  const int n = joints;
+  gradient.resize(n);
+  if (closest_jacobian) closest_jacobian->resize(3, n);
+  if (b == 0) {
+    const ClearanceValue<Scalar> c = obstacles.distance_gradient(m, f.tip);
+    for (int i = 0; i < n; ++i) {
+      const Vec3<Scalar> col = f.axis[i].cross(f.tip - f.axis_point[i]);
+      gradient[i] = c.gradient.dot(col);
+      if (closest_jacobian) closest_jacobian->col(i) = col;
+    }
+    if (closest) *closest = f.tip;
+    return c.distance;
+  }
+  const typename ArmBodies<Scalar, MaxJoints>::Capsule& c = bodies.capsule(b - 1);
+  const Vec3<Scalar>& A = frame_point(f, n, c.from);
+  const Vec3<Scalar>& B = frame_point(f, n, c.to);
+  const SegmentDistance<Scalar> d = segment_distance(obstacles, m, A, B);
+  for (int i = 0; i < n; ++i) {
+    // Joint i moves pose point index only when i < index (the points before it are upstream).
+    const Vec3<Scalar> ca = i < c.from ? f.axis[i].cross(A - f.axis_point[i]) : Vec3<Scalar>::Zero();
+    const Vec3<Scalar> cb = i < c.to ? f.axis[i].cross(B - f.axis_point[i]) : Vec3<Scalar>::Zero();
+    gradient[i] = d.grad_a.dot(ca) + d.grad_b.dot(cb);
+    if (closest_jacobian) closest_jacobian->col(i) = (Scalar(1) - d.s) * ca + d.s * cb;
+  }
+  if (closest) *closest = A + d.s * (B - A);
+  return d.distance - c.radius;
+}
+
+}  // namespace sidestep
