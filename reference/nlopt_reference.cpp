@@ -123,6 +123,18 @@ void WindowNlp::constraint_values(double* result, const double* x, double* grad)
   update(x, grad != nullptr);
   const std::size_t nf = free_.size();
   const ObstacleSet<double, kMaxObstacles>& obstacles = planner_->obstacles();
+  if (problem_.bodies().links()) {
+    // Whole arm: the least clearance over every body and obstacle at each sample.
+    const VectorD rho = expand(x);
+    for (int k = first_; k <= last_; ++k) {
+      const std::size_t i = static_cast<std::size_t>(k - first_);
+      VectorD dc;
+      result[i] = target_ - problem_.sample_clearance(k, rho, grad ? &dc : nullptr);
+      if (grad != nullptr)
+        for (std::size_t v = 0; v < nf; ++v) grad[i * nf + v] = -dc[free_[v]];
+    }
+    return;
+  }
   for (int k = first_; k <= last_; ++k) {
     const std::size_t i = static_cast<std::size_t>(k - first_);
     if (grad == nullptr) {

@@ -7,7 +7,8 @@
 //   bounds      p.lower() <= rho <= p.upper()  (|rho| <= rho_max and the joint limits, exact)
 //   objective   sum over the full-grid segments from sample first-1 to last+1 of |x_k - x_{k-1}|
 //               + joint_motion_weight * sum_j (scale_j rho_j)^2
-//   constraints a + margin - clearance(x_k) <= 0 at every window sample (one vector constraint)
+//   constraints a + margin - clearance(x_k) <= 0 at every window sample (one vector constraint;
+//               with link collisions the least over every body: ArmBodies)
 // Whatever NLopt reports, the answer is re-checked with p.verify() on the full grid.
 //
 // Host code: it allocates and NLopt may throw; exceptions are caught and reported as a failed

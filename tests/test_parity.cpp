@@ -172,18 +172,38 @@ constexpr int kRandomStarts = 8;
 // exact length / bounding-sphere length.
 Ratios g_exact_over_bounding;
 
+// What a suite's scenarios hold.
+enum class Suite { spheres, ellipsoids, whole_arm };
+
+// The robot with a capsule of radius r on every link (whole-arm scenarios).
+RobotD with_link_radius(const RobotD& robot, double r) {
+  DhJoint<double> t[J];
+  for (int i = 0; i < robot.joints(); ++i) {
+    t[i] = robot.joint(i);
+    t[i].link_radius = r;
+  }
+  RobotD out;
+  EXPECT_EQ(out.configure(robot.convention(), t, robot.joints(), robot.tool()), Status::ok);
+  return out;
+}
+
 // Seeded scenarios on one robot: random start and goal inside the limits (0.1 rad margin),
 // T = 15 s, one sphere near the pre-designed tip path at a random time in [5, 10] s; with
-// `ellipsoids`, an ellipsoid there instead (semi-axes 2-8, 1-5 and 1-3 cm, a random
-// orientation), planned with the exact model.
-Distribution run_robot(const char* name, const RobotD& robot, std::uint32_t seed,
-                       bool ellipsoids = false, int wanted = scenarios_per_robot()) {
+// Suite::ellipsoids, an ellipsoid there instead (semi-axes 2-8, 1-5 and 1-3 cm, a random
+// orientation), planned with the exact model; with Suite::whole_arm, every link a capsule of
+// 4 cm and link collisions on, the sphere beside a random link of at least 10 cm (the tip's
+// path on every fourth scenario), so most scenarios are link collisions.
+Distribution run_robot(const char* name, const RobotD& arm, std::uint32_t seed,
+                       Suite suite = Suite::spheres, int wanted = scenarios_per_robot()) {
   Distribution d;
   d.name = name;
   Rng rng(seed);
+  const bool ellipsoids = suite == Suite::ellipsoids;
+  const RobotD robot = suite == Suite::whole_arm ? with_link_radius(arm, 0.04) : arm;
   const int n = robot.joints();
   PlannerSettings<double> settings{};
   if (ellipsoids) settings.ellipsoid_model = EllipsoidModel::exact;
+  settings.link_collisions = suite == Suite::whole_arm;
   const double a = settings.clearance;
   int nlopt_evaluations = 0, attempts = 0, planned = 0;
   reference::NloptOptions random_options;
@@ -200,8 +220,20 @@ Distribution run_robot(const char* name, const RobotD& robot, std::uint32_t seed
     TrajD pre;
     EXPECT_EQ(pre.configure(start, goal, 15.0), Status::ok);
     const double tc = rng.uniform(5.0, 10.0);
-    const Vec3<double> x = tip_position(robot, pre.position(tc));
+    Vec3<double> x = tip_position(robot, pre.position(tc));
     const double r = rng.uniform(0.02, 0.06);
+    double lift = 0.0;  // how far outside the body the obstacle's centre sits at least
+    if (suite == Suite::whole_arm && attempts % 4 != 0) {
+      ArmPose<double, J> pose;
+      arm_pose(robot, pre.position(tc), pose);
+      const int j = rng.integer(0, n - 1);
+      const Vec3<double> A = pose.point[j + 1], B = pose.point[j + 2];
+      if ((B - A).norm() < 0.1) continue;
+      x = A + rng.uniform(0.2, 0.8) * (B - A);
+      // Off the axis: outside the capsule (4 cm), inside its shell.
+      lift = 0.04 + r;
+      x += (B - A).normalized().unitOrthogonal() * lift;
+    }
     const Vec3<double> centre = x + rng.vec3(-1, 1).normalized() * rng.uniform(0.0, 0.5 * a);
     Obstacle<double> obstacle = Obstacle<double>::sphere(centre, r);
     if (ellipsoids) {
@@ -271,6 +303,13 @@ Distribution run_robot(const char* name, const RobotD& robot, std::uint32_t seed
                     any.result.c_str(), any.path_length);
       } else {
         ++d.both_failed;
+        if (std::getenv("SIDESTEP_PARITY_DEBUG"))
+          std::printf("    %s: both infeasible; windows %d (first %.2f s + %.2f s), predesigned %.4f, library %.4f, NLopt %.4f\n",
+                      id.c_str(), planner->trajectory().window_count(),
+                      planner->trajectory().window_count() ? planner->trajectory().window(0).start : 0.0,
+                      planner->trajectory().window_count() ? planner->trajectory().window(0).duration : 0.0,
+                      planner->statistics().predesigned_min_clearance, planner->statistics().min_clearance,
+                      any.min_clearance);
       }
     }
   }
@@ -283,13 +322,13 @@ Distribution run_robot(const char* name, const RobotD& robot, std::uint32_t seed
 }
 
 // The three presets in turn (seeds base + 1, 2, 3), each printed, and their sum (printed).
-Distribution run_presets(std::uint32_t base, bool ellipsoids, int wanted) {
+Distribution run_presets(std::uint32_t base, Suite suite, int wanted) {
   Distribution all;
   all.name = "overall";
   const Distribution per_robot[3] = {
-      run_robot("melfa_rv1a", melfa_rv1a<double, J>(), base + 1, ellipsoids, wanted),
-      run_robot("panda", panda<double, J>(), base + 2, ellipsoids, wanted),
-      run_robot("ur5e", ur5e<double, J>(), base + 3, ellipsoids, wanted)};
+      run_robot("melfa_rv1a", melfa_rv1a<double, J>(), base + 1, suite, wanted),
+      run_robot("panda", panda<double, J>(), base + 2, suite, wanted),
+      run_robot("ur5e", ur5e<double, J>(), base + 3, suite, wanted)};
   for (const Distribution& d : per_robot) {
     d.print();
     all.add(d);
@@ -396,7 +435,7 @@ TEST(Parity, ExactEllipsoidScenariosMatchNlopt) {
   const int wanted = (scenarios_per_robot() + 2) / 3;
   std::printf("parity on exact ellipsoids, %d scenarios per robot\n", wanted);
   g_exact_over_bounding.values.clear();
-  const Distribution all = run_presets(9100, true, wanted);
+  const Distribution all = run_presets(9100, Suite::ellipsoids, wanted);
   const Ratios& e = g_exact_over_bounding;
   std::printf("  exact / bounding-sphere path length (both ok, n %zu): median %.4f, p95 %.4f, "
               "max %.4f, min %.4f\n",
@@ -418,13 +457,27 @@ TEST(Parity, RandomScenariosMatchNlopt) {
 #endif
   std::printf("parity: library length / NLopt LD_SLSQP length (best of rho = 0 and the library's "
               "rho), %d scenarios per robot\n", scenarios_per_robot());
-  const Distribution all = run_presets(8100, false, scenarios_per_robot());
+  const Distribution all = run_presets(8100, Suite::spheres, scenarios_per_robot());
   ASSERT_FALSE(all.parity.values.empty());
   EXPECT_GE(all.parity.within(kParityRatio), kParityFraction)
       << "fewer than " << 100 * kParityFraction << " % of the scenarios within " << kParityRatio;
   EXPECT_LE(all.parity.max(), kWorstRatio);
   EXPECT_LE(all.library_only_failure_fraction(), kMaxLibraryOnlyFailures)
       << all.library_only_failures << " scenarios where NLopt is feasible and the library is not";
+}
+
+TEST(Parity, WholeArmScenariosMatchNlopt) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "sanitizer build: the NLopt comparison runs in the normal build";
+#endif
+  // A third of the sphere suite's count per robot: at least 100 scenarios in all.
+  const int wanted = (scenarios_per_robot() + 2) / 3;
+  std::printf("parity on whole-arm scenarios (4 cm capsules), %d scenarios per robot\n", wanted);
+  const Distribution all = run_presets(9300, Suite::whole_arm, wanted);
+  ASSERT_FALSE(all.parity.values.empty());
+  EXPECT_GE(all.parity.within(kParityRatio), kParityFraction);
+  EXPECT_LE(all.parity.max(), kWorstRatio);
+  EXPECT_LE(all.library_only_failure_fraction(), kMaxLibraryOnlyFailures);
 }
 
 }  // namespace

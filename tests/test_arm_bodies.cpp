@@ -1,0 +1,362 @@
+// Whole-arm clearance (arm_bodies.hpp): the capsules sit where the frames are, their distances
+// agree with dense sampling of their axes, every analytic gradient agrees with central
+// differences, the certificate holds for capsules, and the planner keeps every capsule clear
+// where a tip-only plan would not (a link-only collision), on a grid 50 times finer than its own.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "test_support.hpp"
+
+namespace sidestep::test {
+namespace {
+
+using Bodies = ArmBodies<double, J>;
+using Pose = ArmPose<double, J>;
+using Set = ObstacleSet<double, O>;
+using PlannerD = Planner<double>;
+
+// The same robot with a radius on every joint's link (or on those `which` selects).
+RobotD with_radii(const RobotD& robot, double radius, unsigned which = ~0u) {
+  DhJoint<double> t[J];
+  for (int i = 0; i < robot.joints(); ++i) {
+    t[i] = robot.joint(i);
+    t[i].link_radius = (which >> i) & 1u ? radius : -1.0;
+  }
+  RobotD out;
+  EXPECT_EQ(out.configure(robot.convention(), t, robot.joints(), robot.tool()), Status::ok);
+  return out;
+}
+
+RobotD preset(int i) {
+  switch (i % 3) {
+    case 0: return melfa_rv1a<double, J>();
+    case 1: return panda<double, J>();
+    default: return ur5e<double, J>();
+  }
+}
+
+Set random_obstacle(Rng& rng, const Vec3<double>& near, bool ellipsoid) {
+  Set set;
+  const Vec3<double> c = near + rng.vec3(-1, 1).normalized() * rng.uniform(0.0, 0.15);
+  if (ellipsoid) {
+    EXPECT_EQ(set.set_model(EllipsoidModel::exact), Status::ok);
+    EXPECT_EQ(set.add(Obstacle<double>::ellipsoid(
+                  c, Vec3<double>(rng.uniform(0.03, 0.12), rng.uniform(0.02, 0.08), rng.uniform(0.01, 0.05)),
+                  rng.vec3(-3, 3))),
+              Status::ok);
+  } else {
+    EXPECT_EQ(set.add(Obstacle<double>::sphere(c, rng.uniform(0.02, 0.1))), Status::ok);
+  }
+  return set;
+}
+
+// Least distance over the capsule's axis by dense sampling (the independent fact).
+double dense_capsule(const Set& set, const Vec3<double>& a, const Vec3<double>& b, double radius) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= 4000; ++i) best = std::min(best, set.distance_to(0, a + (b - a) * (i / 4000.0)));
+  return best - radius;
+}
+
+TEST(ArmBodies, CapsulesRunBetweenTheFramesTheFormatNames) {
+  const RobotD robot = with_radii(melfa_rv1a<double, J>(), 0.05, 0b101001u);  // joints 0, 3, 5
+  Bodies bodies;
+  ASSERT_EQ(bodies.configure(robot, true, 0.1, 0.12), Status::ok);
+  ASSERT_EQ(bodies.capsules(), 3);
+  EXPECT_EQ(bodies.count(), 4);
+  // Joint j's capsule from frame j+1's origin to frame j+2's; the last ends at the tool point.
+  EXPECT_EQ(bodies.capsule(0).from, 1);
+  EXPECT_EQ(bodies.capsule(0).to, 2);
+  EXPECT_EQ(bodies.capsule(1).joint, 3);
+  EXPECT_EQ(bodies.capsule(2).from, 6);
+  EXPECT_EQ(bodies.capsule(2).to, 7);  // n + 1: the tool point
+  // The radius is inflated by link_clearance - clearance, so every body compares with a.
+  EXPECT_DOUBLE_EQ(bodies.capsule(0).radius, 0.05 + 0.02);
+  EXPECT_DOUBLE_EQ(bodies.physical(1, 0.1), 0.12);
+  EXPECT_EQ(bodies.joint_of(0), -1);
+  // Asked for and impossible: named, not ignored.
+  Bodies none;
+  EXPECT_EQ(none.configure(melfa_rv1a<double, J>(), true, 0.1, 0.1), Status::no_link_capsules);
+  EXPECT_EQ(none.configure(robot, false, 0.1, 0.1), Status::ok);
+  EXPECT_EQ(none.count(), 1);
+  PlannerD planner;
+  PlannerSettings<double> s;
+  s.link_collisions = true;
+  EXPECT_EQ(planner.configure(melfa_rv1a<double, J>(), s), Status::no_link_capsules);
+  s.link_clearance = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(planner.configure(robot, s), Status::invalid_value);
+}
+
+TEST(ArmBodies, PoseIsTheFramesOriginsAndTheTip) {
+  Rng rng(7101);
+  for (int trial = 0; trial < 60; ++trial) {
+    const RobotD robot = trial < 30 ? preset(trial)
+                                    : random_robot(rng, trial % 2 ? DhConvention::standard
+                                                                  : DhConvention::modified,
+                                                   rng.integer(3, 7));
+    const int n = robot.joints();
+    const Vec q = rng.vector(n, -3, 3);
+    Frames<double, J> f;
+    forward_kinematics(robot, q, f);
+    Pose p, pj;
+    arm_pose(robot, q, p);
+    PositionJacobian<double, J> G(3, n), Jt(3, n);
+    arm_pose_jacobian(robot, q, pj, G);
+    Vec3<double> tip;
+    tip_jacobian(robot, q, tip, Jt);
+    for (int i = 0; i <= n; ++i) {
+      EXPECT_EQ(p.point[i], f.origin[i]);
+      EXPECT_EQ(pj.point[i], f.origin[i]);
+    }
+    EXPECT_EQ(p.tip(), f.tip);
+    EXPECT_EQ(pj.tip(), tip);
+    EXPECT_LT((G - Jt).norm(), 1e-15);
+  }
+}
+
+TEST(ArmBodies, DistancesAndGradientsAgainstDenseSamplingAndDifferences) {
+  Rng rng(7102);
+  double worst_distance = 0, worst_gradient = 0, worst_point = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    const RobotD robot = with_radii(trial % 4 == 3 ? random_robot(rng, DhConvention::standard, 6)
+                                                   : preset(trial),
+                                    rng.uniform(0.0, 0.06));
+    const int n = robot.joints();
+    Bodies bodies;
+    ASSERT_EQ(bodies.configure(robot, true, 0.1, rng.uniform(0.05, 0.15)), Status::ok);
+    const Vec q = rng.vector(n, -2, 2);
+    Frames<double, J> f;
+    forward_kinematics(robot, q, f);
+    const int b = rng.integer(1, bodies.count() - 1);
+    const auto& c = bodies.capsule(b - 1);
+    const Vec3<double> A = frame_point(f, n, c.from), B = frame_point(f, n, c.to);
+    const Set set = random_obstacle(rng, 0.5 * (A + B), trial % 2 == 1);
+    Pose p;
+    arm_pose(robot, q, p);
+    const BodyDistance<double> d = body_distance(set, 0, bodies, b, p);
+    const double dense = dense_capsule(set, A, B, c.radius);
+    EXPECT_LE(d.distance, dense + 1e-12);
+    // The axis inside an exact ellipsoid: the signed distance is still convex along it but has
+    // kinks (two surface points equally near), where the sampling is first order only and the
+    // distance has no gradient. The planner's constraints live outside.
+    const bool outside = d.distance + c.radius > 1e-3 || trial % 2 == 0;
+    if (!outside) {
+      EXPECT_NEAR(d.distance, dense, 1e-3 * (B - A).norm());
+      continue;
+    }
+    worst_distance = std::max(worst_distance, std::abs(d.distance - dense));
+    EXPECT_NEAR(d.distance, dense, 2e-6);  // the sampling's resolution
+    Vec g;
+    Vec3<double> x;
+    PositionJacobian<double, J> G;
+    const double value = body_distance_gradient(set, 0, bodies, b, f, n, g, &x, &G);
+    EXPECT_NEAR(value, d.distance, 1e-12);
+    for (int j = 0; j < n; ++j) {
+      const auto at = [&](double v) {
+        Vec qq = q;
+        qq[j] = v;
+        Pose pp;
+        arm_pose(robot, qq, pp);
+        return body_distance(set, 0, bodies, b, pp).distance;
+      };
+      const double fd = central_difference(at, q[j], 1e-6);
+      worst_gradient = std::max(worst_gradient, std::abs(g[j] - fd));
+      EXPECT_NEAR(g[j], fd, 1e-6) << "trial " << trial << " joint " << j;
+      // The closest point's Jacobian: the axis point at the same s, moved by joint j.
+      const auto point = [&](double v) {
+        Vec qq = q;
+        qq[j] = v;
+        Frames<double, J> ff;
+        forward_kinematics(robot, qq, ff);
+        return Vec3<double>(frame_point(ff, n, c.from) + d.s * (frame_point(ff, n, c.to) - frame_point(ff, n, c.from)));
+      };
+      const Vec3<double> fdp = (point(q[j] + 1e-6) - point(q[j] - 1e-6)) / 2e-6;
+      worst_point = std::max(worst_point, (G.col(j) - fdp).norm());
+      EXPECT_LT((G.col(j) - fdp).norm(), 1e-6);
+    }
+    EXPECT_LT((x - (A + d.s * (B - A))).norm(), 1e-15);
+  }
+  std::printf("capsules: |distance - dense| max %.2e m, gradient vs differences max %.2e, point %.2e\n",
+              worst_distance, worst_gradient, worst_point);
+}
+
+// The certificate for capsules: never above the dense least clearance over the interval.
+TEST(ArmBodies, CertificateHoldsForCapsules) {
+  Rng rng(7103);
+  int below_ends = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const RobotD robot = with_radii(preset(trial), rng.uniform(0.0, 0.06));
+    const int n = robot.joints();
+    Bodies bodies;
+    ASSERT_EQ(bodies.configure(robot, true, 0.1, 0.1), Status::ok);
+    TrajD traj;
+    ASSERT_EQ(traj.configure(rng.vector(n, -1.5, 1.5), rng.vector(n, -1.5, 1.5), 15.0), Status::ok);
+    ASSERT_EQ(traj.add_window(rng.uniform(2, 8), rng.uniform(2, 4), rng.vector(n, -0.5, 0.5)), Status::ok);
+    const int samples = std::vector<int>{101, 401, 1501}[static_cast<std::size_t>(trial % 3)];
+    const double dt = 15.0 / (samples - 1), t0 = rng.uniform(0.0, 15.0 - dt), t1 = t0 + dt;
+    Pose p0, p1, pm;
+    arm_pose(robot, traj.position(t0), p0);
+    arm_pose(robot, traj.position(t1), p1);
+    arm_pose(robot, traj.position(0.5 * (t0 + t1)), pm);
+    // An obstacle beside a random capsule's middle at the interval's midpoint.
+    const auto& c = bodies.capsule(rng.integer(0, bodies.capsules() - 1));
+    const Set set = random_obstacle(rng, 0.5 * (pm.point[c.from] + pm.point[c.to]), trial % 2 == 1);
+    double dense = std::numeric_limits<double>::infinity();
+    for (int i = 0; i <= 200; ++i) {
+      Pose p;
+      arm_pose(robot, traj.position(t0 + dt * i / 200.0), p);
+      dense = std::min(dense, arm_clearance(set, bodies, p).distance);
+    }
+    const double bound = certified_interval_clearance(set, bodies, p0, p1, dt,
+                                                      tip_bounds(traj, joint_reach(robot), t0, t1));
+    EXPECT_LE(bound, dense + 1e-12) << "trial " << trial;
+    if (bound < std::min(arm_clearance(set, bodies, p0).distance, arm_clearance(set, bodies, p1).distance))
+      ++below_ends;
+  }
+  EXPECT_GT(below_ends, 0);
+}
+
+// A sweep where the tool point passes clear but a link capsule does not.
+struct LinkOnlyCase {
+  RobotD robot;
+  Vec start, goal;
+  double duration = 10.0;
+  Obstacle<double> obstacle;
+};
+
+// Searches seeded random motions of a preset for one whose tip keeps 1.2 a from a sphere put at
+// a link's middle at mid-motion, while that capsule comes closer than a.
+bool find_link_only_case(Rng& rng, int preset_index, LinkOnlyCase& out) {
+  const RobotD robot = with_radii(preset(preset_index), 0.04);
+  const int n = robot.joints();
+  for (int attempt = 0; attempt < 200; ++attempt) {
+    Vec start(n), goal(n);
+    for (int j = 0; j < n; ++j) {
+      const double lo = std::max(robot.joint(j).lower + 0.2, -2.0), hi = std::min(robot.joint(j).upper - 0.2, 2.0);
+      start[j] = rng.uniform(lo, hi);
+      goal[j] = rng.uniform(lo, hi);
+    }
+    TrajD traj;
+    if (traj.configure(start, goal, 10.0) != Status::ok) continue;
+    Pose pm;
+    arm_pose(robot, traj.position(5.0), pm);
+    // Links 1 .. n-3: the upper and fore arm (the last ones are short wrist links).
+    const int j = rng.integer(1, std::max(1, n - 3));
+    const Vec3<double> mid = 0.5 * (pm.point[j + 1] + pm.point[j + 2]);
+    if ((pm.point[j + 2] - pm.point[j + 1]).norm() < 0.15) continue;
+    const Vec3<double> axis = (pm.point[j + 2] - pm.point[j + 1]).normalized();
+    const Vec3<double> side = axis.unitOrthogonal();
+    const double radius = rng.uniform(0.03, 0.06);
+    const Obstacle<double> o = Obstacle<double>::sphere(mid + side * (radius + 0.04 + 0.05), radius);
+    Set set;
+    EXPECT_EQ(set.add(o), Status::ok);
+    Bodies bodies;
+    EXPECT_EQ(bodies.configure(robot, true, 0.1, 0.1), Status::ok);
+    // The tip keeps 1.2 a; the arm is in the shell for less than 2 s (a link that lingers by an
+    // obstacle for longer is more than one bump per joint can push aside: such motions are often
+    // infeasible for NLopt too, see test_parity's whole-arm suite).
+    double tip_least = std::numeric_limits<double>::infinity();
+    int inside = 0;
+    for (int k = 0; k <= 400; ++k) {
+      Pose pk;
+      arm_pose(robot, traj.position(10.0 * k / 400), pk);
+      tip_least = std::min(tip_least, set.clearance(pk.tip()));
+      inside += arm_clearance(set, bodies, pk).distance < 0.1;
+    }
+    Pose p0, p1;
+    arm_pose(robot, start, p0);
+    arm_pose(robot, goal, p1);
+    if (tip_least < 0.12 || inside == 0 || inside * 10.0 / 400 > 2.0 ||
+        arm_clearance(set, bodies, p0).distance < 0.12 || arm_clearance(set, bodies, p1).distance < 0.12)
+      continue;
+    out = {robot, start, goal, 10.0, o};
+    return true;
+  }
+  return false;
+}
+
+TEST(ArmBodies, PlannerKeepsEveryCapsuleClearOnAFinerGrid) {
+  Rng rng(7104);
+  int cases = 0, ok = 0, tip_only_blind = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    LinkOnlyCase c;
+    if (!find_link_only_case(rng, trial, c)) continue;
+    ++cases;
+    const int samples = std::vector<int>{401, 751, 1501}[static_cast<std::size_t>((trial / 3) % 3)];
+    PlannerSettings<double> s;
+    s.samples = samples;
+    // Tip only: nothing is in the way of the tip, so nothing is done.
+    auto tip_only = std::make_unique<PlannerD>();
+    ASSERT_EQ(tip_only->configure(c.robot, s), Status::ok);
+    ASSERT_EQ(tip_only->obstacles().add(c.obstacle), Status::ok);
+    ASSERT_EQ(tip_only->plan(c.start, c.goal, c.duration), Status::ok);
+    if (tip_only->statistics().windows == 0) ++tip_only_blind;
+    // Whole arm.
+    s.link_collisions = true;
+    auto planner = std::make_unique<PlannerD>();
+    ASSERT_EQ(planner->configure(c.robot, s), Status::ok);
+    ASSERT_EQ(planner->obstacles().add(c.obstacle), Status::ok);
+    const Status st = planner->plan(c.start, c.goal, c.duration);
+    EXPECT_LT(planner->statistics().predesigned_min_clearance, 0.1);  // a link hits at first
+    EXPECT_GE(planner->statistics().windows, 1);
+    std::printf("link-only %d (N %d): %s, windows %d, predesigned %.4f m, optimised %.4f m, length %.4f -> %.4f m\n",
+                trial, samples, to_string(st), planner->statistics().windows,
+                planner->statistics().predesigned_min_clearance, planner->statistics().min_clearance,
+                planner->statistics().predesigned_length, planner->statistics().optimised_length);
+    if (st != Status::ok) continue;
+    ++ok;
+    // Every body on a grid 50 times finer than the plan's: never below a.
+    double dense = std::numeric_limits<double>::infinity();
+    const int fine = 50 * (samples - 1);
+    for (int k = 0; k <= fine; ++k) {
+      Pose p;
+      arm_pose(c.robot, planner->trajectory().position(c.duration * k / fine), p);
+      dense = std::min(dense, arm_clearance(planner->obstacles(), planner->bodies(), p).distance);
+    }
+    EXPECT_GE(dense, 0.1 - 1e-9) << "trial " << trial;
+    EXPECT_GE(planner->statistics().certified_clearance, 0.1);
+    EXPECT_LE(planner->statistics().certified_clearance, dense + 1e-12);
+  }
+  EXPECT_GE(cases, 8);
+  EXPECT_EQ(tip_only_blind, cases);  // the scenarios are link-only collisions
+  EXPECT_GE(ok, cases - 1);
+}
+
+TEST(ArmBodies, AnEndWithALinkInsideTheShellIsACollision) {
+  Rng rng(7105);
+  const RobotD robot = with_radii(melfa_rv1a<double, J>(), 0.04);
+  const int n = robot.joints();
+  Vec start(n), goal(n);
+  for (int j = 0; j < n; ++j) {
+    const double lo = std::max(robot.joint(j).lower + 0.1, -1.0), hi = std::min(robot.joint(j).upper - 0.1, 1.0);
+    start[j] = rng.uniform(lo, hi);
+    goal[j] = rng.uniform(lo, hi);
+  }
+  Pose p;
+  arm_pose(robot, start, p);
+  PlannerSettings<double> s;
+  s.link_collisions = true;
+  PlannerD planner;
+  ASSERT_EQ(planner.configure(robot, s), Status::ok);
+  // A sphere inside the longest capsule's shell at the start, the tip clear of it.
+  int longest = 1;
+  for (int f = 1; f < n; ++f)
+    if ((p.point[f + 1] - p.point[f]).norm() > (p.point[longest + 1] - p.point[longest]).norm()) longest = f;
+  const Vec3<double> mid = 0.5 * (p.point[longest] + p.point[longest + 1]);
+  const Vec3<double> side = (p.point[longest + 1] - p.point[longest]).normalized().unitOrthogonal();
+  const Obstacle<double> o = Obstacle<double>::sphere(mid + side * 0.12, 0.03);
+  ASSERT_EQ(planner.obstacles().add(o), Status::ok);
+  ASSERT_GT(planner.obstacles().clearance(p.tip()), 0.1);
+  EXPECT_EQ(planner.plan(start, goal, 10.0), Status::start_in_collision);
+  s.link_collisions = false;  // the tip alone is clear
+  ASSERT_EQ(planner.configure(robot, s), Status::ok);
+  EXPECT_NE(planner.plan(start, goal, 10.0), Status::start_in_collision);
+}
+
+}  // namespace
+}  // namespace sidestep::test
