@@ -21,6 +21,7 @@ SampledTrajectory sample_with(const RobotD& robot, double T, int joints, PieceAt
   out.tip.reserve(n);
   out.clearance.reserve(n);
   const double last = samples > 1 ? static_cast<double>(samples - 1) : 1.0;
+  const sidestep::ArmBodies<double, kMaxJoints> capsules = physical_capsules(robot);
   TrajectoryD::State state;
   for (int k = 0; k < samples; ++k) {
     // The last sample is T exactly, so the goal is sampled as such.
@@ -34,6 +35,22 @@ SampledTrajectory sample_with(const RobotD& robot, double T, int joints, PieceAt
     out.qddd.push_back(state.qddd);
     out.tip.push_back(x);
     out.clearance.push_back(obstacles.clearance(x));
+    if (!capsules.links()) continue;
+    sidestep::ArmPose<double, kMaxJoints> pose;
+    sidestep::arm_pose(robot, state.q, pose);
+    double least = std::numeric_limits<double>::infinity();
+    int joint = -1;
+    for (int b = 1; b < capsules.count(); ++b)
+      for (int m = 0; m < obstacles.size(); ++m) {
+        const double d = sidestep::body_distance(obstacles, m, capsules, b, pose).distance;
+        if (d < least) {
+          least = d;
+          joint = capsules.joint_of(b);
+        }
+      }
+    out.link_clearance.push_back(least);
+    out.link_joint.push_back(joint);
+    out.pose.push_back(pose);
   }
   return out;
 }
@@ -63,15 +80,28 @@ double path_length(const std::vector<Vec3d>& tip) {
   return p;
 }
 
-LeastClearance least_clearance(const SampledTrajectory& s) {
+namespace {
+LeastClearance least_of(const std::vector<double>& c) {
   LeastClearance out{std::numeric_limits<double>::infinity(), -1};
-  for (std::size_t k = 0; k < s.clearance.size(); ++k) {
-    if (out.index < 0 || s.clearance[k] < out.value) {
-      out.value = s.clearance[k];
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    if (out.index < 0 || c[k] < out.value) {
+      out.value = c[k];
       out.index = static_cast<long>(k);
     }
   }
   return out;
+}
+}  // namespace
+
+LeastClearance least_clearance(const SampledTrajectory& s) { return least_of(s.clearance); }
+LeastClearance least_link_clearance(const SampledTrajectory& s) { return least_of(s.link_clearance); }
+
+sidestep::ArmBodies<double, kMaxJoints> physical_capsules(const RobotD& robot) {
+  sidestep::ArmBodies<double, kMaxJoints> b;
+  // Clearance and link clearance equal: no inflation, the capsules' own radii. A robot without
+  // a radius leaves the tool point alone (no_link_capsules is not an error here).
+  (void)b.configure(robot, true, 0.0, 0.0);
+  return b;
 }
 
 Peaks peaks(const SampledTrajectory& s) {

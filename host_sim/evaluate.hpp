@@ -14,6 +14,11 @@ struct SampledTrajectory {
   std::vector<JointVec> q, qd, qdd, qddd;
   std::vector<Vec3d> tip;
   std::vector<double> clearance;  // of the tip; +inf without obstacles
+  // When a joint has a link radius: the least clearance over the link capsules (from their own
+  // radii; +inf without obstacles) and the joint whose capsule it is. Empty otherwise.
+  std::vector<double> link_clearance;
+  std::vector<int> link_joint;
+  std::vector<sidestep::ArmPose<double, kMaxJoints>> pose;  // frame origins and tip (links only)
 
   std::size_t size() const { return t.size(); }
 };
@@ -43,6 +48,11 @@ struct LeastClearance {
   long index;
 };
 LeastClearance least_clearance(const SampledTrajectory& s);
+// The same over the link_clearance column (index -1 when the robot has no link capsules).
+LeastClearance least_link_clearance(const SampledTrajectory& s);
+
+// The robot's link capsules at their own radii (count() == 1 when it has none).
+sidestep::ArmBodies<double, kMaxJoints> physical_capsules(const RobotD& robot);
 
 // Per-joint max |q'|, |q''|, |q'''| over the samples.
 struct Peaks {

@@ -91,6 +91,17 @@ nlohmann::ordered_json report_json(const RunResults& r) {
   j["path_length"] = figures(r.path_length);
   j["min_clearance"] = figures(r.min_clearance);
   j["min_clearance"]["certified"] = figure(r.min_clearance.certified);
+  if (r.link_clearance) {
+    const RunResults::LinkFigures& l = *r.link_clearance;
+    const auto least = [](const std::optional<RunResults::LinkFigures::Least>& v) {
+      if (!v) return nlohmann::ordered_json();
+      return nlohmann::ordered_json{{"value", figure(v->value)}, {"joint", v->joint}, {"t", figure(v->t)}};
+    };
+    j["link_clearance"] = {{"checked", l.checked},
+                           {"required", figure(l.required)},
+                           {"predesigned", least(l.predesigned)},
+                           {"optimised", least(l.optimised)}};
+  }
   j["rho"] = rho_table(r.rho);
   j["uniform_rho"] = r.uniform_rho ? rho_table(*r.uniform_rho) : nlohmann::ordered_json();
   j["optimiser"] = {{"status", r.optimiser.status},
@@ -186,7 +197,9 @@ void write_trajectory_csv(std::ostream& out, const SampledTrajectory& executed,
   out << "t";
   for (const char* prefix : {"q", "qd", "qdd"})
     for (int j = 1; j <= n; ++j) out << ',' << prefix << j;
-  out << ",x,y,z,x0,y0,z0,clearance\n";
+  out << ",x,y,z,x0,y0,z0,clearance";
+  const bool links = !executed.link_clearance.empty();
+  out << (links ? ",link_clearance\n" : "\n");
   for (std::size_t k = 0; k < executed.size(); ++k) {
     put(out, executed.t[k]);
     for (const std::vector<JointVec>* col : {&executed.q, &executed.qd, &executed.qdd}) {
@@ -203,6 +216,10 @@ void write_trajectory_csv(std::ostream& out, const SampledTrajectory& executed,
     }
     out << ',';
     put(out, executed.clearance[k]);
+    if (links) {
+      out << ',';
+      put(out, executed.link_clearance[k]);
+    }
     out << '\n';
   }
 }

@@ -129,6 +129,21 @@ struct RunResults {
   std::vector<WindowSpan> windows;
   Figures path_length;
   Figures min_clearance;  // least tip clearance; empty when there is no obstacle
+  // The link capsules' least clearance (from their own radii), present when a joint has a
+  // radius and there is an obstacle: of the pre-designed and the executed motion, which joint's
+  // link and when; `checked` says whether the plan kept them clear (avoidance.link_collisions),
+  // `required` the clearance they had to keep (avoidance.link_clearance).
+  struct LinkFigures {
+    bool checked = false;
+    double required = 0.0;
+    struct Least {
+      double value = 0.0;
+      int joint = -1;  // 0-based, as robot.joints[i]
+      double t = 0.0;
+    };
+    std::optional<Least> predesigned, optimised;
+  };
+  std::optional<LinkFigures> link_clearance;
   // Present when the scenario has a reference block: (optimised - reference.optimised) /
   // reference.optimised; null until there is an optimised path.
   bool has_reference = false;
@@ -160,8 +175,9 @@ struct RunResults {
 // The results as the report.json document (keys in the order of docs/scenario-format.md).
 nlohmann::ordered_json report_json(const RunResults& r);
 
-// trajectory.csv: t, q1..qn, qd1..qdn, qdd1..qddn, x, y, z, x0, y0, z0, clearance; one row per
-// sample of `executed`, with `predesigned` sampled on the same grid (%.17g everywhere).
+// trajectory.csv: t, q1..qn, qd1..qdn, qdd1..qddn, x, y, z, x0, y0, z0, clearance, and
+// link_clearance when the robot has link capsules; one row per sample of `executed`, with
+// `predesigned` sampled on the same grid (%.17g everywhere).
 void write_trajectory_csv(std::ostream& out, const SampledTrajectory& executed,
                           const SampledTrajectory& predesigned);
 

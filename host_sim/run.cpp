@@ -212,15 +212,31 @@ RunResults executed_results(const Scenario& s, const Setup& u, const Execution& 
     // Replay: the executed trajectory (whatever the replans did), on the full grid.
     const double length = u.replay ? path_length(m.executed.tip) : stats.optimised_length;
     r.path_length.optimised = length;
+    // The planner's figure is over every body with link collisions: the tip's own from the
+    // samples then.
     if (!s.obstacles.empty())
-      r.min_clearance.optimised =
-          u.replay ? least_clearance(m.executed).value : stats.min_clearance;
+      r.min_clearance.optimised = u.replay || s.avoidance.link_collisions
+                                      ? least_clearance(m.executed).value
+                                      : stats.min_clearance;
     // The certificate is of the planner's last committed trajectory (in replay: the last
     // successful replan's, which is what the robot executes from its switch time on).
     if (!s.obstacles.empty()) r.min_clearance.certified = stats.certified_clearance;
     double ref = 0.0;
     if (reference_number(s, "optimised", ref) && ref > 0.0)
       r.reference_gap = (length - ref) / ref;
+  }
+  if (!m.pre.link_clearance.empty() && !s.obstacles.empty()) {
+    RunResults::LinkFigures l;
+    l.checked = s.avoidance.link_collisions;
+    l.required = s.avoidance.links_clearance();
+    const auto least = [](const SampledTrajectory& t) {
+      const LeastClearance c = least_link_clearance(t);
+      const std::size_t k = static_cast<std::size_t>(c.index);
+      return RunResults::LinkFigures::Least{c.value, t.link_joint[k], t.t[k]};
+    };
+    l.predesigned = least(m.pre);
+    if (x.plan_status == sidestep::Status::ok) l.optimised = least(m.executed);
+    r.link_clearance = l;
   }
   r.peaks = peaks(m.executed);
   const sidestep::Robot<double, sidestep::kMaxJoints>& robot = s.robot.robot;
@@ -262,11 +278,14 @@ void add_baseline(const Scenario& s, const PlannerD& ref_planner, const Obstacle
   double length = 0.0, clearance = 0.0;
   baseline->measure(length, clearance);
   r.path_length.uniform = length;
-  if (!s.obstacles.empty()) r.min_clearance.uniform = clearance;
   r.uniform_rho = uniform_rho;
-  if (plots)
+  // With link collisions the planner's least clearance is over every body: the tip's own from
+  // the samples.
+  if (plots || s.avoidance.link_collisions)
     uniform_sampled =
         sample_trajectory(s.robot.robot, baseline->trajectory(), obstacles, s.avoidance.samples);
+  if (s.avoidance.link_collisions && uniform_sampled) clearance = least_clearance(*uniform_sampled).value;
+  if (!s.obstacles.empty()) r.min_clearance.uniform = clearance;
 }
 
 #ifdef HOST_SIM_WITH_NLOPT

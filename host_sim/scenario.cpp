@@ -289,12 +289,10 @@ RobotSpec parse_robot(const json& j) {
     if (dh.lower > dh.upper)
       fail(member(p, "lower"),
            "lower limit " + num(dh.lower) + " is above upper limit " + num(dh.upper));
-    // Keys of the format that this build does not plan for are refused, not ignored: a plan
-    // that says ok must have honoured everything its file asked for.
-    if (const json* v = optional_member(jt, "radius")) {
-      bounded(*v, member(p, "radius"), Bound::non_negative);
-      fail(member(p, "radius"), "not supported by this build: link capsules are not checked yet");
-    }
+    // The link capsule's radius: planned for with avoidance.link_collisions, and reported
+    // (the links' least clearance) either way.
+    if (const json* v = optional_member(jt, "radius"))
+      dh.link_radius = bounded(*v, member(p, "radius"), Bound::non_negative);
     if (const json* v = optional_member(jt, "max_velocity"))
       dh.max_velocity = bounded(*v, member(p, "max_velocity"), Bound::positive);
     if (const json* v = optional_member(jt, "max_acceleration"))
@@ -452,7 +450,7 @@ Avoidance parse_avoidance(const json& j) {
   object_at(j, path);
   check_keys(j, path,
              {"clearance", "window", "samples", "rho_max", "amplitude", "window_policy",
-              "ellipsoid_model", "joint_motion_weight", "link_collisions"});
+              "ellipsoid_model", "joint_motion_weight", "link_collisions", "link_clearance"});
   Avoidance a;
   auto at = [&](const char* key) { return member(path, key); };
   if (const json* v = optional_member(j, "clearance"))
@@ -478,9 +476,13 @@ Avoidance parse_avoidance(const json& j) {
   if (const json* v = optional_member(j, "joint_motion_weight"))
     a.joint_motion_weight = bounded(*v, at("joint_motion_weight"), Bound::non_negative);
   if (const json* v = optional_member(j, "link_collisions"))
-    if (boolean(*v, at("link_collisions")))
-      fail(at("link_collisions"),
-           "not supported by this build: only the tool point is kept clear (true is refused)");
+    a.link_collisions = boolean(*v, at("link_collisions"));
+  if (const json* v = optional_member(j, "link_clearance")) {
+    a.link_clearance = bounded(*v, at("link_clearance"), Bound::non_negative);
+    // A key that would change nothing is refused, not ignored.
+    if (!a.link_collisions)
+      fail(at("link_clearance"), "has no effect without avoidance.link_collisions: true");
+  }
   return a;
 }
 
@@ -532,6 +534,14 @@ Scenario parse_root(const json& root, const std::string& file) {
   s.motion = parse_motion(required_member(root, "", "motion"), s.robot);
   if (const json* v = optional_member(root, "obstacles")) parse_obstacles(*v, s);
   if (const json* v = optional_member(root, "avoidance")) s.avoidance = parse_avoidance(*v);
+  if (s.avoidance.link_collisions) {
+    bool any = false;
+    for (int i = 0; i < s.robot.robot.joints(); ++i) any = any || s.robot.robot.has_capsule(i);
+    if (!any)
+      fail("avoidance.link_collisions",
+           "true, but no joint of the robot has a \"radius\" (robot.joints[i].radius: the link "
+           "capsules to keep clear; a preset name carries none)");
+  }
   // The exact model signs the distance by the ellipsoid's inside: a flat one has none.
   if (s.avoidance.ellipsoid_model == sidestep::EllipsoidModel::exact)
     for (std::size_t i = 0; i < s.obstacles.size(); ++i)

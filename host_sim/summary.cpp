@@ -97,8 +97,23 @@ void print_figures(const Scenario& s, const RunResults& r) {
   print_length(r.replay ? "baseline (hindsight):" : "baseline:", r.path_length.uniform, r.min_clearance.uniform);
   print_length(r.replay ? "executed:" : "optimised:", r.path_length.optimised, r.min_clearance.optimised);
   if (r.min_clearance.certified && std::isfinite(*r.min_clearance.certified))
-    std::printf("  %-13sleast tip clearance %.6f m at every instant, not only the samples\n",
-                "certified:", *r.min_clearance.certified);
+    std::printf("  %-13sleast %s clearance %.6f m at every instant, not only the samples\n",
+                "certified:", s.avoidance.link_collisions ? "tip and link" : "tip",
+                *r.min_clearance.certified);
+  if (r.link_clearance) {
+    const RunResults::LinkFigures& l = *r.link_clearance;
+    const auto least = [](const char* label, const std::optional<RunResults::LinkFigures::Least>& v) {
+      if (v && std::isfinite(v->value))
+        std::printf("%s %.6f m (joint %d's link, t = %.3f s)", label, v->value, v->joint + 1, v->t);
+    };
+    std::printf("  links:       least capsule clearance");
+    least(" pre-designed", l.predesigned);
+    least(l.predesigned ? ", executed" : " executed", l.optimised);
+    if (l.checked)
+      std::printf("; required %g m\n", l.required);
+    else
+      std::printf("; NOT kept clear (avoidance.link_collisions is false)\n");
+  }
   if (r.path_length.uniform && r.path_length.optimised && *r.path_length.uniform > 0.0)
     std::printf("  optimised / baseline = %.4f\n",
                 *r.path_length.optimised / *r.path_length.uniform);

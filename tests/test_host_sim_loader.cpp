@@ -195,31 +195,63 @@ TEST(host_sim_loader, full_scenario_loads_every_key) {
   EXPECT_EQ(c.scenario.robot.robot.joints(), 6);
 }
 
-// Keys of the format that this build does not plan for are refused with the key's path, never
-// accepted and ignored; link_collisions: false (what the planner does) is accepted.
-TEST(host_sim_loader, keys_this_build_does_not_plan_for_are_refused) {
+// Link capsules: a joint's radius reaches the robot, link_collisions and link_clearance the
+// settings; asking for link collisions without any radius, a negative radius, or a
+// link_clearance that would do nothing (link_collisions off) is refused with the key's path.
+TEST(host_sim_loader, link_capsule_keys_are_loaded_and_bad_ones_named) {
   TempDir dir;
+  const auto load = [&](const json& j) {
+    return host_sim::load_scenario(write_file(dir.path() / "s.json", j.dump()));
+  };
   const auto error_of = [&](const json& j) {
-    const host_sim::LoadResult r =
-        host_sim::load_scenario(write_file(dir.path() / "s.json", j.dump()));
+    const host_sim::LoadResult r = load(j);
     EXPECT_FALSE(r.ok);
     return r.error;
   };
-  {
-    json j = full_scenario();
-    j["robot"] = custom_robot(6);
-    j["motion"]["start"] = {0, 0, 0, 0, 0, 0};
-    j["motion"]["goal"] = {1, 1, 1, 1, 1, 1};
-    j["robot"]["joints"][3]["radius"] = 0.5;
-    const std::string e = error_of(j);
-    EXPECT_NE(e.find("robot.joints[3].radius: not supported"), std::string::npos) << e;
-  }
   json j = full_scenario();
+  j["robot"] = custom_robot(6);
+  j["motion"]["start"] = {0, 0, 0, 0, 0, 0};
+  j["motion"]["goal"] = {1, 1, 1, 1, 1, 1};
+  j["robot"]["joints"][3]["radius"] = 0.05;
   j["avoidance"]["link_collisions"] = true;
-  const std::string e = error_of(j);
-  EXPECT_NE(e.find("avoidance.link_collisions: not supported"), std::string::npos) << e;
-  j["avoidance"]["link_collisions"] = false;
-  EXPECT_TRUE(host_sim::load_scenario(write_file(dir.path() / "s.json", j.dump())).ok);
+  j["avoidance"]["link_clearance"] = 0.08;
+  {
+    const host_sim::LoadResult r = load(j);
+    ASSERT_TRUE(r.ok) << r.error;
+    EXPECT_DOUBLE_EQ(r.scenario.robot.robot.joint(3).link_radius, 0.05);
+    EXPECT_FALSE(r.scenario.robot.robot.has_capsule(2));
+    EXPECT_TRUE(r.scenario.avoidance.link_collisions);
+    EXPECT_DOUBLE_EQ(r.scenario.avoidance.links_clearance(), 0.08);
+  }
+  {
+    json k = j;
+    k["robot"]["joints"][3]["radius"] = -0.1;
+    const std::string e = error_of(k);
+    EXPECT_NE(e.find("robot.joints[3].radius: must be >= 0"), std::string::npos) << e;
+  }
+  {
+    json k = j;
+    k["robot"]["joints"][3].erase("radius");
+    const std::string e = error_of(k);
+    EXPECT_NE(e.find("avoidance.link_collisions: true, but no joint of the robot has a \"radius\""),
+              std::string::npos)
+        << e;
+  }
+  {
+    json k = j;
+    k["avoidance"]["link_collisions"] = false;
+    const std::string e = error_of(k);
+    EXPECT_NE(e.find("avoidance.link_clearance: has no effect without avoidance.link_collisions: true"),
+              std::string::npos)
+        << e;
+    k["avoidance"].erase("link_clearance");  // a radius without link collisions: reported only
+    EXPECT_TRUE(load(k).ok);
+  }
+  {
+    json k = full_scenario();  // a preset carries no radius
+    k["avoidance"]["link_collisions"] = true;
+    EXPECT_NE(error_of(k).find("avoidance.link_collisions"), std::string::npos);
+  }
 }
 
 // Rate limits reach the library's robot; a bad one is named.

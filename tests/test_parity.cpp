@@ -279,6 +279,15 @@ Distribution run_robot(const char* name, const RobotD& arm, std::uint32_t seed,
         ++d.nlopt_feasible;
         const double ratio = library_length / best.path_length;
         d.parity.values.push_back(ratio);
+        if (ratio > kParityRatio && std::getenv("SIDESTEP_PARITY_DEBUG")) {
+          std::printf("    start");
+          for (int j = 0; j < n; ++j) std::printf(" %.6f", start[j]);
+          std::printf("\n    goal");
+          for (int j = 0; j < n; ++j) std::printf(" %.6f", goal[j]);
+          std::printf("\n    obstacle %.6f %.6f %.6f semi %.6f %.6f %.6f\n", obstacle.center.x(),
+                      obstacle.center.y(), obstacle.center.z(), obstacle.semi_axes.x(),
+                      obstacle.semi_axes.y(), obstacle.semi_axes.z());
+        }
         if (ratio > kParityRatio)
           std::printf("    %s: library %.6f, NLopt %.6f (%s), ratio %.5f; library clearance %.6f "
                       "(certified %.6f, %d certificate retries)\n",

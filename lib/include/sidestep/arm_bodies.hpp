@@ -148,6 +148,25 @@ BodyDistance<Scalar> body_distance(const ObstacleSet<Scalar, MaxObstacles>& obst
   return {d.distance - c.radius, d.s};
 }
 
+// A lower bound on body b's distance to obstacle m that costs no iteration: the distance itself
+// for a sphere (or the bounding-sphere model), and for an exact ellipsoid the distance to its
+// bounding sphere (radius e_max), which is at most e_max - e_min below the exact one (the
+// ellipsoid lies between the spheres of radii e_min and e_max).
+template <typename Scalar, int MaxJoints, int MaxObstacles>
+Scalar body_distance_bound(const ObstacleSet<Scalar, MaxObstacles>& obstacles, int m,
+                           const ArmBodies<Scalar, MaxJoints>& bodies, int b,
+                           const ArmPose<Scalar, MaxJoints>& p) {
+  const Obstacle<Scalar>& o = obstacles[m];
+  if (b == 0) return (p.tip() - o.center).norm() - o.bounding_radius();
+  const typename ArmBodies<Scalar, MaxJoints>::Capsule& c = bodies.capsule(b - 1);
+  const Vec3<Scalar>& A = p.point[c.from];
+  const Vec3<Scalar> ab = p.point[c.to] - A;
+  const Scalar len2 = ab.squaredNorm();
+  Scalar s = len2 > Scalar(0) ? (o.center - A).dot(ab) / len2 : Scalar(0);
+  s = s < Scalar(0) ? Scalar(0) : (s > Scalar(1) ? Scalar(1) : s);
+  return (A + s * ab - o.center).norm() - o.bounding_radius() - c.radius;
+}
+
 // The least clearance over every body and obstacle at pose p, and which pair it is.
 template <typename Scalar>
 struct ArmClearance {
@@ -156,14 +175,26 @@ struct ArmClearance {
   int obstacle = -1;
 };
 
+// exact_below: an exact ellipsoid's distance is iterated for only where its cheap bound is below
+// this and below the least found so far; elsewhere the bound stands in. So the result is exact
+// whenever it is below exact_below, and a lower bound of at least exact_below otherwise (the
+// scans pass twice the clearance: the figures that decide anything are below it).
 template <typename Scalar, int MaxJoints, int MaxObstacles>
 ArmClearance<Scalar> arm_clearance(const ObstacleSet<Scalar, MaxObstacles>& obstacles,
                                    const ArmBodies<Scalar, MaxJoints>& bodies,
-                                   const ArmPose<Scalar, MaxJoints>& p) {
+                                   const ArmPose<Scalar, MaxJoints>& p,
+                                   Scalar exact_below = std::numeric_limits<Scalar>::infinity()) {
   ArmClearance<Scalar> out;
   for (int b = 0; b < bodies.count(); ++b)
     for (int m = 0; m < obstacles.size(); ++m) {
-      const Scalar d = body_distance(obstacles, m, bodies, b, p).distance;
+      Scalar d;
+      if (obstacles.exact_ellipsoid(m)) {
+        d = body_distance_bound(obstacles, m, bodies, b, p);
+        if (!(d < out.distance)) continue;
+        if (d < exact_below) d = body_distance(obstacles, m, bodies, b, p).distance;
+      } else {
+        d = body_distance(obstacles, m, bodies, b, p).distance;
+      }
       if (d < out.distance) out = {d, b, m};
     }
   return out;

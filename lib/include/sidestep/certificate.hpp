@@ -174,19 +174,38 @@ Scalar certified_interval_clearance(const ObstacleSet<Scalar, MaxObstacles>& obs
   const Scalar drift = Scalar(0.5) * b.speed * dt;  // every point is this close to an end's
   for (int body = 0; body < bodies.count(); ++body) {
     for (int m = 0; m < obstacles.size(); ++m) {
-      const Scalar d0 = body_distance(obstacles, m, bodies, body, p0).distance;
-      const Scalar d1 = body_distance(obstacles, m, bodies, body, p1).distance;
-      const Scalar ends = d0 < d1 ? d0 : d1;
-      // Sphere: the axis point's distance to the centre, ends + lift, stays above low, and
-      // d = |x - c| - R has |d''| <= |x''| + |x'|^2 / |x - c|. Exact ellipsoid: the distance to
-      // a convex set is 1-Lipschitz and outside it its Hessian has eigenvalues in [0, 1 / d]:
-      // |d''| <= |x''| + |x'|^2 / d, with d >= low on the interval.
-      const Scalar lift =
-          bodies.radius(body) + (obstacles.exact_ellipsoid(m) ? Scalar(0) : obstacles[m].bounding_radius());
-      const Scalar low = ends + lift - drift;
-      if (!(low > Scalar(0))) return -std::numeric_limits<Scalar>::infinity();
-      const Scalar M = b.acceleration + b.speed * b.speed / low;
-      const Scalar v = ends - M * dt * dt / Scalar(8);
+      // Sphere (and bounding-sphere model): the axis point's distance to the centre,
+      // ends + lift, stays above low, and d = |x - c| - R has |d''| <= |x''| + |x'|^2 / |x - c|.
+      const auto bound = [&](Scalar d0, Scalar d1, Scalar lift) {
+        const Scalar ends = d0 < d1 ? d0 : d1;
+        const Scalar low = ends + lift - drift;
+        if (!(low > Scalar(0))) return -std::numeric_limits<Scalar>::infinity();
+        const Scalar M = b.acceleration + b.speed * b.speed / low;
+        return ends - M * dt * dt / Scalar(8);
+      };
+      const Scalar sphere_lift = bodies.radius(body) + obstacles[m].bounding_radius();
+      if (!obstacles.exact_ellipsoid(m)) {
+        const Scalar v = bound(body_distance(obstacles, m, bodies, body, p0).distance,
+                               body_distance(obstacles, m, bodies, body, p1).distance, sphere_lift);
+        if (!(v > -std::numeric_limits<Scalar>::infinity())) return v;
+        if (v < out) out = v;
+        continue;
+      }
+      // Exact ellipsoid: its bounding sphere's distance is below it at every instant, so that
+      // sphere's bound is a bound here too, and costs no iteration: the exact one is worked out
+      // only where the sphere's could still be the least.
+      const Scalar coarse = bound(body_distance_bound(obstacles, m, bodies, body, p0),
+                                  body_distance_bound(obstacles, m, bodies, body, p1), sphere_lift);
+      if (coarse >= out) continue;
+      // The distance to a convex set is 1-Lipschitz and outside it its Hessian has eigenvalues
+      // in [0, 1 / d]: |d''| <= |x''| + |x'|^2 / d, with d >= low on the interval.
+      const Scalar exact = bound(body_distance(obstacles, m, bodies, body, p0).distance,
+                                 body_distance(obstacles, m, bodies, body, p1).distance,
+                                 bodies.radius(body));
+      if (!(exact > -std::numeric_limits<Scalar>::infinity()) &&
+          !(coarse > -std::numeric_limits<Scalar>::infinity()))
+        return exact;
+      const Scalar v = exact > coarse ? exact : coarse;  // both are lower bounds
       if (v < out) out = v;
     }
   }
@@ -210,8 +229,8 @@ Scalar certify_interval(const Robot<Scalar, MaxJoints>& robot,
   const Scalar c = certified_interval_clearance(obstacles, bodies, p0, p1, t1 - t0,
                                                 tip_bounds(traj, reach, t0, t1));
   if (c >= target || depth <= 0) return c;
-  const Scalar c0 = arm_clearance(obstacles, bodies, p0).distance;
-  const Scalar c1 = arm_clearance(obstacles, bodies, p1).distance;
+  const Scalar c0 = arm_clearance(obstacles, bodies, p0, Scalar(2) * target).distance;
+  const Scalar c1 = arm_clearance(obstacles, bodies, p1, Scalar(2) * target).distance;
   const Scalar ends = c0 < c1 ? c0 : c1;
   if (!(ends > target)) return c;
   const Scalar tm = Scalar(0.5) * (t0 + t1);
@@ -254,6 +273,8 @@ class TrajectoryCertifier {
         window_speed_[w] += reach_[j] * std::abs(win.amplitude[j]) * Scalar(8) / win.duration;
     }
   }
+
+  Scalar target() const { return target_; }
 
   // [t0, t1] with the arm's poses p0, p1 at its ends and their clearances c0, c1 (over every
   // body; the tool point's alone without link collisions).

@@ -24,7 +24,8 @@ struct GridPoint {
   int k = 0;                                // sample index
   Scalar t = Scalar(0);                     // t_k
   Vec3<Scalar> x = Vec3<Scalar>::Zero();    // tip point
-  Scalar clearance = Scalar(0);             // least over the bodies (ArmBodies) at t_k
+  Scalar clearance = Scalar(0);             // least over the bodies (ArmBodies) at t_k; with
+                                            // exact ellipsoids a lower bound where above 2 a
   int body = 0, obstacle = -1;              // the closest pair there
   bool within_limits = true;                // q, q', q'' at t_k keep the joint's limits
   // The interval [t_{k-1}, t_k]; none at sample 0.
@@ -58,6 +59,8 @@ void scan_grid(const Robot<Scalar, MaxJoints>& robot,
                const TrajectoryCertifier<Scalar, MaxJoints, MaxWindows, MaxObstacles>& certifier,
                const SampleGrid<Scalar>& grid, int k0, int k1, Visit&& visit) {
   GridPoint<Scalar> p;
+  // Exact ellipsoids: exact below twice the clearance, a lower bound above (arm_clearance).
+  const Scalar exact_below = Scalar(2) * certifier.target();
   // The poses of the interval's two ends (the certificate needs both).
   ArmPose<Scalar, MaxJoints> poses[2];
   int now = 0;
@@ -66,7 +69,7 @@ void scan_grid(const Robot<Scalar, MaxJoints>& robot,
     p.t = grid.time(k0 - 1);
     arm_pose(robot, traj.position(p.t), poses[now]);
     p.x = poses[now].tip();
-    const ArmClearance<Scalar> c = arm_clearance(obstacles, bodies, poses[now]);
+    const ArmClearance<Scalar> c = arm_clearance(obstacles, bodies, poses[now], exact_below);
     p.clearance = c.distance;
     p.body = c.body;
     p.obstacle = c.obstacle;
@@ -81,7 +84,7 @@ void scan_grid(const Robot<Scalar, MaxJoints>& robot,
     const int next = 1 - now;
     arm_pose(robot, q, poses[next]);
     const Vec3<Scalar>& x = poses[next].tip();
-    const ArmClearance<Scalar> c = arm_clearance(obstacles, bodies, poses[next]);
+    const ArmClearance<Scalar> c = arm_clearance(obstacles, bodies, poses[next], exact_below);
     p.has_interval = k > 0;
     if (p.has_interval) {
       p.segment = (x - p.x).norm();

@@ -97,7 +97,8 @@ class WindowOptimiser {
       }
       ++budget.starts;
       p.clear_pins();
-      const Descent d = descend(p, s, budget, ws, rho[i], best, s.probe_iterations, true);
+      const Descent d = descend(p, s, budget, ws, rho[i], best, s.probe_iterations, true,
+                                i == zero_start ? zero_radius(s) : Scalar(-1));
       score[i] = d.objective + Scalar(100) * d.violation;
     }
     p.set_coarse_samples(coarse);
@@ -122,11 +123,19 @@ class WindowOptimiser {
         break;
       }
       p.clear_pins();
-      descend(p, s, budget, ws, rho[pick], best, s.max_iterations);
+      descend(p, s, budget, ws, rho[pick], best, s.max_iterations, false,
+              pick == zero_start ? zero_radius(s) : Scalar(-1));
       finish(p, s, budget, ws, rho[pick], best);
     }
     return best;
   }
+
+  // The first trust region of the descent from the pre-designed point: as small as refine()'s,
+  // so that it finds the basin next to the pre-designed path (the one a local solver started
+  // there finds) rather than jumping into one the aimed and random starts cover anyway. (On the
+  // whole-arm parity suite a quarter of the box sent a UR5e start 7 % longer; with this, 98.6 %
+  // of those scenarios are within x1.005 of NLopt against 95.7 %.)
+  static Scalar zero_radius(const PlannerSettings<Scalar>& s) { return s.rho_max / Scalar(64); }
 
   // One descent to convergence from `from` (a previous answer, e.g. after the problem's target
   // was raised) with a small first trust region, then the full-grid check. Not feasible when no

@@ -3,9 +3,10 @@
 //
 // Sphere: the closest point of the segment to the centre, in closed form. Exact ellipsoid: the
 // signed distance to a convex set is convex, so along the segment A + s (B - A) it is a convex
-// function of s whose derivative grad d . (B - A) only grows; the minimiser is found by
-// bisection on the derivative's sign, a fixed number of halvings (bounded work, no tolerance
-// loop). Bounding-sphere model: a sphere.
+// function of s whose derivative grad d . (B - A) only grows; the minimiser is the root of that
+// derivative, found by a safeguarded regula falsi within a bracket that always shrinks
+// (bounded work: at most kSegmentIterations distance evaluations). Bounding-sphere model: a
+// sphere.
 //
 // Gradients by the envelope theorem: at the minimiser s*, d distance / dA = (1 - s*) n and
 // d distance / dB = s* n, with n the obstacle's outward unit normal at the closest point.
@@ -26,9 +27,9 @@ struct SegmentDistance {
   Vec3<Scalar> grad_b = Vec3<Scalar>::Zero();  // d distance / d B
 };
 
-// Halvings of the bisection for ellipsoids: s to 2^-48 of the segment (the distance, stationary
-// at s*, to far below that).
-inline constexpr int kSegmentBisections = 48;
+// Evaluations of the search along the segment for ellipsoids: regula falsi stops after a handful
+// where the derivative is smooth; 48 bound the worst case.
+inline constexpr int kSegmentIterations = 48;
 
 template <typename Scalar, int MaxObstacles>
 SegmentDistance<Scalar> segment_distance(const ObstacleSet<Scalar, MaxObstacles>& obstacles, int m,
@@ -50,22 +51,56 @@ SegmentDistance<Scalar> segment_distance(const ObstacleSet<Scalar, MaxObstacles>
     return out;
   }
   const auto at = [&](Scalar s) { return ellipsoid_distance(o.center, o.semi_axes, o.rotation, Vec3<Scalar>(a + s * ab)); };
-  Scalar lo = Scalar(0), hi = Scalar(1);
   // The derivative at the ends decides whether the minimum is at one of them.
   EllipsoidDistance<Scalar> e = at(Scalar(0));
   Scalar s = Scalar(0);
-  if (e.gradient.dot(ab) < Scalar(0)) {
+  Scalar g_lo = e.gradient.dot(ab);
+  if (g_lo < Scalar(0)) {
     const EllipsoidDistance<Scalar> end = at(Scalar(1));
-    if (end.gradient.dot(ab) <= Scalar(0)) {
+    const Scalar g_hi0 = end.gradient.dot(ab);
+    if (g_hi0 <= Scalar(0)) {
       e = end;
       s = Scalar(1);
     } else {
-      for (int i = 0; i < kSegmentBisections; ++i) {
-        const Scalar mid = Scalar(0.5) * (lo + hi);
-        (at(mid).gradient.dot(ab) < Scalar(0) ? lo : hi) = mid;
+      // Regula falsi with the Illinois rule on the derivative g(s) = grad d . (B - A), which
+      // grows along the segment: superlinear where g is smooth; a point too near an end of the
+      // bracket is replaced by its midpoint, so the bracket keeps shrinking where g has kinks
+      // (inside the ellipsoid). At most kSegmentIterations evaluations.
+      Scalar lo = Scalar(0), hi = Scalar(1), g_hi = g_hi0;
+      int side = 0;  // which end moved last: -1 lo, +1 hi
+      // s to 16 sqrt(eps) (2.4e-7 in double): the distance is stationary at s*, so its error is
+      // of the order of the square of that times the segment's length and the curvature, and
+      // the gradients' of that itself.
+      const Scalar tol = Scalar(16) * std::sqrt(std::numeric_limits<Scalar>::epsilon());
+      const Scalar g_tol = tol * std::sqrt(len2);  // |g| this small: the minimum is found
+      s = Scalar(0.5);
+      for (int i = 0; i < kSegmentIterations; ++i) {
+        Scalar next = lo - g_lo * (hi - lo) / (g_hi - g_lo);
+        const Scalar width = hi - lo;
+        if (!(next > lo + Scalar(1e-3) * width && next < hi - Scalar(1e-3) * width))
+          next = Scalar(0.5) * (lo + hi);
+        const Scalar step = std::abs(next - s);
+        s = next;
+        e = at(s);
+        const Scalar g = e.gradient.dot(ab);
+        if (g < Scalar(0)) {
+          lo = s;
+          g_lo = g;
+          if (side == -1) g_hi *= Scalar(0.5);
+          side = -1;
+        } else if (g > Scalar(0)) {
+          hi = s;
+          g_hi = g;
+          if (side == 1) g_lo *= Scalar(0.5);
+          side = 1;
+        } else {
+          break;
+        }
+        // Inside the ellipsoid the distance has kinks (two surface points equally near) where
+        // it is not stationary: there s is refined to rounding.
+        const Scalar t = e.distance < Scalar(0) ? Scalar(64) * std::numeric_limits<Scalar>::epsilon() : tol;
+        if (hi - lo <= t || std::abs(g) <= g_tol * (t / tol) || (i > 0 && step <= Scalar(0.1) * t)) break;
       }
-      s = Scalar(0.5) * (lo + hi);
-      e = at(s);
     }
   }
   out.distance = e.distance;

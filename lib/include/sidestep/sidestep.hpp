@@ -1,6 +1,7 @@
 // Umbrella header: everything a user of sidestep needs.
 #pragma once
 
+#include "sidestep/arm_bodies.hpp"
 #include "sidestep/baseline.hpp"
 #include "sidestep/bump.hpp"
 #include "sidestep/certificate.hpp"

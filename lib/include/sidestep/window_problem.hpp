@@ -75,7 +75,8 @@ template <typename Scalar>
 struct WindowCheck {
   bool feasible = false;
   Scalar length = Scalar(0);         // path length over the window's segments, full grid
-  Scalar min_clearance = Scalar(0);  // least clearance over the window's samples
+  Scalar min_clearance = Scalar(0);  // least clearance over the window's samples (exact
+                                     // ellipsoids: a lower bound where above 2 a)
   int worst_sample = -1;             // least-clearance sample
   int worst_obstacle = -1;           // and the obstacle closest there
   int worst_body = 0;                // and the body
@@ -305,10 +306,7 @@ class WindowProblem {
       for (int b = 0; b < b_count; ++b) {
         for (int m = 0; m < m_count; ++m) {
           const int pr = b * m_count + m;
-          const Scalar c =
-              (b == 0 ? obstacles_->distance_to(m, x)
-                      : body_distance(*obstacles_, m, *bodies_, b, pose).distance) -
-              target_;
+          const Scalar c = coarse_distance(m, b, x, pose) - target_;
           if (k_prev >= 0 && c_prev[pr] <= c && c_prev[pr] <= c_prev2[pr])
             cand.add(k_prev, m, b, c_prev[pr], c_prev2[pr], c);
           c_prev2[pr] = c_prev[pr];
@@ -344,7 +342,8 @@ class WindowProblem {
     out.min_clearance = std::numeric_limits<Scalar>::infinity();
     out.length = polyline(rho, last_ - first_ + 1, [this](int i) { return first_ + i; },
                           [this, &out](int k, const ArmPose<Scalar, MaxJoints>& pose) {
-                            const ArmClearance<Scalar> c = arm_clearance(*obstacles_, *bodies_, pose);
+                            const ArmClearance<Scalar> c =
+                                arm_clearance(*obstacles_, *bodies_, pose, Scalar(2) * clearance_);
                             if (c.distance < out.min_clearance) {
                               out.min_clearance = c.distance;
                               out.worst_sample = k;
@@ -431,6 +430,24 @@ class WindowProblem {
     // after convergence catches a dip that slipped between coarse samples.
     const int centre = k + static_cast<int>(std::lround(shift * spacing_));
     return centre < first_ ? first_ : (centre > last_ ? last_ : centre);
+  }
+
+  // Body b's distance to obstacle m on the coarse grid (x: the tip; pose: filled with link
+  // collisions). An exact ellipsoid's iteration is spared where its bounding sphere is already
+  // far: farther than the target again (and than the two spheres between which the ellipsoid
+  // lies are apart), so no step of the descent makes the pair active; the bound, a lower one,
+  // stands in there. Its local minima there are inactive constraints at most.
+  Scalar coarse_distance(int m, int b, const Vec3<Scalar>& x,
+                         const ArmPose<Scalar, MaxJoints>& pose) const {
+    if (obstacles_->exact_ellipsoid(m)) {
+      const Scalar bound = b == 0 ? (x - (*obstacles_)[m].center).norm() - (*obstacles_)[m].bounding_radius()
+                                  : body_distance_bound(*obstacles_, m, *bodies_, b, pose);
+      const Vec3<Scalar>& e = (*obstacles_)[m].semi_axes;
+      const Scalar spread = e.maxCoeff() - e.minCoeff();
+      if (bound - target_ > (target_ > spread ? target_ : spread)) return bound;
+    }
+    return b == 0 ? obstacles_->distance_to(m, x)
+                  : body_distance(*obstacles_, m, *bodies_, b, pose).distance;
   }
 
   // Body b's distance to obstacle m at full-grid sample k.
