@@ -123,18 +123,19 @@ class WindowOptimiser {
         break;
       }
       p.clear_pins();
-      descend(p, s, budget, ws, rho[pick], best, s.max_iterations, false,
-              pick == zero_start ? zero_radius(s) : Scalar(-1));
+      descend(p, s, budget, ws, rho[pick], best, s.max_iterations);
       finish(p, s, budget, ws, rho[pick], best);
     }
     return best;
   }
 
-  // The first trust region of the descent from the pre-designed point: as small as refine()'s,
-  // so that it finds the basin next to the pre-designed path (the one a local solver started
-  // there finds) rather than jumping into one the aimed and random starts cover anyway. (On the
-  // whole-arm parity suite a quarter of the box sent a UR5e start 7 % longer; with this, 98.6 %
-  // of those scenarios are within x1.005 of NLopt against 95.7 %.)
+  // The first trust region of the probe from the pre-designed point: as small as refine()'s, so
+  // that its first steps follow the basin next to the pre-designed path (the one a local solver
+  // started there finds) rather than jump into one the aimed and random starts cover anyway; its
+  // descent to convergence then goes on from there with the usual region. Measured on the parity
+  // suites against a quarter of the box for the probe too: within x1.005 of NLopt on 98.5 % of
+  // the whole-arm scenarios (was 95.7 %, one UR5e 7 % longer), 99.2 % of the sphere ones (98.4 %),
+  // 98.9 % of the exact-ellipsoid ones (97.7 %); paper_like 134 evaluations (141).
   static Scalar zero_radius(const PlannerSettings<Scalar>& s) { return s.rho_max / Scalar(64); }
 
   // One descent to convergence from `from` (a previous answer, e.g. after the problem's target
