@@ -67,7 +67,7 @@ void add_run(CLI::App& app, RunCli& c) {
       ->required()
       ->type_name("DIR");
   c.app->add_flag("--plots", c.opt.plots,
-                  "Also write path.png, joints.png, accelerations.png, rates.png, deviation.png");
+                  "Also write path.png, joints.png, accelerations.png, rates.png, deviation.png, clearance.png");
   c.app->add_option("--repeat", c.opt.repeat, "Time the plan N times and report the median")
       ->check(CLI::Range(1, 1000000))
       ->type_name("N");

@@ -96,7 +96,7 @@ std::string plots_unavailable() {
 
 nlohmann::ordered_json plot_data_json(const Scenario& s, const SampledTrajectory& pre,
                                       const std::optional<SampledTrajectory>& uniform,
-                                      const RunResults& r) {
+                                      const SampledTrajectory& executed, const RunResults& r) {
   nlohmann::ordered_json d;
   d["scenario"] = s.name;
   d["robot"] = s.robot.name;
@@ -112,6 +112,38 @@ nlohmann::ordered_json plot_data_json(const Scenario& s, const SampledTrajectory
   d["obstacles"] = std::move(obstacles);
   d["predesigned"] = sampled_json(pre);
   d["uniform"] = uniform ? sampled_json(*uniform) : nlohmann::ordered_json(nullptr);
+  // The link capsules: which joints carry one (radius or null), and the arm's pose (frame
+  // origins, then the tool point) at the least link clearance of each motion.
+  if (!pre.link_clearance.empty()) {
+    nlohmann::ordered_json links;
+    links["checked"] = s.avoidance.link_collisions;
+    links["required"] = s.avoidance.links_clearance();
+    nlohmann::ordered_json radii = nlohmann::ordered_json::array();
+    for (int j = 0; j < s.joints(); ++j)
+      radii.push_back(s.robot.robot.has_capsule(j) ? nlohmann::ordered_json(s.robot.robot.joint(j).link_radius)
+                                                   : nlohmann::ordered_json(nullptr));
+    links["radius"] = std::move(radii);
+    const auto closest = [](const SampledTrajectory& t) {
+      const LeastClearance c = least_link_clearance(t);
+      nlohmann::ordered_json o;
+      if (c.index < 0) return o;
+      const std::size_t k = static_cast<std::size_t>(c.index);
+      o["t"] = t.t[k];
+      o["clearance"] = std::isfinite(c.value) ? nlohmann::ordered_json(c.value) : nullptr;
+      o["joint"] = t.link_joint[k];
+      nlohmann::ordered_json pts = nlohmann::ordered_json::array();
+      for (int i = 0; i <= t.pose[k].joints + 1; ++i) pts.push_back(vec3_json(t.pose[k].point[i]));
+      o["points"] = std::move(pts);
+      return o;
+    };
+    links["predesigned"] = closest(pre);
+    links["executed"] = closest(executed);
+    nlohmann::ordered_json c = nlohmann::ordered_json::array();
+    for (const double v : pre.link_clearance)
+      c.push_back(std::isfinite(v) ? nlohmann::ordered_json(v) : nullptr);
+    links["predesigned_clearance"] = std::move(c);
+    d["links"] = std::move(links);
+  }
   return d;
 }
 

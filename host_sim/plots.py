@@ -5,7 +5,8 @@
 
 Reads DIR/trajectory.csv, DIR/report.json and DIR/plot_data.json (written by
 `host_sim run --plots`) and writes DIR/path.png, DIR/joints.png, DIR/accelerations.png,
-DIR/rates.png (joint velocities and accelerations against the drive limits) and DIR/deviation.png,
+DIR/rates.png (joint velocities and accelerations against the drive limits), DIR/deviation.png
+and DIR/clearance.png (the tip's and the link capsules' clearance over time against a),
 each to a temporary file renamed into place. Needs numpy and matplotlib
 (Debian: python3-matplotlib); uses the Agg backend (no display).
 """
@@ -121,6 +122,29 @@ def plot_path(directory, report, data, series):
             shell = "clearance shell (a = %g m)" % a
         ax.plot_wireframe(x, y, z, color="tab:red", alpha=0.25, linewidth=0.5)
         points.append(np.stack([x.ravel(), y.ravel(), z.ravel()], axis=1))
+    links = data.get("links")
+    if links:
+        # The arm's capsules at each motion's closest instant: one thick segment per capsule
+        # (frame origin to frame origin, the last to the tool point).
+        for key, colour, ls in (("predesigned", COLOURS["predesigned"], "--"),
+                                ("executed", COLOURS["optimised"], "-")):
+            pose = links.get(key) or {}
+            if not pose.get("points"):
+                continue
+            pts = np.array(pose["points"], dtype=float)
+            first = True
+            for j, r in enumerate(links["radius"]):
+                if r is None:
+                    continue
+                seg = pts[j + 1:j + 3]
+                ax.plot(seg[:, 0], seg[:, 1], seg[:, 2], ls, color=colour, lw=5, alpha=0.45,
+                        solid_capstyle="round",
+                        label=("arm (%s) at t = %.2f s, link clearance %.3f m"
+                               % ("pre-designed" if key == "predesigned" else "executed",
+                                  pose["t"], pose["clearance"])) if first else None)
+                first = False
+            ax.plot(pts[:, 0], pts[:, 1], pts[:, 2], ":", color=colour, lw=0.8)
+            points.append(pts)
     allp = np.concatenate(points, axis=0)
     lo, hi = allp.min(axis=0), allp.max(axis=0)
     centre, half = 0.5 * (lo + hi), 0.5 * float((hi - lo).max()) * 1.05 + 1e-6
@@ -242,6 +266,46 @@ def plot_deviation(directory, report, data, series, t):
     save(fig, directory, "deviation.png")
 
 
+def plot_clearance(directory, report, data, traj, series, t):
+    """Clearance over time: the tip's and, with link capsules, the links' least, pre-designed
+    and executed, against the clearances they must keep."""
+    fig, ax = plt.subplots(1, 1, figsize=(9, 4.5))
+    shade_windows(ax, data["windows"])
+    links = data.get("links")
+    if data["obstacles"]:
+        for key, _, _, _, clearance in series:
+            if key == "uniform" or clearance is None:
+                continue
+            c = np.array([np.nan if v is None else v for v in clearance], dtype=float)
+            ax.plot(t, c, "--" if key == "predesigned" else "-", color=COLOURS[key], lw=1.4,
+                    label="tip, " + LABELS[key])
+        if links:
+            pre = np.array([np.nan if v is None else v for v in links["predesigned_clearance"]],
+                           dtype=float)
+            ax.plot(t, pre, "--", color="tab:purple", lw=1.2, label="links, " + LABELS["predesigned"])
+            ax.plot(t, traj["link_clearance"], "-", color="tab:purple", lw=1.6,
+                    label="links, " + LABELS["optimised"])
+        a = float(data["clearance"])
+        ax.axhline(a, color="tab:red", lw=1.0, ls=":", label="tip clearance a = %g m" % a)
+        if links and links["checked"] and float(links["required"]) != a:
+            ax.axhline(float(links["required"]), color="tab:purple", lw=1.0, ls=":",
+                       label="link clearance %g m" % float(links["required"]))
+        top = np.nanpercentile(np.array([v for v in traj["clearance"] if np.isfinite(v)] or [a]), 90)
+        ax.set_ylim(min(-0.05, ax.get_ylim()[0]), max(4 * a, top) if a > 0 else None)
+        ax.legend(fontsize=8, loc="upper right")
+    else:
+        ax.text(0.5, 0.5, "no obstacles", transform=ax.transAxes, ha="center")
+    what = "clearance over time"
+    if links and not links["checked"]:
+        what += " (links reported, not kept clear: link_collisions is false)"
+    ax.set_title(title(report, what), fontsize=10)
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("clearance (m)")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    save(fig, directory, "clearance.png")
+
+
 def main(argv):
     if len(argv) != 2:
         sys.stderr.write("usage: plots.py DIR\n")
@@ -261,6 +325,7 @@ def main(argv):
                 "q''%d (rad/s$^2$)", "joint accelerations")
     plot_rates(directory, report, data, traj, t)
     plot_deviation(directory, report, data, series, t)
+    plot_clearance(directory, report, data, traj, series, t)
     return 0
 
 

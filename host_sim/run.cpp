@@ -373,7 +373,7 @@ std::string write_files(const RunOptions& opt, const Scenario& s, const Samples&
   if (opt.plots) {
     std::ofstream* pd = out.open("plot_data.json");
     if (pd == nullptr) return out.error();
-    *pd << plot_data_json(s, m.pre, m.uniform, r).dump() << '\n';
+    *pd << plot_data_json(s, m.pre, m.uniform, m.executed, r).dump() << '\n';
   }
   std::ofstream* report = out.open("report.json");  // renamed last: marks a complete run
   if (report == nullptr) return out.error();

@@ -174,7 +174,7 @@ void print_written(const std::string& dir, bool plots) {
   const std::filesystem::path d(dir);
   std::printf("  wrote %s, %s%s\n", (d / "report.json").string().c_str(),
               (d / "trajectory.csv").string().c_str(),
-              plots ? ", plot_data.json, path.png, joints.png, accelerations.png, rates.png, deviation.png"
+              plots ? ", plot_data.json, path.png, joints.png, accelerations.png, rates.png, deviation.png, clearance.png"
                     : "");
 }
 

@@ -811,7 +811,7 @@ TEST(host_sim_cli, plots_are_written) {
                          dir.path() / "err", &err),
             0)
       << err;
-  for (const char* png : {"path.png", "joints.png", "accelerations.png", "rates.png", "deviation.png"}) {
+  for (const char* png : {"path.png", "joints.png", "accelerations.png", "rates.png", "deviation.png", "clearance.png"}) {
     const std::string bytes = read_file(out / png);
     ASSERT_GT(bytes.size(), 1000u) << png;
     EXPECT_EQ(bytes.substr(1, 3), "PNG") << png;
