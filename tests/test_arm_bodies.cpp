@@ -11,6 +11,7 @@
 #include <memory>
 #include <vector>
 
+#include "link_only_fixture.hpp"
 #include "test_support.hpp"
 
 namespace sidestep::test {
@@ -325,6 +326,48 @@ TEST(ArmBodies, PlannerKeepsEveryCapsuleClearOnAFinerGrid) {
   EXPECT_GE(cases, 8);
   EXPECT_EQ(tip_only_blind, cases);  // the scenarios are link-only collisions
   EXPECT_GE(ok, cases - 1);
+}
+
+// The window problem's linearised capsule constraints (the dip of a body's distance over three
+// samples) against central differences of the dip itself, on link_only: with capsules among the
+// constraint sites, the gradient of the objective too.
+TEST(ArmBodies, WindowProblemCapsuleGradientsMatchFiniteDifferences) {
+  const fixture::LinkOnly s;
+  PlannerSettings<double> settings;
+  settings.link_collisions = true;
+  auto planner = std::make_unique<PlannerD>();
+  ASSERT_EQ(planner->configure(fixture::LinkOnly::robot(), settings), Status::ok);
+  ASSERT_EQ(planner->obstacles().add(s.sphere()), Status::ok);
+  ASSERT_EQ(planner->plan(s.start, s.goal, s.duration), Status::ok);
+  Rng rng(7106);
+  int capsule_sites = 0;
+  for (int coarse : {0, 40}) {
+    PlannerD::Problem p;
+    planner->window_problem(0, p, coarse);
+    for (int trial = 0; trial < 4; ++trial) {
+      const Vec rho = p.clamp(rng.vector(6, -0.2, 0.2));
+      PlannerD::Problem::Evaluation e;
+      p.evaluate(rho, e, true);
+      for (int j = 0; j < 6; ++j) {
+        const double h = 1e-6;
+        Vec rp = rho, rm = rho;
+        rp[j] += h;
+        rm[j] -= h;
+        PlannerD::Problem::Evaluation ep, em;
+        p.evaluate(rp, ep);
+        p.evaluate(rm, em);
+        EXPECT_NEAR(e.gradient[j], (ep.objective - em.objective) / (2 * h), 1e-6);
+        for (int i = 0; i < e.constraints; ++i) {
+          const ConstraintSite& c = e.site[i];
+          if (c.body > 0 && j == 0) ++capsule_sites;
+          const double fd = (p.dip(c.sample, c.obstacle, c.body, rp, nullptr) -
+                             p.dip(c.sample, c.obstacle, c.body, rm, nullptr)) / (2 * h);
+          EXPECT_NEAR(e.constraint_gradient[i][j], fd, 1e-6) << "constraint " << i << " body " << c.body;
+        }
+      }
+    }
+  }
+  EXPECT_GT(capsule_sites, 0);  // capsules were among the constraints
 }
 
 TEST(ArmBodies, AnEndWithALinkInsideTheShellIsACollision) {

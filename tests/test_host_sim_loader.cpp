@@ -20,6 +20,7 @@
 #include "scenario.hpp"
 
 #include "host_sim_test_support.hpp"
+#include "link_only_fixture.hpp"
 
 namespace {
 
@@ -69,6 +70,32 @@ TEST(host_sim_loader, every_recorded_scenario_loads) {
       EXPECT_TRUE(s.reference.contains("predesigned"));
     }
   }
+}
+
+// link_only.json holds the numbers of tests/link_only_fixture.hpp, and its robot is the UR5e
+// preset with those link radii, frame for frame.
+TEST(host_sim_loader, link_only_matches_its_fixture) {
+  const host_sim::LoadResult r =
+      host_sim::load_scenario(std::string(HOST_SIM_SCENARIO_DIR) + "/link_only.json");
+  ASSERT_TRUE(r.ok) << r.error;
+  const host_sim::Scenario& s = r.scenario;
+  const sidestep::fixture::LinkOnly f;
+  const auto robot = sidestep::fixture::LinkOnly::robot();
+  ASSERT_EQ(s.joints(), 6);
+  EXPECT_TRUE(s.avoidance.link_collisions);
+  for (int j = 0; j < 6; ++j) {
+    EXPECT_DOUBLE_EQ(s.motion.start[j], f.start[j]);
+    EXPECT_DOUBLE_EQ(s.motion.goal[j], f.goal[j]);
+    EXPECT_DOUBLE_EQ(s.robot.robot.joint(j).link_radius, robot.joint(j).link_radius);
+  }
+  EXPECT_DOUBLE_EQ(s.motion.duration, f.duration);
+  ASSERT_EQ(s.obstacles.size(), 1u);
+  EXPECT_EQ(s.obstacles[0].center, f.centre);
+  EXPECT_DOUBLE_EQ(s.obstacles[0].bounding_radius(), f.radius);
+  sidestep::ArmPose<double, sidestep::kMaxJoints> a, b;
+  sidestep::arm_pose(s.robot.robot, f.start, a);
+  sidestep::arm_pose(robot, f.start, b);
+  for (int i = 0; i <= 7; ++i) EXPECT_LT((a.point[i] - b.point[i]).norm(), 1e-15);
 }
 
 TEST(host_sim_loader, paper_like_fields_and_defaults) {

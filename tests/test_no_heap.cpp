@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "heap_guard.hpp"
+#include "link_only_fixture.hpp"
 #include "paper_like_fixture.hpp"
 #include "test_support.hpp"
 
@@ -81,6 +82,42 @@ TEST(NoHeap, PlanningAndTheBaseline) {
   HeapCounter::start();
   EXPECT_EQ(pf.plan(start.cast<float>(), goal.cast<float>(), static_cast<float>(s.duration)), Status::ok);
   EXPECT_EQ(HeapCounter::stop(), 0u);
+}
+
+// Whole arm: link capsules against a sphere (link_only) and against an exact ellipsoid, in
+// double and float, with the sampling of the result.
+TEST(NoHeap, WholeArmPlanning) {
+  const fixture::LinkOnly s;
+  for (const bool exact : {false, true}) {
+    PlannerSettings<double> settings;
+    settings.link_collisions = true;
+    settings.samples = 401;
+    if (exact) settings.ellipsoid_model = EllipsoidModel::exact;
+    Planner<double> planner;
+    EXPECT_EQ(planner.configure(fixture::LinkOnly::robot(), settings), Status::ok);
+    const Obstacle<double> o =
+        exact ? Obstacle<double>::ellipsoid(s.centre, Vec3<double>(0.05, 0.035, 0.025), Vec3<double>(0.3, 0.2, 0.1))
+              : s.sphere();
+    EXPECT_EQ(planner.obstacles().add(o), Status::ok);
+    HeapCounter::start();
+    const Status st = planner.plan(s.start, s.goal, s.duration);
+    JointState<double, J> state;
+    planner.trajectory().sample(0.5 * s.duration, state);
+    const std::size_t allocations = HeapCounter::stop();
+    EXPECT_EQ(st, Status::ok) << (exact ? "exact" : "sphere");
+    EXPECT_EQ(allocations, 0u);
+  }
+  PlannerSettings<float> settings;
+  settings.link_collisions = true;
+  settings.samples = 401;
+  Planner<float> pf;
+  EXPECT_EQ(pf.configure(fixture::LinkOnly::robot<float>(), settings), Status::ok);
+  EXPECT_EQ(pf.obstacles().add(Obstacle<float>::sphere(s.centre.cast<float>(), static_cast<float>(s.radius))),
+            Status::ok);
+  HeapCounter::start();
+  const Status st = pf.plan(s.start.cast<float>(), s.goal.cast<float>(), static_cast<float>(s.duration));
+  EXPECT_EQ(HeapCounter::stop(), 0u);
+  EXPECT_EQ(st, Status::ok);
 }
 
 // The duration search (several plans) and the inverse kinematics (position and full pose).

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "nlopt_reference.hpp"
+#include "link_only_fixture.hpp"
 #include "paper_like_fixture.hpp"
 #include "test_support.hpp"
 
@@ -88,6 +89,49 @@ TEST(NloptReference, GradientsMatchFiniteDifferences) {
       }
     }
   }
+}
+
+// The whole-arm constraint (the least clearance over the tip and every capsule at each sample)
+// and its gradient against central differences, on link_only.
+TEST(NloptReference, WholeArmConstraintGradientsMatchFiniteDifferences) {
+  const fixture::LinkOnly s;
+  PlannerSettings<double> settings;
+  settings.link_collisions = true;
+  auto planner = std::make_unique<PlannerD>();
+  ASSERT_EQ(planner->configure(fixture::LinkOnly::robot(), settings), Status::ok);
+  ASSERT_EQ(planner->obstacles().add(s.sphere()), Status::ok);
+  ASSERT_EQ(planner->plan(s.start, s.goal, s.duration), Status::ok);
+  WindowNlp nlp(*planner, 0);
+  const int n = nlp.variables(), m = nlp.constraints();
+  Rng rng(72);
+  int checked = 0;
+  for (int trial = 0; trial < 4; ++trial) {
+    const Vec rho = nlp.problem().clamp(rng.vector(6, -0.3, 0.3));
+    std::vector<double> x = nlp.restrict(rho);
+    std::vector<double> c(static_cast<std::size_t>(m)), cg(static_cast<std::size_t>(m * n));
+    nlp.constraint_values(c.data(), x.data(), cg.data());
+    for (int j = 0; j < n; ++j) {
+      const double h = 1e-6;
+      std::vector<double> xp = x, xm = x;
+      xp[static_cast<std::size_t>(j)] += h;
+      xm[static_cast<std::size_t>(j)] -= h;
+      std::vector<double> cp(static_cast<std::size_t>(m)), cm(static_cast<std::size_t>(m));
+      nlp.constraint_values(cp.data(), xp.data(), nullptr);
+      nlp.constraint_values(cm.data(), xm.data(), nullptr);
+      for (int i = 0; i < m; i += 13) {
+        const std::size_t ii = static_cast<std::size_t>(i);
+        // Where two pairs' distances cross the least has a kink: skip samples whose two
+        // one-sided differences disagree (the gradient there is one side's).
+        const double right = (cp[ii] - c[ii]) / h, left = (c[ii] - cm[ii]) / h;
+        if (std::abs(right - left) > 1e-4) continue;
+        ++checked;
+        EXPECT_NEAR(cg[ii * static_cast<std::size_t>(n) + static_cast<std::size_t>(j)],
+                    (cp[ii] - cm[ii]) / (2 * h), 1e-6)
+            << "trial " << trial << " sample " << i << " j " << j;
+      }
+    }
+  }
+  EXPECT_GT(checked, 100);
 }
 
 TEST(NloptReference, PaperLikeFromThePredesignedPoint) {
