@@ -76,7 +76,7 @@ RobotD robot_from_dh(const std::vector<py::dict>& rows, const std::string& conve
     raise_status("Robot.dh", Status::invalid_joint_count);
   sidestep::DhJoint<double> table[sidestep::kMaxJoints];
   const char* keys[] = {"alpha", "a", "d", "offset", "lower", "upper", "max_velocity",
-                        "max_acceleration"};
+                        "max_acceleration", "link_radius"};
   for (std::size_t i = 0; i < rows.size(); ++i) {
     for (const auto& item : rows[i]) {
       const std::string k = py::str(item.first);
@@ -96,6 +96,7 @@ RobotD robot_from_dh(const std::vector<py::dict>& rows, const std::string& conve
     j.upper = get("upper", j.upper);
     j.max_velocity = get("max_velocity", j.max_velocity);
     j.max_acceleration = get("max_acceleration", j.max_acceleration);
+    j.link_radius = get("link_radius", j.link_radius);
   }
   RobotD r;
   check("Robot.dh", r.configure(c, table, static_cast<int>(rows.size()), vec3(tool, "tool")));
@@ -272,7 +273,7 @@ class SidestepError(RuntimeError):
       .def_static("dh", &robot_from_dh, py::arg("rows"), py::arg("convention") = "modified",
                   py::arg("tool") = std::vector<double>{0.0, 0.0, 0.0},
                   "rows: dicts with alpha, a, d, offset, lower, upper, max_velocity, "
-                  "max_acceleration (missing keys: 0, no limits)")
+                  "max_acceleration, link_radius (m, the capsule of the link after the joint; missing keys: 0, no limits, no capsule)")
       .def_property_readonly("joints", &RobotD::joints)
       .def_property_readonly("lower", [](const RobotD& r) { return to_array(r.lower()); })
       .def_property_readonly("upper", [](const RobotD& r) { return to_array(r.upper()); })
@@ -314,6 +315,8 @@ class SidestepError(RuntimeError):
       .def_readwrite("window_policy", &Settings::window_policy)
       .def_readwrite("ellipsoid_model", &Settings::ellipsoid_model)
       .def_readwrite("joint_motion_weight", &Settings::joint_motion_weight)
+      .def_readwrite("link_collisions", &Settings::link_collisions)
+      .def_readwrite("link_clearance", &Settings::link_clearance)
       .def_readwrite("coarse_samples", &Settings::coarse_samples)
       .def_readwrite("max_starts", &Settings::max_starts)
       .def_readwrite("probe_iterations", &Settings::probe_iterations)

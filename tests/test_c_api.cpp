@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "c_api/paper_like_fixture.h"
+#include "link_only_fixture.hpp"
 #include "paper_like_fixture.hpp"
 #include "sidestep.h"
 #include "sidestep/sidestep.hpp"
@@ -127,6 +128,40 @@ TEST(CApi, PaperLikePlanAndReplanAreTheCppPlannersBitForBit) {
   int count = 0;
   ASSERT_EQ(sidestep_obstacle_count(&c, &count), SIDESTEP_OK);
   EXPECT_EQ(count, 2);
+}
+
+// Whole arm through the C API: link_radius per row and link_collisions in the settings give the
+// C++ planner's plan of link_only bit for bit; link collisions without any radius are named.
+TEST(CApi, WholeArmPlanIsTheCppPlannersBitForBit) {
+  const sidestep::fixture::LinkOnly s;
+  sidestep_dh_convention convention;
+  sidestep_dh_joint rows[SIDESTEP_C_MAX_JOINTS];
+  int count = 0;
+  double tool[3];
+  ASSERT_EQ(sidestep_preset_table(SIDESTEP_ROBOT_UR5E, &convention, rows, &count, tool), SIDESTEP_OK);
+  EXPECT_LT(rows[0].link_radius, 0.0);  // a preset has no capsules
+  sidestep_settings settings;
+  ASSERT_EQ(sidestep_settings_default(&settings), SIDESTEP_OK);
+  EXPECT_EQ(settings.link_collisions, 0);
+  settings.link_collisions = 1;
+  static sidestep_planner c;
+  ASSERT_EQ(sidestep_planner_init(&c), SIDESTEP_OK);
+  EXPECT_EQ(sidestep_configure(&c, convention, rows, count, tool, &settings), SIDESTEP_NO_LINK_CAPSULES);
+  for (int j = 0; j < count; ++j) rows[j].link_radius = sidestep::fixture::LinkOnly::kRadius[j];
+  ASSERT_EQ(sidestep_configure(&c, convention, rows, count, tool, &settings), SIDESTEP_OK);
+  const double centre[3] = {s.centre.x(), s.centre.y(), s.centre.z()};
+  ASSERT_EQ(sidestep_add_sphere(&c, centre, s.radius), SIDESTEP_OK);
+  ASSERT_EQ(sidestep_plan(&c, s.start.data(), s.goal.data(), 6, s.duration), SIDESTEP_OK);
+  static Planner<double> cpp;
+  PlannerSettings<double> cs;
+  cs.link_collisions = true;
+  ASSERT_EQ(cpp.configure(sidestep::fixture::LinkOnly::robot(), cs), Status::ok);
+  ASSERT_EQ(cpp.obstacles().add(s.sphere()), Status::ok);
+  ASSERT_EQ(cpp.plan(s.start, s.goal, s.duration), Status::ok);
+  sidestep_statistics stats;
+  ASSERT_EQ(sidestep_statistics_get(&c, &stats), SIDESTEP_OK);
+  expect_same_statistics(stats, cpp.statistics());
+  EXPECT_GE(stats.windows, 1);  // the link was avoided
 }
 
 TEST(CApi, FloatPlanIsPlannerFloatsBitForBit) {

@@ -115,7 +115,8 @@ typedef enum sidestep_dh_convention {
 } sidestep_dh_convention;
 
 /* One row of a DH table (metres, radians). No limit: lower = -HUGE_VAL, upper = HUGE_VAL,
- * max_velocity = max_acceleration = HUGE_VAL (what sidestep_dh_joint_default writes). */
+ * max_velocity = max_acceleration = HUGE_VAL, no capsule: link_radius = -1 (what
+ * sidestep_dh_joint_default writes). */
 typedef struct sidestep_dh_joint {
   double alpha;
   double a;
@@ -125,6 +126,7 @@ typedef struct sidestep_dh_joint {
   double upper;
   double max_velocity;     /* |q'| rad/s */
   double max_acceleration; /* |q''| rad/s^2 */
+  double link_radius;      /* m: the capsule of the link after this joint; < 0: none (default) */
 } sidestep_dh_joint;
 
 sidestep_status sidestep_dh_joint_default(sidestep_dh_joint* joint);
@@ -154,7 +156,7 @@ typedef enum sidestep_window_policy {
 
 typedef enum sidestep_ellipsoid_model {
   SIDESTEP_ELLIPSOID_BOUNDING_SPHERE = 0,
-  SIDESTEP_ELLIPSOID_EXACT = 1 /* reserved: configure returns SIDESTEP_UNSUPPORTED */
+  SIDESTEP_ELLIPSOID_EXACT = 1 /* the exact distance to the ellipsoid's surface */
 } sidestep_ellipsoid_model;
 
 typedef enum sidestep_optimiser_status {
@@ -174,6 +176,8 @@ typedef struct sidestep_settings {
   sidestep_window_policy window_policy;
   sidestep_ellipsoid_model ellipsoid_model;
   double joint_motion_weight; /* lambda (m/rad^2) */
+  int link_collisions;        /* nonzero: every link capsule keeps link_clearance too */
+  double link_clearance;      /* m; < 0: the same as clearance */
   int coarse_samples;
   int max_starts;
   int probe_iterations;

@@ -141,6 +141,8 @@ Settings from_c(const sidestep_settings& c) {
   s.window_policy = static_cast<sidestep::WindowPolicy>(c.window_policy);
   s.ellipsoid_model = static_cast<sidestep::EllipsoidModel>(c.ellipsoid_model);
   s.joint_motion_weight = c.joint_motion_weight;
+  s.link_collisions = c.link_collisions != 0;
+  s.link_clearance = c.link_clearance;
   s.coarse_samples = c.coarse_samples;
   s.max_starts = c.max_starts;
   s.probe_iterations = c.probe_iterations;
@@ -207,7 +209,8 @@ sidestep_status configure(S* storage, const sidestep_dh_convention& convention,
   sidestep::DhJoint<double> rows[sidestep::kMaxJoints];
   for (int i = 0; i < count; ++i) {
     const sidestep_dh_joint& j = joints[i];
-    rows[i] = {j.alpha, j.a, j.d, j.offset, j.lower, j.upper, j.max_velocity, j.max_acceleration};
+    rows[i] = {j.alpha, j.a, j.d, j.offset, j.lower, j.upper, j.max_velocity, j.max_acceleration,
+               j.link_radius};
   }
   const sidestep::Vec3<double> t =
       tool != nullptr ? sidestep::Vec3<double>(tool[0], tool[1], tool[2]) : sidestep::Vec3<double>::Zero();
@@ -392,7 +395,8 @@ size_t sidestep_planner_align(void) { return alignof(Impl<double>); }
 sidestep_status sidestep_dh_joint_default(sidestep_dh_joint* joint) {
   if (joint == nullptr) return SIDESTEP_INVALID_VALUE;
   const sidestep::DhJoint<double> d;
-  *joint = {d.alpha, d.a, d.d, d.offset, d.lower, d.upper, d.max_velocity, d.max_acceleration};
+  *joint = {d.alpha, d.a, d.d, d.offset, d.lower, d.upper, d.max_velocity, d.max_acceleration,
+            d.link_radius};
   return SIDESTEP_OK;
 }
 
@@ -409,7 +413,8 @@ sidestep_status sidestep_preset_table(sidestep_robot_preset preset,
   *count = robot.joints();
   for (int i = 0; i < robot.joints(); ++i) {
     const sidestep::DhJoint<double>& j = robot.joint(i);
-    rows[i] = {j.alpha, j.a, j.d, j.offset, j.lower, j.upper, j.max_velocity, j.max_acceleration};
+    rows[i] = {j.alpha, j.a, j.d, j.offset, j.lower, j.upper, j.max_velocity, j.max_acceleration,
+               j.link_radius};
   }
   for (int k = 0; k < 3; ++k) tool[k] = robot.tool()[k];
   return SIDESTEP_OK;
@@ -426,6 +431,8 @@ sidestep_status sidestep_settings_default(sidestep_settings* c) {
   c->window_policy = static_cast<sidestep_window_policy>(s.window_policy);
   c->ellipsoid_model = static_cast<sidestep_ellipsoid_model>(s.ellipsoid_model);
   c->joint_motion_weight = s.joint_motion_weight;
+  c->link_collisions = s.link_collisions ? 1 : 0;
+  c->link_clearance = s.link_clearance;
   c->coarse_samples = s.coarse_samples;
   c->max_starts = s.max_starts;
   c->probe_iterations = s.probe_iterations;

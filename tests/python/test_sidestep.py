@@ -138,6 +138,35 @@ class LimitsAndGoals(unittest.TestCase):
 
 
 class Presets(unittest.TestCase):
+    def test_whole_arm(self):
+        """link_only (tests/link_only_fixture.hpp): capsules on the UR5e's links keep clear."""
+        radii = [0.06, 0.05, 0.045, 0.04, 0.035, 0.03]
+        hp = math.pi / 2
+        alpha = [hp, 0, 0, hp, -hp, 0]
+        a = [0, -0.425, -0.3922, 0, 0, 0]
+        d = [0.1625, 0, 0, 0.1333, 0.0997, 0.0996]
+        rows = []
+        for i in range(6):
+            lim = math.pi if i == 2 else 2 * math.pi
+            rows.append(dict(alpha=alpha[i], a=a[i], d=d[i], lower=-lim, upper=lim, link_radius=radii[i]))
+        robot = sidestep.Robot.dh(rows, convention="standard")
+        settings = sidestep.Settings()
+        settings.link_collisions = True
+        planner = sidestep.Planner(robot, settings)
+        planner.add_obstacle(sidestep.Obstacle.sphere([-0.1795, 0.2652, 0.7359], 0.0499))
+        start = [-1.4888, -0.5744, 1.4259, 1.8125, -0.2424, 1.5171]
+        goal = [-0.3732, -1.3954, -1.5920, -1.3327, -1.3583, -0.0862]
+        self.assertEqual(planner.plan(start, goal, 12.0), sidestep.Status.ok)
+        self.assertGreaterEqual(planner.statistics.windows, 1)
+        self.assertLess(planner.statistics.predesigned_min_clearance, 0.0)  # a link inside first
+        self.assertGreaterEqual(planner.statistics.certified_clearance, 0.1)
+        # Asked for, but no link has a radius: refused with its status.
+        for r in rows:
+            del r["link_radius"]
+        with self.assertRaises(sidestep.SidestepError) as e:
+            sidestep.Planner(sidestep.Robot.dh(rows, convention="standard"), settings)
+        self.assertEqual(e.exception.status, sidestep.Status.no_link_capsules)
+
     def test_presets(self):
         self.assertEqual(sidestep.Robot.melfa_rv1a().joints, 6)
         self.assertEqual(sidestep.Robot.ur5e().joints, 6)
