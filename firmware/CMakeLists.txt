@@ -11,6 +11,8 @@
 #                             the host reference, and nothing touched the heap
 #   firmware_run_systick_wraps  the same image with SysTick wrapping every 1024 ticks (tests
 #                             the port's 64-bit extension of the 24-bit counter)
+#   firmware_run_whole_arm    the same program on scenarios/link_only.hpp (link capsules kept
+#                             clear), against that scenario's host reference
 #   firmware_no_heap_symbols  nm -C on the library archive: no malloc/free/new/delete/__cxa_/_Unwind_
 #   firmware_no_heap_symbols_c_api  the same on the C API's archive (sidestep_c)
 #   firmware_memory_report    code in the image by origin (library, libm, newlib, ...), from the map
@@ -24,14 +26,14 @@ if(NOT SIDESTEP_FIRMWARE_SCALAR MATCHES "^(float|double)$")
   message(FATAL_ERROR "SIDESTEP_FIRMWARE_SCALAR must be float or double (set by the toolchain file)")
 endif()
 
-function(sidestep_add_firmware name port)
+function(sidestep_add_firmware name port scenario)
   add_executable(${name} src/main.cpp src/demo.cpp src/heap_wrap.cpp)
   set_target_properties(${name} PROPERTIES SUFFIX .elf)
   target_link_libraries(${name} PRIVATE sidestep::sidestep ${port})
   target_compile_options(${name} PRIVATE ${SIDESTEP_WARNINGS})
   target_compile_definitions(${name} PRIVATE
     SIDESTEP_FIRMWARE_SCALAR=${SIDESTEP_FIRMWARE_SCALAR}
-    "SIDESTEP_FIRMWARE_SCENARIO_HEADER=\"${SIDESTEP_FIRMWARE_SCENARIO}\""
+    "SIDESTEP_FIRMWARE_SCENARIO_HEADER=\"${scenario}\""
     "SIDESTEP_FIRMWARE_TARGET=\"${SIDESTEP_CPU_NAME} (QEMU ${SIDESTEP_QEMU_MACHINE})\"")
   # Link check: every heap entry point goes through the counters of src/heap_wrap.cpp.
   target_link_options(${name} PRIVATE
@@ -46,9 +48,14 @@ function(sidestep_add_firmware name port)
   endif()
 endfunction()
 
-sidestep_add_firmware(sidestep_firmware sidestep_port_cortex_m)
+sidestep_add_firmware(sidestep_firmware sidestep_port_cortex_m ${SIDESTEP_FIRMWARE_SCENARIO})
 # The same program with SysTick wrapping every 1024 ticks: tests the port's wrap counting.
-sidestep_add_firmware(sidestep_firmware_fast_wraps sidestep_port_cortex_m_fast_wraps)
+sidestep_add_firmware(sidestep_firmware_fast_wraps sidestep_port_cortex_m_fast_wraps
+                      ${SIDESTEP_FIRMWARE_SCENARIO})
+# Whole-arm clearance: the same program on link_only (a UR5e whose link capsules are kept clear
+# of a sphere only the forearm comes near), against its own host reference.
+sidestep_add_firmware(sidestep_firmware_whole_arm sidestep_port_cortex_m
+                      ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/link_only.hpp)
 
 # Sizes, printed at build time: the image, and the library archive per object.
 get_filename_component(_sidestep_bin_dir "${CMAKE_CXX_COMPILER}" DIRECTORY)
@@ -79,8 +86,10 @@ endif()
 
 add_test(NAME firmware_run COMMAND sidestep_firmware)
 add_test(NAME firmware_run_systick_wraps COMMAND sidestep_firmware_fast_wraps)
+add_test(NAME firmware_run_whole_arm COMMAND sidestep_firmware_whole_arm)
 # plan() runs the optimiser under QEMU: generous time-out (a run takes well under a minute).
-set_tests_properties(firmware_run firmware_run_systick_wraps PROPERTIES TIMEOUT 300 LABELS firmware)
+set_tests_properties(firmware_run firmware_run_systick_wraps firmware_run_whole_arm PROPERTIES
+  TIMEOUT 300 LABELS firmware)
 
 add_test(NAME firmware_no_heap_symbols
   COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DFILE=$<TARGET_FILE:sidestep>

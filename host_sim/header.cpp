@@ -212,6 +212,7 @@ int header_command(const std::string& path, const std::string& ns) {
   h << "struct DhRow {\n"
        "  double alpha, a, d, offset, lower, upper;  // rad, m, m, rad, rad, rad\n"
        "  double max_velocity, max_acceleration;     // rad/s, rad/s^2 (kInf: none)\n"
+       "  double link_radius;                        // m (< 0: no link capsule)\n"
        "};\n";
   h << "struct ObstacleRow {\n"
        "  sidestep::ObstacleShape shape;\n"
@@ -231,9 +232,9 @@ int header_command(const std::string& path, const std::string& ns) {
   h << "inline constexpr DhRow kDh[kJoints] = {\n";
   for (int i = 0; i < n; ++i) {
     const sidestep::DhJoint<double>& j = robot.joint(i);
-    const double row[8] = {j.alpha,  j.a,     j.d,           j.offset,
-                           j.lower,  j.upper, j.max_velocity, j.max_acceleration};
-    h << "    " << list(row, 8) << ",\n";
+    const double row[9] = {j.alpha,  j.a,     j.d,           j.offset,         j.lower,
+                           j.upper,  j.max_velocity, j.max_acceleration, j.link_radius};
+    h << "    " << list(row, 9) << ",\n";
   }
   h << "};\n";
   h << "inline constexpr double kTool[3] = " << vec3(robot.tool()) << ";  // m, in the last frame\n\n";
@@ -273,6 +274,10 @@ int header_command(const std::string& path, const std::string& ns) {
     << sidestep::to_string(model) << ";\n";
   h << "inline constexpr double kJointMotionWeight = " << num(a.joint_motion_weight)
     << ";  // lambda (m/rad^2)\n";
+  h << "inline constexpr bool kLinkCollisions = " << (a.link_collisions ? "true" : "false")
+    << ";  // every link capsule kept clear too\n";
+  h << "inline constexpr double kLinkClearance = " << num(a.link_clearance)
+    << ";  // m (< 0: kClearance)\n";
   h << "\n";
 
   h << "// Host reference results. Lengths: tip polyline over the N-sample grid; clearances: least\n"

@@ -22,6 +22,7 @@ inline constexpr double kInf = std::numeric_limits<double>::infinity();
 struct DhRow {
   double alpha, a, d, offset, lower, upper;  // rad, m, m, rad, rad, rad
   double max_velocity, max_acceleration;     // rad/s, rad/s^2 (kInf: none)
+  double link_radius;                        // m (< 0: no link capsule)
 };
 struct ObstacleRow {
   sidestep::ObstacleShape shape;
@@ -38,12 +39,12 @@ inline constexpr const char* kRobotName = "melfa_rv1a";
 inline constexpr int kJoints = 6;
 inline constexpr sidestep::DhConvention kConvention = sidestep::DhConvention::modified;
 inline constexpr DhRow kDh[kJoints] = {
-    {0.0, 0.0, 0.3, 0.0, -2.6179938779914944, 2.6179938779914944, kInf, kInf},
-    {-1.5707963267948966, 0.0, 0.0, -1.5707963267948966, -1.0471975511965976, 2.0943951023931953, kInf, kInf},
-    {0.0, 0.25, 0.0, -1.5707963267948966, 1.0471975511965976, 2.705260340591211, kInf, kInf},
-    {-1.5707963267948966, 0.09, 0.16, 0.0, -2.792526803190927, 2.792526803190927, kInf, kInf},
-    {1.5707963267948966, 0.0, 0.0, 0.0, -1.5707963267948966, 1.5707963267948966, kInf, kInf},
-    {-1.5707963267948966, 0.0, 0.072, 3.141592653589793, -3.490658503988659, 3.490658503988659, kInf, kInf},
+    {0.0, 0.0, 0.3, 0.0, -2.6179938779914944, 2.6179938779914944, kInf, kInf, -1.0},
+    {-1.5707963267948966, 0.0, 0.0, -1.5707963267948966, -1.0471975511965976, 2.0943951023931953, kInf, kInf, -1.0},
+    {0.0, 0.25, 0.0, -1.5707963267948966, 1.0471975511965976, 2.705260340591211, kInf, kInf, -1.0},
+    {-1.5707963267948966, 0.09, 0.16, 0.0, -2.792526803190927, 2.792526803190927, kInf, kInf, -1.0},
+    {1.5707963267948966, 0.0, 0.0, 0.0, -1.5707963267948966, 1.5707963267948966, kInf, kInf, -1.0},
+    {-1.5707963267948966, 0.0, 0.072, 3.141592653589793, -3.490658503988659, 3.490658503988659, kInf, kInf, -1.0},
 };
 inline constexpr double kTool[3] = {0.0, 0.0, 0.0};  // m, in the last frame
 
@@ -68,6 +69,8 @@ inline constexpr sidestep::Amplitude kAmplitude = sidestep::Amplitude::relative;
 inline constexpr sidestep::WindowPolicy kWindowPolicy = sidestep::WindowPolicy::centred;
 inline constexpr sidestep::EllipsoidModel kEllipsoidModel = sidestep::EllipsoidModel::bounding_sphere;
 inline constexpr double kJointMotionWeight = 0.001;  // lambda (m/rad^2)
+inline constexpr bool kLinkCollisions = false;  // every link capsule kept clear too
+inline constexpr double kLinkClearance = -1.0;  // m (< 0: kClearance)
 
 // Host reference results. Lengths: tip polyline over the N-sample grid; clearances: least
 // over the same grid. The *Float figures come from Planner<float> on the host.

@@ -592,7 +592,8 @@ void check_c_api(const PlannerType& planner, Verdict& v) {
   sidestep_dh_joint rows[SIDESTEP_C_MAX_JOINTS];
   for (int i = 0; i < scenario::kJoints; ++i) {
     const scenario::DhRow& r = scenario::kDh[i];
-    rows[i] = {r.alpha, r.a, r.d, r.offset, r.lower, r.upper, r.max_velocity, r.max_acceleration};
+    rows[i] = {r.alpha, r.a, r.d, r.offset, r.lower, r.upper, r.max_velocity, r.max_acceleration,
+               r.link_radius};
   }
   sidestep_settings settings;
   sidestep_status st = sidestep_settings_default(&settings);
@@ -604,6 +605,8 @@ void check_c_api(const PlannerType& planner, Verdict& v) {
   settings.window_policy = static_cast<sidestep_window_policy>(scenario::kWindowPolicy);
   settings.ellipsoid_model = static_cast<sidestep_ellipsoid_model>(scenario::kEllipsoidModel);
   settings.joint_motion_weight = scenario::kJointMotionWeight;
+  settings.link_collisions = scenario::kLinkCollisions ? 1 : 0;
+  settings.link_clearance = scenario::kLinkClearance;
   if (st == SIDESTEP_OK) st = sidestep_planner_init(&g_c_planner);
   if (st == SIDESTEP_OK)
     st = sidestep_configure(&g_c_planner, static_cast<sidestep_dh_convention>(scenario::kConvention),

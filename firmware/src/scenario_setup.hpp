@@ -36,8 +36,8 @@ Status make_robot(Robot<Scalar, MaxJoints>& robot) {
   DhJoint<double> rows[scenario::kJoints];
   for (int i = 0; i < scenario::kJoints; ++i) {
     const scenario::DhRow& r = scenario::kDh[i];
-    rows[i] = {r.alpha, r.a,     r.d,           r.offset,
-               r.lower, r.upper, r.max_velocity, r.max_acceleration};
+    rows[i] = {r.alpha, r.a,     r.d,           r.offset,          r.lower,
+               r.upper, r.max_velocity, r.max_acceleration, r.link_radius};
   }
   Robot<double, MaxJoints> table;
   const Status s = table.configure(scenario::kConvention, rows, scenario::kJoints,
@@ -51,7 +51,8 @@ PlannerSettings<Scalar> make_settings() {
   const ProblemSettings<double> problem{scenario::kClearance,     scenario::kWindow,
                                         scenario::kSamples,       scenario::kRhoMax,
                                         scenario::kAmplitude,     scenario::kWindowPolicy,
-                                        scenario::kEllipsoidModel, scenario::kJointMotionWeight};
+                                        scenario::kEllipsoidModel, scenario::kJointMotionWeight,
+                                        scenario::kLinkCollisions, scenario::kLinkClearance};
   return PlannerSettings<Scalar>(problem.cast<Scalar>());  // budget: the library's defaults
 }
 
