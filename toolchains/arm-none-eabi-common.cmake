@@ -42,7 +42,7 @@ list(JOIN SIDESTEP_CPU_FLAGS " " _sidestep_cpu_flags)
 # with frame sizes) beside it, from which firmware/tools/memory_report.py computes the worst
 # static stack depth of plan(). They do not change the code.
 set(_sidestep_common_flags
-    "${_sidestep_cpu_flags} -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su")
+    "${_sidestep_cpu_flags} -ffp-contract=off -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su")
 set(CMAKE_C_FLAGS_INIT "${_sidestep_common_flags}")
 set(CMAKE_CXX_FLAGS_INIT
     "${_sidestep_common_flags} -fno-exceptions -fno-rtti -fno-threadsafe-statics -DEIGEN_NO_MALLOC -DEIGEN_DONT_VECTORIZE -DEIGEN_ALLOCA=__builtin_alloca -DEIGEN_STACK_ALLOCATION_LIMIT=0xFFFFFFFFu")

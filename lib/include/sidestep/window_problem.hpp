@@ -195,12 +195,13 @@ class WindowProblem {
     const Scalar b = traj_->window_shape(window_, t);
     const Vector q = traj_->predesigned(t) + scale_.cwiseProduct(rho) * b;
     const int n = joints();
+    // The pose and frames live in the problem (scratch), not on the stack: this is the deepest
+    // call chain of plan() (evaluate, dip, here, the segment distance).
     if (gradient == nullptr && closest == nullptr && closest_jacobian == nullptr) {
-      ArmPose<Scalar, MaxJoints> pose;
-      arm_pose(*robot_, q, pose);
-      return body_distance(*obstacles_, m, *bodies_, body, pose).distance;
+      arm_pose(*robot_, q, body_pose_);
+      return body_distance(*obstacles_, m, *bodies_, body, body_pose_).distance;
     }
-    Frames<Scalar, MaxJoints> f;
+    Frames<Scalar, MaxJoints>& f = body_frames_;
     forward_kinematics(*robot_, q, f);
     Vector gq;
     const Scalar d = body_distance_gradient(*obstacles_, m, *bodies_, body, f, n, gq, closest,
@@ -291,7 +292,7 @@ class WindowProblem {
     for (int i = 0; i < pairs; ++i) c_prev2[i] = c_prev[i] = std::numeric_limits<Scalar>::infinity();
     int k_prev = -1;
     Candidates cand;
-    ArmPose<Scalar, MaxJoints> pose;
+    ArmPose<Scalar, MaxJoints>& pose = coarse_pose_;
     for (int i = 0; i < coarse_; ++i) {
       const int k = coarse_index(i);
       if (bodies_->links()) {
@@ -602,6 +603,9 @@ class WindowProblem {
   // evaluate()'s distance history per (body, obstacle) pair: here, not on its stack.
   static constexpr int kMaxPairs = MaxObstacles * ArmBodies<Scalar, MaxJoints>::kMaxBodies;
   mutable Scalar history_[2][static_cast<std::size_t>(kMaxPairs)] = {};
+  // Scratch of evaluate()'s coarse loop and of body_at(): here, not on plan()'s deepest chain.
+  mutable ArmPose<Scalar, MaxJoints> coarse_pose_, body_pose_;
+  mutable Frames<Scalar, MaxJoints> body_frames_;
 };
 
 }  // namespace sidestep
