@@ -8,7 +8,9 @@
 // SURVEY_MAX_STARTS, SURVEY_PROBE_ITERATIONS, SURVEY_FINALISTS, SURVEY_COARSE_SAMPLES,
 // SURVEY_MAX_ITERATIONS and SURVEY_OBJECTIVE_TOLERANCE in the
 // environment override the optimiser's budget settings; SURVEY_RATE_LIMITS=F gives every joint
-// velocity and acceleration limits F times the pre-designed motion's peaks.
+// velocity and acceleration limits F times the pre-designed motion's peaks. SURVEY_LINKS=R gives
+// every link a capsule of radius R (m) with link collisions on, and puts every other sphere
+// beside a random link (of at least 10 cm) instead of the tip's path: the whole-arm survey.
 // --baseline also counts plans longer than the one-common-rho baseline (slow: 2^n subsets).
 //
 // Scenarios: melfa_rv1a, panda and ur5e in turn; random start and goal inside the limits, T =
@@ -96,12 +98,22 @@ Figures survey(int samples, int per_robot, unsigned seed, bool with_baseline) {
       // SURVEY_RATE_LIMITS=F: every joint limited to F times the pre-designed motion's peak
       // velocity and acceleration (at least 0.05), so the limits narrow the box of every window.
       Robot<double, kMaxJoints> limited = robot;
+      const char* links = std::getenv("SURVEY_LINKS");
+      if (links) {
+        DhJoint<double> rows[kMaxJoints];
+        for (int j = 0; j < n; ++j) {
+          rows[j] = robot.joint(j);
+          rows[j].link_radius = std::atof(links);
+        }
+        require_ok(limited.configure(robot.convention(), rows, n, robot.tool()));
+        settings.link_collisions = true;
+      }
       if (const char* v = std::getenv("SURVEY_RATE_LIMITS")) {
         const double factor = std::atof(v);
         DhJoint<double> rows[kMaxJoints];
         for (int j = 0; j < n; ++j) {
           const double d = std::abs(goal[j] - start[j]);
-          rows[j] = robot.joint(j);
+          rows[j] = limited.joint(j);
           rows[j].max_velocity = std::max(0.05, factor * kPeakVelocityFactor * d / 15.0);
           rows[j].max_acceleration = std::max(0.05, factor * kPeakAccelerationFactor * d / 225.0);
         }
@@ -111,7 +123,16 @@ Figures survey(int samples, int per_robot, unsigned seed, bool with_baseline) {
       planner->obstacles().clear();  // configure keeps the obstacles: this is a new scenario
       const int obstacles = 1 + static_cast<int>(rng() % 3);
       for (int i = 0; i < obstacles; ++i) {
-        const Vec3<double> x = tip_position(robot, pre.position(uniform(4.0, 11.0)));
+        Vec3<double> x = tip_position(robot, pre.position(uniform(4.0, 11.0)));
+        if (links && i % 2 == 0) {  // beside a link: a point of its axis, off it by the radii
+          ArmPose<double, kMaxJoints> pose;
+          arm_pose(robot, pre.position(uniform(4.0, 11.0)), pose);
+          const int j = static_cast<int>(rng() % static_cast<unsigned>(n));
+          const Vec3<double> A = pose.point[j + 1], B = pose.point[j + 2];
+          if ((B - A).norm() > 0.1)
+            x = A + uniform(0.2, 0.8) * (B - A) +
+                (B - A).normalized().unitOrthogonal() * (std::atof(links) + 0.04);
+        }
         Vec3<double> dir(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
         dir.normalize();
         require_ok(planner->obstacles().add(
