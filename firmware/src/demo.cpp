@@ -304,7 +304,10 @@ struct ServoRun {
   Stats sample_stats;
   Stats tip_stats;
   Scalar length = Scalar(0);
-  Scalar clearance = std::numeric_limits<Scalar>::infinity();
+  Scalar clearance = std::numeric_limits<Scalar>::infinity();  // the tip's
+  // With link collisions: the least over the tip and every link capsule (the planner's bodies,
+  // compared with a like the tip: a capsule's radius carries link_clearance - a).
+  Scalar arm_clearance = std::numeric_limits<Scalar>::infinity();
   bool all_finite = true;
 };
 
@@ -342,6 +345,12 @@ ServoRun run_servo_loop(PlannerType& planner) {
     previous_tip = tip;
     const Scalar c = planner.obstacles().clearance(tip);
     if (c < servo.clearance) servo.clearance = c;
+    if (planner.bodies().links()) {
+      ArmPose<Scalar, kMaxJoints> pose;
+      arm_pose(robot, q, pose);
+      const Scalar ca = sidestep::arm_clearance(planner.obstacles(), planner.bodies(), pose).distance;
+      if (ca < servo.arm_clearance) servo.arm_clearance = ca;
+    }
   }
   return servo;
 }
@@ -394,6 +403,9 @@ void print_measurements(const PlannerType& planner, const PlanRun& plan, const S
         "(certified >= %.10e m)\n",
         scenario::kRateHz, servo.ticks + 1, dbl(servo.length), dbl(servo.clearance),
         dbl(stats.certified_clearance));
+  if (planner.bodies().links())
+    print("at %.0f Hz: least clearance over the tip and the %d link capsules %.10e m\n",
+          scenario::kRateHz, planner.bodies().capsules(), dbl(servo.arm_clearance));
   print("plan(): %.0f %s (one reading, +-%lu), %.0f per coarse evaluation\n", plan.units,
         counter.unit, ul(counter.units_per_tick),
         stats.evaluations > 0 ? plan.units / stats.evaluations : 0.0);
@@ -494,6 +506,8 @@ void check_plan(const PlannerType& planner, const PlanRun& plan, const PlanFigur
   // The plan is certified between its samples (docs/algorithm.md section 11): every servo tick
   // keeps a (in float, less the float plan's rounding slack), and so does the certificate.
   if (!(dbl(servo.clearance) >= a - slack)) v.fail("least clearance at a servo tick is below a");
+  if (planner.bodies().links() && !(dbl(servo.arm_clearance) >= a - slack))
+    v.fail("least link capsule clearance at a servo tick is below a");
   if (!(dbl(planner.statistics().certified_clearance) >= a - slack))
     v.fail("certified clearance between the samples is below a");
   // The servo-rate polyline is finer than the N-sample one: as long or longer, and close.
