@@ -22,7 +22,6 @@
 
 #include <cmath>
 #include <limits>
-
 #include <utility>
 
 #include "sidestep/arm_bodies.hpp"
@@ -191,9 +190,8 @@ class WindowProblem {
       if (gradient) *gradient = G.transpose() * cv.gradient;
       return cv.distance;
     }
-    const Scalar t = grid_.time(k);
-    const Scalar b = traj_->window_shape(window_, t);
-    const Vector q = traj_->predesigned(t) + scale_.cwiseProduct(rho) * b;
+    const Scalar b = traj_->window_shape(window_, grid_.time(k));
+    const Vector q = configuration(k, rho);
     const int n = joints();
     // The pose and frames live in the problem (scratch), not on the stack: this is the deepest
     // call chain of plan() (evaluate, dip, here, the segment distance).
