@@ -24,6 +24,9 @@
 
 namespace sidestep {
 
+template <typename Scalar, int MaxJoints>
+class ArmBodies;
+
 // The points of one configuration the bodies are made of: the frame origins 0 .. n and the tool
 // point (index n + 1).
 template <typename Scalar, int MaxJoints>
@@ -46,6 +49,19 @@ void arm_pose(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scalar, M
       [&out](int i, const Vec3<Scalar>&, const Vec3<Scalar>&, const Vec3<Scalar>& origin) {
         out.point[i + 1] = origin;
       });
+}
+
+// What `bodies` read of the pose: every point with link capsules, the tool point alone without
+// (the frame origins are then left as they were; tip_position does less work than arm_pose).
+template <typename Scalar, int MaxJoints>
+void body_pose(const Robot<Scalar, MaxJoints>& robot, const ArmBodies<Scalar, MaxJoints>& bodies,
+               const JointVector<Scalar, MaxJoints>& q, ArmPose<Scalar, MaxJoints>& out) {
+  if (bodies.links()) {
+    arm_pose(robot, q, out);
+    return;
+  }
+  out.joints = robot.joints();
+  out.point[out.joints + 1] = tip_position(robot, q);
 }
 
 // The pose and the tip's 3 x n position Jacobian, in one walk along the chain.

@@ -235,7 +235,7 @@ Scalar certify_interval(const Robot<Scalar, MaxJoints>& robot,
   if (!(ends > target)) return c;
   const Scalar tm = Scalar(0.5) * (t0 + t1);
   ArmPose<Scalar, MaxJoints> pm;
-  arm_pose(robot, traj.position(tm), pm);
+  body_pose(robot, bodies, traj.position(tm), pm);
   const Scalar left = certify_interval(robot, obstacles, bodies, traj, reach, t0, p0, tm, pm, target, depth - 1);
   const Scalar right = certify_interval(robot, obstacles, bodies, traj, reach, tm, pm, t1, p1, target, depth - 1);
   const Scalar split = left < right ? left : right;

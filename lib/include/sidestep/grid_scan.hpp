@@ -67,7 +67,7 @@ void scan_grid(const Robot<Scalar, MaxJoints>& robot,
   if (k0 > 0) {
     p.k = k0 - 1;
     p.t = grid.time(k0 - 1);
-    arm_pose(robot, traj.position(p.t), poses[now]);
+    body_pose(robot, bodies, traj.position(p.t), poses[now]);
     p.x = poses[now].tip();
     const ArmClearance<Scalar> c = arm_clearance(obstacles, bodies, poses[now], exact_below);
     p.clearance = c.distance;
@@ -82,7 +82,7 @@ void scan_grid(const Robot<Scalar, MaxJoints>& robot,
     const JointVector<Scalar, MaxJoints> q =
         rates ? detail::position_within_rate_limits(robot, traj, t, within) : traj.position(t);
     const int next = 1 - now;
-    arm_pose(robot, q, poses[next]);
+    body_pose(robot, bodies, q, poses[next]);
     const Vec3<Scalar>& x = poses[next].tip();
     const ArmClearance<Scalar> c = arm_clearance(obstacles, bodies, poses[next], exact_below);
     p.has_interval = k > 0;
