@@ -33,6 +33,14 @@ struct LinkOnly {
     return r;
   }
 
+  // The scenario's settings: the library's defaults with link collisions on.
+  template <typename Scalar = double>
+  static PlannerSettings<Scalar> settings() {
+    PlannerSettings<Scalar> s;
+    s.link_collisions = true;
+    return s;
+  }
+
   static Vec joints(double a, double b, double c, double d, double e, double f) {
     Vec q(6);
     q << a, b, c, d, e, f;

@@ -22,18 +22,6 @@ using Pose = ArmPose<double, J>;
 using Set = ObstacleSet<double, O>;
 using PlannerD = Planner<double>;
 
-// The same robot with a radius on every joint's link (or on those `which` selects).
-RobotD with_radii(const RobotD& robot, double radius, unsigned which = ~0u) {
-  DhJoint<double> t[J];
-  for (int i = 0; i < robot.joints(); ++i) {
-    t[i] = robot.joint(i);
-    t[i].link_radius = (which >> i) & 1u ? radius : -1.0;
-  }
-  RobotD out;
-  EXPECT_EQ(out.configure(robot.convention(), t, robot.joints(), robot.tool()), Status::ok);
-  return out;
-}
-
 RobotD preset(int i) {
   switch (i % 3) {
     case 0: return melfa_rv1a<double, J>();
@@ -65,7 +53,7 @@ double dense_capsule(const Set& set, const Vec3<double>& a, const Vec3<double>& 
 }
 
 TEST(ArmBodies, CapsulesRunBetweenTheFramesTheFormatNames) {
-  const RobotD robot = with_radii(melfa_rv1a<double, J>(), 0.05, 0b101001u);  // joints 0, 3, 5
+  const RobotD robot = with_link_radius(melfa_rv1a<double, J>(), 0.05, 0b101001u);  // joints 0, 3, 5
   Bodies bodies;
   ASSERT_EQ(bodies.configure(robot, true, 0.1, 0.12), Status::ok);
   ASSERT_EQ(bodies.capsules(), 3);
@@ -78,7 +66,6 @@ TEST(ArmBodies, CapsulesRunBetweenTheFramesTheFormatNames) {
   EXPECT_EQ(bodies.capsule(2).to, 7);  // n + 1: the tool point
   // The radius is inflated by link_clearance - clearance, so every body compares with a.
   EXPECT_DOUBLE_EQ(bodies.capsule(0).radius, 0.05 + 0.02);
-  EXPECT_DOUBLE_EQ(bodies.physical(1, 0.1), 0.12);
   EXPECT_EQ(bodies.joint_of(0), -1);
   // Asked for and impossible: named, not ignored.
   Bodies none;
@@ -124,7 +111,7 @@ TEST(ArmBodies, DistancesAndGradientsAgainstDenseSamplingAndDifferences) {
   Rng rng(7102);
   double worst_distance = 0, worst_gradient = 0, worst_point = 0;
   for (int trial = 0; trial < 120; ++trial) {
-    const RobotD robot = with_radii(trial % 4 == 3 ? random_robot(rng, DhConvention::standard, 6)
+    const RobotD robot = with_link_radius(trial % 4 == 3 ? random_robot(rng, DhConvention::standard, 6)
                                                    : preset(trial),
                                     rng.uniform(0.0, 0.06));
     const int n = robot.joints();
@@ -191,7 +178,7 @@ TEST(ArmBodies, CertificateHoldsForCapsules) {
   Rng rng(7103);
   int below_ends = 0;
   for (int trial = 0; trial < 300; ++trial) {
-    const RobotD robot = with_radii(preset(trial), rng.uniform(0.0, 0.06));
+    const RobotD robot = with_link_radius(preset(trial), rng.uniform(0.0, 0.06));
     const int n = robot.joints();
     Bodies bodies;
     ASSERT_EQ(bodies.configure(robot, true, 0.1, 0.1), Status::ok);
@@ -233,15 +220,11 @@ struct LinkOnlyCase {
 // Searches seeded random motions of a preset for one whose tip keeps 1.2 a from a sphere put at
 // a link's middle at mid-motion, while that capsule comes closer than a.
 bool find_link_only_case(Rng& rng, int preset_index, LinkOnlyCase& out) {
-  const RobotD robot = with_radii(preset(preset_index), 0.04);
+  const RobotD robot = with_link_radius(preset(preset_index), 0.04);
   const int n = robot.joints();
   for (int attempt = 0; attempt < 200; ++attempt) {
-    Vec start(n), goal(n);
-    for (int j = 0; j < n; ++j) {
-      const double lo = std::max(robot.joint(j).lower + 0.2, -2.0), hi = std::min(robot.joint(j).upper - 0.2, 2.0);
-      start[j] = rng.uniform(lo, hi);
-      goal[j] = rng.uniform(lo, hi);
-    }
+    Vec start, goal;
+    random_ends(rng, robot, 0.2, 2.0, start, goal);
     TrajD traj;
     if (traj.configure(start, goal, 10.0) != Status::ok) continue;
     Pose pm;
@@ -333,10 +316,8 @@ TEST(ArmBodies, PlannerKeepsEveryCapsuleClearOnAFinerGrid) {
 // constraint sites, the gradient of the objective too.
 TEST(ArmBodies, WindowProblemCapsuleGradientsMatchFiniteDifferences) {
   const fixture::LinkOnly s;
-  PlannerSettings<double> settings;
-  settings.link_collisions = true;
   auto planner = std::make_unique<PlannerD>();
-  ASSERT_EQ(planner->configure(fixture::LinkOnly::robot(), settings), Status::ok);
+  ASSERT_EQ(planner->configure(fixture::LinkOnly::robot(), fixture::LinkOnly::settings()), Status::ok);
   ASSERT_EQ(planner->obstacles().add(s.sphere()), Status::ok);
   ASSERT_EQ(planner->plan(s.start, s.goal, s.duration), Status::ok);
   Rng rng(7106);
@@ -372,14 +353,10 @@ TEST(ArmBodies, WindowProblemCapsuleGradientsMatchFiniteDifferences) {
 
 TEST(ArmBodies, AnEndWithALinkInsideTheShellIsACollision) {
   Rng rng(7105);
-  const RobotD robot = with_radii(melfa_rv1a<double, J>(), 0.04);
+  const RobotD robot = with_link_radius(melfa_rv1a<double, J>(), 0.04);
   const int n = robot.joints();
-  Vec start(n), goal(n);
-  for (int j = 0; j < n; ++j) {
-    const double lo = std::max(robot.joint(j).lower + 0.1, -1.0), hi = std::min(robot.joint(j).upper - 0.1, 1.0);
-    start[j] = rng.uniform(lo, hi);
-    goal[j] = rng.uniform(lo, hi);
-  }
+  Vec start, goal;
+  random_ends(rng, robot, 0.1, 1.0, start, goal);
   Pose p;
   arm_pose(robot, start, p);
   PlannerSettings<double> s;

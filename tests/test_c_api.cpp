@@ -153,9 +153,8 @@ TEST(CApi, WholeArmPlanIsTheCppPlannersBitForBit) {
   ASSERT_EQ(sidestep_add_sphere(&c, centre, s.radius), SIDESTEP_OK);
   ASSERT_EQ(sidestep_plan(&c, s.start.data(), s.goal.data(), 6, s.duration), SIDESTEP_OK);
   static Planner<double> cpp;
-  PlannerSettings<double> cs;
-  cs.link_collisions = true;
-  ASSERT_EQ(cpp.configure(sidestep::fixture::LinkOnly::robot(), cs), Status::ok);
+  ASSERT_EQ(cpp.configure(sidestep::fixture::LinkOnly::robot(), sidestep::fixture::LinkOnly::settings()),
+            Status::ok);
   ASSERT_EQ(cpp.obstacles().add(s.sphere()), Status::ok);
   ASSERT_EQ(cpp.plan(s.start, s.goal, s.duration), Status::ok);
   sidestep_statistics stats;

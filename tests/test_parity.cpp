@@ -95,10 +95,8 @@ TEST(NloptReference, GradientsMatchFiniteDifferences) {
 // and its gradient against central differences, on link_only.
 TEST(NloptReference, WholeArmConstraintGradientsMatchFiniteDifferences) {
   const fixture::LinkOnly s;
-  PlannerSettings<double> settings;
-  settings.link_collisions = true;
   auto planner = std::make_unique<PlannerD>();
-  ASSERT_EQ(planner->configure(fixture::LinkOnly::robot(), settings), Status::ok);
+  ASSERT_EQ(planner->configure(fixture::LinkOnly::robot(), fixture::LinkOnly::settings()), Status::ok);
   ASSERT_EQ(planner->obstacles().add(s.sphere()), Status::ok);
   ASSERT_EQ(planner->plan(s.start, s.goal, s.duration), Status::ok);
   WindowNlp nlp(*planner, 0);
@@ -218,18 +216,6 @@ Ratios g_exact_over_bounding;
 
 // What a suite's scenarios hold.
 enum class Suite { spheres, ellipsoids, whole_arm };
-
-// The robot with a capsule of radius r on every link (whole-arm scenarios).
-RobotD with_link_radius(const RobotD& robot, double r) {
-  DhJoint<double> t[J];
-  for (int i = 0; i < robot.joints(); ++i) {
-    t[i] = robot.joint(i);
-    t[i].link_radius = r;
-  }
-  RobotD out;
-  EXPECT_EQ(out.configure(robot.convention(), t, robot.joints(), robot.tool()), Status::ok);
-  return out;
-}
 
 // Seeded scenarios on one robot: random start and goal inside the limits (0.1 rad margin),
 // T = 15 s, one sphere near the pre-designed tip path at a random time in [5, 10] s; with

@@ -1,6 +1,7 @@
 // Shared helpers for the test suite: seeded random inputs and central finite differences.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -51,6 +52,33 @@ inline RobotD random_robot(Rng& rng, DhConvention convention, int joints) {
   RobotD r;
   EXPECT_EQ(r.configure(convention, t, joints, rng.vec3(-0.2, 0.2)), Status::ok);
   return r;
+}
+
+// The same robot with a link capsule of radius r on every joint, or on the joints `which`
+// selects (bit j: joint j).
+inline RobotD with_link_radius(const RobotD& robot, double r, unsigned which = ~0u) {
+  DhJoint<double> t[J];
+  for (int i = 0; i < robot.joints(); ++i) {
+    t[i] = robot.joint(i);
+    t[i].link_radius = (which >> i) & 1u ? r : -1.0;
+  }
+  RobotD out;
+  EXPECT_EQ(out.configure(robot.convention(), t, robot.joints(), robot.tool()), Status::ok);
+  return out;
+}
+
+// Random start and goal inside the joint limits less `margin`, and within [-cap, cap].
+inline void random_ends(Rng& rng, const RobotD& robot, double margin, double cap, Vec& start,
+                        Vec& goal) {
+  const int n = robot.joints();
+  start.resize(n);
+  goal.resize(n);
+  for (int j = 0; j < n; ++j) {
+    const double lo = std::max(robot.joint(j).lower + margin, -cap);
+    const double hi = std::min(robot.joint(j).upper - margin, cap);
+    start[j] = rng.uniform(lo, hi);
+    goal[j] = rng.uniform(lo, hi);
+  }
 }
 
 // Central difference of a scalar function of one variable.

@@ -117,7 +117,6 @@ class ArmBodies {
   Status configure(const Robot<Scalar, MaxJoints>& robot, bool link_collisions,
                    Scalar clearance, Scalar link_clearance) {
     capsules_ = 0;
-    inflation_ = Scalar(0);
     if (!link_collisions) return Status::ok;
     if (!std::isfinite(link_clearance) || link_clearance < Scalar(0)) return Status::invalid_value;
     const int n = robot.joints();
@@ -130,7 +129,6 @@ class ArmBodies {
       c.radius = robot.joint(j).link_radius + link_clearance - clearance;
     }
     if (capsules_ == 0) return Status::no_link_capsules;
-    inflation_ = link_clearance - clearance;
     return Status::ok;
   }
 
@@ -138,10 +136,6 @@ class ArmBodies {
   int capsules() const { return capsules_; }
   bool links() const { return capsules_ > 0; }
   const Capsule& capsule(int i) const { return capsule_[i]; }
-  // What a capsule's clearance, as the bodies compute it, lacks of the physical one.
-  Scalar inflation() const { return inflation_; }
-  // Body b's clearance as the user reads it: the capsule's from its physical radius.
-  Scalar physical(int b, Scalar clearance) const { return b == 0 ? clearance : clearance + inflation_; }
   // Body b's (inflated) radius: 0 for the tool point.
   Scalar radius(int b) const { return b == 0 ? Scalar(0) : capsule_[b - 1].radius; }
   // The joint a capsule body belongs to (-1 for the tool point).
@@ -150,7 +144,6 @@ class ArmBodies {
  private:
   Capsule capsule_[static_cast<std::size_t>(MaxJoints)];
   int capsules_ = 0;
-  Scalar inflation_ = Scalar(0);
 };
 
 // Body b's distance to obstacle m at pose p.

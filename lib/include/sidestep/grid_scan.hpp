@@ -26,7 +26,6 @@ struct GridPoint {
   Vec3<Scalar> x = Vec3<Scalar>::Zero();    // tip point
   Scalar clearance = Scalar(0);             // least over the bodies (ArmBodies) at t_k; with
                                             // exact ellipsoids a lower bound where above 2 a
-  int body = 0, obstacle = -1;              // the closest pair there
   bool within_limits = true;                // q, q', q'' at t_k keep the joint's limits
   // The interval [t_{k-1}, t_k]; none at sample 0.
   bool has_interval = false;
@@ -69,10 +68,7 @@ void scan_grid(const Robot<Scalar, MaxJoints>& robot,
     p.t = grid.time(k0 - 1);
     body_pose(robot, bodies, traj.position(p.t), poses[now]);
     p.x = poses[now].tip();
-    const ArmClearance<Scalar> c = arm_clearance(obstacles, bodies, poses[now], exact_below);
-    p.clearance = c.distance;
-    p.body = c.body;
-    p.obstacle = c.obstacle;
+    p.clearance = arm_clearance(obstacles, bodies, poses[now], exact_below).distance;
   }
   const bool rates = robot.rate_limited();
   for (int k = k0; k < k1; ++k) {
@@ -84,20 +80,18 @@ void scan_grid(const Robot<Scalar, MaxJoints>& robot,
     const int next = 1 - now;
     body_pose(robot, bodies, q, poses[next]);
     const Vec3<Scalar>& x = poses[next].tip();
-    const ArmClearance<Scalar> c = arm_clearance(obstacles, bodies, poses[next], exact_below);
+    const Scalar c = arm_clearance(obstacles, bodies, poses[next], exact_below).distance;
     p.has_interval = k > 0;
     if (p.has_interval) {
       p.segment = (x - p.x).norm();
       p.previous_clearance = p.clearance;
-      p.certified = certifier.interval(p.t, poses[now], p.clearance, t, poses[next], c.distance);
+      p.certified = certifier.interval(p.t, poses[now], p.clearance, t, poses[next], c);
     }
     now = next;
     p.k = k;
     p.t = t;
     p.x = x;
-    p.clearance = c.distance;
-    p.body = c.body;
-    p.obstacle = c.obstacle;
+    p.clearance = c;
     p.within_limits = within && robot.within_limits(q);
     visit(std::as_const(p));
   }
