@@ -172,6 +172,11 @@ Figures survey(int samples, int per_robot, unsigned seed, bool with_baseline) {
         ++f.library_only;
       } else if (nl.feasible) {
         ++f.nlopt_only;
+        if (std::getenv("SURVEY_VERBOSE"))
+          std::printf("  N %d robot %d scenario %d: library %s (NLopt feasible), %d certificate "
+                      "retries, least clearance %.7f, certified %.7f\n",
+                      samples, r, made - 1, to_string(st), planner->statistics().certificate_retries,
+                      planner->statistics().min_clearance, planner->statistics().certified_clearance);
       } else {
         ++f.neither;
       }

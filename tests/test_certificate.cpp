@@ -83,7 +83,8 @@ TEST(Certificate, TipBoundsHoldAgainstDenseFiniteDifferences) {
 
 TEST(Certificate, IntervalBoundNeverAboveTheDenseClearance) {
   Rng rng(1502);
-  int certified_below_both_ends = 0, tried = 0;
+  int certified_below_both_ends = 0, tried = 0, halvings = 0;
+  double worst_observed_gap = 0.0;
   for (int trial = 0; trial < 400; ++trial) {
     const RobotD robot = preset(trial);
     const TrajD traj = random_trajectory(rng, robot);
@@ -105,23 +106,36 @@ TEST(Certificate, IntervalBoundNeverAboveTheDenseClearance) {
     } else {
       EXPECT_EQ(obstacles.add(Obstacle<double>::sphere(centre, radius)), Status::ok);
     }
+    // 400 steps: the grid holds every point the halving evaluates (multiples of dt / 16).
     double dense = std::numeric_limits<double>::infinity();
-    for (int i = 0; i <= 200; ++i)
-      dense = std::min(dense, obstacles.clearance(tip_position(robot, traj.position(t0 + dt * i / 200.0))));
+    for (int i = 0; i <= 400; ++i)
+      dense = std::min(dense, obstacles.clearance(tip_position(robot, traj.position(t0 + dt * i / 400.0))));
     const ArmBodies<double, J> tip_only;
     ArmPose<double, J> p0, p1;
     arm_pose(robot, traj.position(t0), p0);
     arm_pose(robot, traj.position(t1), p1);
     const double bound = certified_interval_clearance(obstacles, tip_only, p0, p1, dt,
                                                       tip_bounds(traj, reach, t0, t1));
+    // A target just under the true minimum: the halving goes as deep as it may.
+    double observed = std::numeric_limits<double>::infinity();
     const double halved = certify_interval(robot, obstacles, tip_only, traj, reach, t0, p0, t1, p1,
-                                           1e9, kCertificateDepth);
+                                           dense - 1e-9, kCertificateDepth, observed);
     ++tried;
     EXPECT_LE(bound, dense + 1e-12) << "trial " << trial;
     EXPECT_LE(halved, dense + 1e-12) << "trial " << trial;
     EXPECT_GE(halved, bound - 1e-12);  // halving only tightens
+    // observed is a clearance the motion has (so >= the dense minimum) and, where the bound
+    // needed the halving, it is the dense minimum up to the curvature over dt / 16.
+    EXPECT_GE(observed, dense - 1e-12) << "trial " << trial;
+    if (bound < dense - 1e-9) {
+      ++halvings;
+      worst_observed_gap = std::max(worst_observed_gap, (observed - dense) / (dense - bound));
+    }
     if (bound < std::min(obstacles.clearance(x0), obstacles.clearance(x1))) ++certified_below_both_ends;
   }
+  // The halving's points find the dip: observed is within 1/16 of the bound's own slack of it.
+  EXPECT_GT(halvings, 100);
+  EXPECT_LT(worst_observed_gap, 1.0 / 16.0);
   EXPECT_EQ(tried, 400);
   EXPECT_GT(certified_below_both_ends, 0);  // the cases that matter were exercised
 }

@@ -218,6 +218,13 @@ Scalar certified_interval_clearance(const ObstacleSet<Scalar, MaxObstacles>& obs
 // target by a little is still certified, at a cost only where the motion passes close to an
 // obstacle. No work is spent where it cannot succeed (an end below the target). Bounded: at
 // most 2^depth - 1 extra FK per interval.
+//
+// observed (lowered, never raised) receives the least clearance at the instants the halving
+// evaluated: an upper bound on the interval's true least clearance, and close to it (the
+// halving goes down to the dip). Where the certificate fails, a - observed says how far the
+// motion truly dips below a, while a - certified also counts the bound's own slack, which
+// shrinks as the samples get denser but can be many times the dip (the planner's retry aims
+// by the first).
 template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
 Scalar certify_interval(const Robot<Scalar, MaxJoints>& robot,
                         const ObstacleSet<Scalar, MaxObstacles>& obstacles,
@@ -225,19 +232,23 @@ Scalar certify_interval(const Robot<Scalar, MaxJoints>& robot,
                         const Trajectory<Scalar, MaxJoints, MaxWindows>& traj,
                         const JointVector<Scalar, MaxJoints>& reach, Scalar t0,
                         const ArmPose<Scalar, MaxJoints>& p0, Scalar t1,
-                        const ArmPose<Scalar, MaxJoints>& p1, Scalar target, int depth) {
+                        const ArmPose<Scalar, MaxJoints>& p1, Scalar target, int depth,
+                        Scalar& observed) {
   const Scalar c = certified_interval_clearance(obstacles, bodies, p0, p1, t1 - t0,
                                                 tip_bounds(traj, reach, t0, t1));
   if (c >= target || depth <= 0) return c;
   const Scalar c0 = arm_clearance(obstacles, bodies, p0, Scalar(2) * target).distance;
   const Scalar c1 = arm_clearance(obstacles, bodies, p1, Scalar(2) * target).distance;
   const Scalar ends = c0 < c1 ? c0 : c1;
+  if (ends < observed) observed = ends;
   if (!(ends > target)) return c;
   const Scalar tm = Scalar(0.5) * (t0 + t1);
   ArmPose<Scalar, MaxJoints> pm;
   body_pose(robot, bodies, traj.position(tm), pm);
-  const Scalar left = certify_interval(robot, obstacles, bodies, traj, reach, t0, p0, tm, pm, target, depth - 1);
-  const Scalar right = certify_interval(robot, obstacles, bodies, traj, reach, tm, pm, t1, p1, target, depth - 1);
+  const Scalar left = certify_interval(robot, obstacles, bodies, traj, reach, t0, p0, tm, pm,
+                                       target, depth - 1, observed);
+  const Scalar right = certify_interval(robot, obstacles, bodies, traj, reach, tm, pm, t1, p1,
+                                        target, depth - 1, observed);
   const Scalar split = left < right ? left : right;
   return split > c ? split : c;  // both are lower bounds: the larger is the better one
 }
@@ -277,19 +288,20 @@ class TrajectoryCertifier {
   Scalar target() const { return target_; }
 
   // [t0, t1] with the arm's poses p0, p1 at its ends and their clearances c0, c1 (over every
-  // body; the tool point's alone without link collisions).
+  // body; the tool point's alone without link collisions). observed: as certify_interval's.
   Scalar interval(Scalar t0, const ArmPose<Scalar, MaxJoints>& p0, Scalar c0, Scalar t1,
-                  const ArmPose<Scalar, MaxJoints>& p1, Scalar c1) const {
+                  const ArmPose<Scalar, MaxJoints>& p1, Scalar c1, Scalar& observed) const {
     Scalar speed = predesigned_speed_;
     for (int w = 0; w < traj_.window_count(); ++w)
       if (t1 > traj_.window(w).start && t0 < traj_.window(w).end()) speed += window_speed_[w];
     const Scalar ends = c0 < c1 ? c0 : c1;
+    if (ends < observed) observed = ends;
     const Scalar first_order = ends - Scalar(0.5) * speed * (t1 - t0);
     // An end below the target fails the interval whatever the bound: the first-order one is a
     // true lower bound too, and costs nothing more.
     if (first_order >= target_ || !(ends >= target_)) return first_order;
     return certify_interval(robot_, obstacles_, bodies_, traj_, reach_, t0, p0, t1, p1, target_,
-                            kCertificateDepth);
+                            kCertificateDepth, observed);
   }
 
  private:

@@ -8,6 +8,7 @@
 // what each needs, so the three agree sample for sample on the same trajectory.
 #pragma once
 
+#include <limits>
 #include <utility>
 
 #include "sidestep/arm_bodies.hpp"
@@ -32,6 +33,8 @@ struct GridPoint {
   Scalar segment = Scalar(0);               // |x_k - x_{k-1}|
   Scalar previous_clearance = Scalar(0);    // at t_{k-1}
   Scalar certified = Scalar(0);             // <= the clearance at every instant of the interval
+  Scalar observed = Scalar(0);              // >= its least clearance: the least the certificate
+                                            // evaluated (the ends, and halving points)
 };
 
 namespace detail {
@@ -85,7 +88,8 @@ void scan_grid(const Robot<Scalar, MaxJoints>& robot,
     if (p.has_interval) {
       p.segment = (x - p.x).norm();
       p.previous_clearance = p.clearance;
-      p.certified = certifier.interval(p.t, poses[now], p.clearance, t, poses[next], c);
+      p.observed = std::numeric_limits<Scalar>::infinity();
+      p.certified = certifier.interval(p.t, poses[now], p.clearance, t, poses[next], c, p.observed);
     }
     now = next;
     p.k = k;

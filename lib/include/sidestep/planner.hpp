@@ -195,6 +195,9 @@ class Planner {
     Scalar length = Scalar(0);
     Scalar min_clearance = Scalar(0);
     Scalar certified_clearance = Scalar(0);  // <= the clearance at every instant
+    // The least clearance at an instant the scan evaluated (the samples, and the certificate's
+    // halving points): >= the true least clearance, and close to it where the certificate fails.
+    Scalar observed_clearance = Scalar(0);
     bool within_limits = true;
   };
   Measurement measure() const { return measure(trajectory_); }
@@ -247,6 +250,7 @@ class Planner {
     Measurement m;
     m.min_clearance = std::numeric_limits<Scalar>::infinity();
     m.certified_clearance = std::numeric_limits<Scalar>::infinity();
+    m.observed_clearance = std::numeric_limits<Scalar>::infinity();
     return m;
   }
 
@@ -260,8 +264,10 @@ class Planner {
       if (p.has_interval) {
         m.length += p.segment;
         if (p.certified < m.certified_clearance) m.certified_clearance = p.certified;
+        if (p.observed < m.observed_clearance) m.observed_clearance = p.observed;
       }
       if (p.clearance < m.min_clearance) m.min_clearance = p.clearance;
+      if (p.clearance < m.observed_clearance) m.observed_clearance = p.clearance;
     });
   }
 
@@ -294,6 +300,7 @@ class Planner {
       m.length += blocks.length[b];
       m.within_limits = m.within_limits && blocks.within_limits[b];
       if (blocks.min_clearance[b] < m.min_clearance) m.min_clearance = blocks.min_clearance[b];
+      if (blocks.min_clearance[b] < m.observed_clearance) m.observed_clearance = blocks.min_clearance[b];
       if (blocks.certified_clearance[b] < m.certified_clearance)
         m.certified_clearance = blocks.certified_clearance[b];
     }
@@ -394,9 +401,16 @@ class Planner {
       if (!all_feasible || !at_samples(m) || !(deficit > Scalar(0)) ||
           attempt >= kCertificateRetries || budget.evaluations_left <= 0)
         break;
-      // The samples hold but an interval may dip below a: aim higher by what was missing, with
-      // room for the curvature the new bumps add.
-      raise += Scalar(1.5) * deficit + margin();
+      // The samples hold but an interval may dip below a. Where the certificate's halving saw
+      // the motion dip below a, aim higher by that dip (with room for the curvature the move
+      // adds) and a part of the bound's slack, not by the whole certified deficit: at coarse
+      // grids the slack is many times the dip (N = 401: 0.17 mm against a dip of 7 um), and a
+      // raise that large moves the answer to a longer basin (5 % longer there). Where it saw no
+      // dip, the deficit is the bound's slack at its finest halving, small: aim by it.
+      const Scalar dip = settings_.clearance - m.observed_clearance;
+      raise += (dip > Scalar(0) ? Scalar(1.5) * dip + Scalar(0.125) * deficit
+                                : Scalar(1.5) * deficit) +
+               margin();
       ++stats.certificate_retries;
     }
     stats.iterations = budget.iterations;
