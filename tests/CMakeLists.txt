@@ -137,3 +137,15 @@ foreach(mode find_package add_subdirectory fetchcontent)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer.cmake)
   set_tests_properties(package_${mode} PROPERTIES LABELS package TIMEOUT 900 RUN_SERIAL ON)
 endforeach()
+# Random stress over the whole input space (issue #13): 10,000 scenarios, fewer under the
+# sanitizers (several times slower there), each checked for every invariant. Label stress.
+add_executable(test_stress test_stress.cpp)
+target_link_libraries(test_stress PRIVATE sidestep::sidestep GTest::gtest_main)
+target_compile_options(test_stress PRIVATE ${SIDESTEP_WARNINGS} -Wno-useless-cast -Wno-maybe-uninitialized)
+if(SIDESTEP_SANITIZE)
+  set(SIDESTEP_STRESS_SCENARIOS 1000)
+else()
+  set(SIDESTEP_STRESS_SCENARIOS 10000)
+endif()
+gtest_discover_tests(test_stress DISCOVERY_TIMEOUT 30 PROPERTIES LABELS stress TIMEOUT 1200
+                     ENVIRONMENT "SIDESTEP_STRESS_SCENARIOS=${SIDESTEP_STRESS_SCENARIOS}")
