@@ -24,12 +24,17 @@ option(SIDESTEP_WITH_NLOPT "Build the NLopt reference solver (host only)" ${SIDE
 option(SIDESTEP_BUILD_EXAMPLES "Build the examples" ${SIDESTEP_TOP_LEVEL})
 option(SIDESTEP_BUILD_PYTHON "Build the Python module (pybind11, host only)" ${SIDESTEP_TOP_LEVEL})
 option(SIDESTEP_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(SIDESTEP_BUILD_FUZZERS "Build the libFuzzer targets (Clang; instruments the whole build)" OFF)
 
 # Warnings that are errors in everything this project compiles itself.
 set(SIDESTEP_WARNINGS
   -Wall -Wextra -Wpedantic -Werror -Wconversion -Wsign-conversion -Wshadow
   -Wdouble-promotion -Wold-style-cast -Wcast-align -Wnull-dereference -Wnon-virtual-dtor
   -Woverloaded-virtual -Wduplicated-cond -Wlogical-op -Wuseless-cast -Wformat=2)
+# Clang (the fuzz build) has the same warnings but GCC's three below.
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  list(REMOVE_ITEM SIDESTEP_WARNINGS -Wduplicated-cond -Wlogical-op -Wuseless-cast)
+endif()
 # The same for C sources (the C API's test): the C++-only warnings removed.
 set(SIDESTEP_C_WARNINGS ${SIDESTEP_WARNINGS})
 list(REMOVE_ITEM SIDESTEP_C_WARNINGS -Wold-style-cast -Wnon-virtual-dtor -Woverloaded-virtual
@@ -37,6 +42,14 @@ list(REMOVE_ITEM SIDESTEP_C_WARNINGS -Wold-style-cast -Wnon-virtual-dtor -Woverl
 
 if(SIDESTEP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(SIDESTEP_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SIDESTEP_BUILD_FUZZERS needs Clang (libFuzzer): use the fuzz preset")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -65,6 +78,9 @@ if(NOT CMAKE_CROSSCOMPILING)
   endif()
   if(SIDESTEP_BUILD_EXAMPLES)
     add_subdirectory(examples)
+  endif()
+  if(SIDESTEP_BUILD_FUZZERS)
+    add_subdirectory(fuzz)
   endif()
 endif()
 

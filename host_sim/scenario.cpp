@@ -617,9 +617,32 @@ class PathTracker {
   std::vector<Frame> frames_;
 };
 
+// A message is one line: a control character in a key (JSON allows "\n" in one), a file name or
+// the parser's text is written as an escape (found by fuzzing the loader).
+std::string one_line(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c < 0x20 || c == 0x7f) {
+      static const char hex[] = "0123456789abcdef";
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 0xf];
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
+
 std::string format_error(const std::string& file, const std::string& path,
                          const std::string& problem) {
-  return path.empty() ? file + ": " + problem : file + ": " + path + ": " + problem;
+  return one_line(path.empty() ? file + ": " + problem : file + ": " + path + ": " + problem);
 }
 
 // "[json.exception.parse_error.101] parse error at line 2, column 7: ..." -> "at line 2, ...".

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Every test: the host build (unit, planner, host_sim tests under ctest), the same suite again
-# under AddressSanitizer + UndefinedBehaviorSanitizer (any report fails), then the firmware
-# images for both Cortex-M targets under QEMU when the cross toolchain is present.
+# under AddressSanitizer + UndefinedBehaviorSanitizer (any report fails), a minute of fuzzing per
+# libFuzzer target (scripts/run_fuzz.sh), then the firmware images for both Cortex-M targets
+# under QEMU when the cross toolchain is present.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$(date +%s)
@@ -14,6 +15,9 @@ cmake --preset asan > /dev/null
 cmake --build --preset asan -j2
 ctest --preset asan -j2
 asan_done=$(date +%s)
+echo "== fuzzing: the scenario loader, the planner and the C API, ${FUZZ_SECONDS:-60} s each (libFuzzer, ASan + UBSan)"
+bash scripts/run_fuzz.sh
+fuzz_done=$(date +%s)
 if [ -f CMakePresets.json ] && [ -d firmware ] && command -v arm-none-eabi-gcc > /dev/null; then
   for preset in cortex-m7 cortex-m4f; do
     echo "== firmware: $preset"
@@ -21,4 +25,4 @@ if [ -f CMakePresets.json ] && [ -d firmware ] && command -v arm-none-eabi-gcc >
   done
 fi
 end=$(date +%s)
-echo "all tests passed in $(( end - start )) s (host $(( host_done - start )) s, sanitizers $(( asan_done - host_done )) s, firmware $(( end - asan_done )) s)"
+echo "all tests passed in $(( end - start )) s (host $(( host_done - start )) s, sanitizers $(( asan_done - host_done )) s, fuzzing $(( fuzz_done - asan_done )) s, firmware $(( end - fuzz_done )) s)"

@@ -878,3 +878,19 @@ TEST(host_sim_cli, usage_errors_exit_2_and_help_exits_0) {
 }
 
 }  // namespace
+
+// A refusal is one line whatever the input holds: a key with a newline or a control character
+// in it (JSON allows both, escaped) is named with escapes, not broken across lines (the loader
+// fuzzer found the newline).
+TEST(host_sim_loader, refusal_is_one_line_for_keys_with_control_characters) {
+  json j = full_scenario();
+  j["avoidance"]["bad\nkey\x01"] = 1;
+  const host_sim::LoadResult r = host_sim::parse_scenario(j.dump(), "s.json");
+  ASSERT_FALSE(r.ok);
+  EXPECT_EQ(r.error.find('\n'), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("bad\\nkey\\x01"), std::string::npos) << r.error;
+  // Broken JSON after such a key: the same.
+  const host_sim::LoadResult broken = host_sim::parse_scenario("{\"a\\nb\": [1,", "s.json");
+  ASSERT_FALSE(broken.ok);
+  EXPECT_EQ(broken.error.find('\n'), std::string::npos) << broken.error;
+}

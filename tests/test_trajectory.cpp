@@ -127,6 +127,14 @@ TEST(Trajectory, RejectsBadInputWithNamedStatus) {
   Vec bad = b;
   bad[2] = std::numeric_limits<double>::infinity();
   EXPECT_EQ(traj.configure(a, bad, 1.0), Status::invalid_value);
+  // Finite ends whose motion overflows: rates past the largest double (found by fuzzing: an ok
+  // plan that sampled infinite accelerations).
+  Vec huge = a;
+  huge[0] = -8.67e307;
+  EXPECT_EQ(traj.configure(huge, a, 0.5), Status::invalid_value);
+  EXPECT_EQ(traj.configure(a, b, 1e-110), Status::invalid_value);
+  ASSERT_EQ(traj.configure(huge, a, 1e120), Status::ok);  // slow enough: every rate is a number
+  EXPECT_TRUE(traj.sample(0.3e120).qdd.allFinite());
   ASSERT_EQ(traj.configure(a, b, 10.0), Status::ok);
   EXPECT_EQ(traj.add_window(-1.0, 4.0, a), Status::invalid_window);
   EXPECT_EQ(traj.add_window(8.0, 4.0, a), Status::invalid_window);

@@ -61,6 +61,12 @@ class Trajectory {
     if (goal.size() != start.size()) return Status::invalid_joint_count;
     if (!start.allFinite() || !goal.allFinite()) return Status::invalid_value;
     if (!std::isfinite(duration) || !(duration > Scalar(0))) return Status::invalid_duration;
+    // Finite ends can still make a motion whose rates overflow (|D| near the largest Scalar, or
+    // T tiny): its peak jerk |D| max|S'''| / T^3 (max|S'''| = 60) must be a number, or sample()
+    // would hand a servo loop infinities (found by fuzzing).
+    const Scalar jerk_scale = Scalar(60) / (duration * duration * duration);
+    for (int j = 0; j < start.size(); ++j)
+      if (!std::isfinite((goal[j] - start[j]) * jerk_scale)) return Status::invalid_value;
     start_ = start;
     goal_ = goal;
     delta_ = goal - start;
