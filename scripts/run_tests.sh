@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
-# Every test: the host build (unit, planner, host_sim tests under ctest), the same suite again
+# Every test: static analysis of lib/ and port/ (cppcheck, clang-tidy), the host build (unit,
+# planner, stress, host_sim tests under ctest), the same suite again
 # under AddressSanitizer + UndefinedBehaviorSanitizer (any report fails), a minute of fuzzing per
 # libFuzzer target (scripts/run_fuzz.sh), then the firmware images for both Cortex-M targets
 # under QEMU when the cross toolchain is present.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$(date +%s)
+bash scripts/run_static_analysis.sh
+static_done=$(date +%s)
 cmake -S . -B build/host -DCMAKE_BUILD_TYPE=Release > /dev/null
 cmake --build build/host -j2
 ctest --test-dir build/host --output-on-failure -j2
@@ -25,4 +28,4 @@ if [ -f CMakePresets.json ] && [ -d firmware ] && command -v arm-none-eabi-gcc >
   done
 fi
 end=$(date +%s)
-echo "all tests passed in $(( end - start )) s (host $(( host_done - start )) s, sanitizers $(( asan_done - host_done )) s, fuzzing $(( fuzz_done - asan_done )) s, firmware $(( end - fuzz_done )) s)"
+echo "all tests passed in $(( end - start )) s (static analysis $(( static_done - start )) s, host $(( host_done - static_done )) s, sanitizers $(( asan_done - host_done )) s, fuzzing $(( fuzz_done - asan_done )) s, firmware $(( end - fuzz_done )) s)"

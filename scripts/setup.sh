@@ -11,7 +11,7 @@ packages=(
   googletest libgtest-dev libgmock-dev libbenchmark-dev valgrind
   python3-matplotlib python3-numpy python3-dev pybind11-dev python3-pybind11 pkg-config
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev clang-tidy cppcheck
 )
 missing=()
 for p in "${packages[@]}"; do

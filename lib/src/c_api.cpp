@@ -446,7 +446,9 @@ sidestep_status sidestep_settings_default(sidestep_settings* c) {
   return SIDESTEP_OK;
 }
 
-// One entry point per call and scalar: the C names over the templates above.
+// One entry point per call and scalar: the C names over the templates above. (P is pasted into
+// names and S, T are types: none can be parenthesised, hence the NOLINT.)
+// NOLINTBEGIN(bugprone-macro-parentheses)
 #define SIDESTEP_C_API(P, S, T)                                                                  \
   sidestep_status P##configure(S* p, sidestep_dh_convention c, const sidestep_dh_joint* j,      \
                                int n, const double* tool, const sidestep_settings* s) {         \
@@ -491,5 +493,6 @@ sidestep_status sidestep_plannerf_init(sidestep_plannerf* p) { return init<float
 SIDESTEP_C_API(sidestep_, sidestep_planner, double)
 SIDESTEP_C_API(sidestep_f_, sidestep_plannerf, float)
 #undef SIDESTEP_C_API
+// NOLINTEND(bugprone-macro-parentheses)
 
 }  // extern "C"

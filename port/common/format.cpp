@@ -97,6 +97,14 @@ int append_fraction(char* buf, int at, std::uint64_t f, int p) {
   return at;
 }
 
+// x >= 0 to the nearest integer, halves up. Not (x + 0.5) truncated: that sum rounds up itself
+// for the double just below 0.5.
+std::uint64_t round_half_up(double x) {
+  std::uint64_t r = static_cast<std::uint64_t>(x);
+  if (x - static_cast<double>(r) >= 0.5) ++r;
+  return r;
+}
+
 void emit_double(Sink& out, Spec spec, double v, char conversion) {
   const bool negative = std::signbit(v);
   if (negative) v = -v;
@@ -111,8 +119,7 @@ void emit_double(Sink& out, Spec spec, double v, char conversion) {
     if (p > 17) p = 17;
     const std::uint64_t scale = pow10_u64(p);
     std::uint64_t ip = static_cast<std::uint64_t>(v);
-    std::uint64_t fp =
-        static_cast<std::uint64_t>((v - static_cast<double>(ip)) * static_cast<double>(scale) + 0.5);
+    std::uint64_t fp = round_half_up((v - static_cast<double>(ip)) * static_cast<double>(scale));
     if (fp >= scale) {
       ++ip;
       fp -= scale;
@@ -133,7 +140,7 @@ void emit_double(Sink& out, Spec spec, double v, char conversion) {
     while (e10 > -22 && scale_down(v, e10) < 1.0) --e10;
     const double m = scale_down(v, e10);  // in [1, 10)
     e += e10;
-    mantissa = static_cast<std::uint64_t>(m * static_cast<double>(pow10_u64(p)) + 0.5);
+    mantissa = round_half_up(m * static_cast<double>(pow10_u64(p)));
     if (mantissa >= pow10_u64(p + 1)) {
       mantissa /= 10;
       ++e;
@@ -215,8 +222,9 @@ int vformat(char* buf, std::uint32_t size, const char* fmt, std::va_list args) {
         else if (longs == 1) v = va_arg(args, long);
         else if (longs == 2) v = va_arg(args, long long);
         else v = static_cast<long long>(va_arg(args, std::size_t));
-        const std::uint64_t magnitude =
-            v < 0 ? std::uint64_t{0} - static_cast<std::uint64_t>(v) : static_cast<std::uint64_t>(v);
+        // |v| in unsigned arithmetic: well defined for the most negative value too.
+        std::uint64_t magnitude = static_cast<std::uint64_t>(v);
+        if (v < 0) magnitude = std::uint64_t{0} - magnitude;
         emit_integer(out, spec, v < 0, magnitude, 10);
         break;
       }

@@ -27,8 +27,9 @@ namespace {
 
 constexpr std::uint32_t kCpuHz = SIDESTEP_PORT_CPU_HZ;
 
+// A memory-mapped register: the integer-to-pointer cast is what MMIO is (hence the NOLINT).
 inline volatile std::uint32_t& reg(std::uintptr_t address) {
-  return *reinterpret_cast<volatile std::uint32_t*>(address);
+  return *reinterpret_cast<volatile std::uint32_t*>(address);  // NOLINT(performance-no-int-to-ptr)
 }
 
 #if defined(SIDESTEP_PORT_COUNTER_DWT)
@@ -92,11 +93,11 @@ void start_counter() {
 // Interrupts are masked while reading, so g_wraps cannot change under us, and a pending SysTick
 // exception means a wrap that g_wraps does not count yet.
 std::uint64_t read_counter() {
-  std::uint32_t primask;
+  std::uint32_t primask = 0;
   __asm__ volatile("mrs %0, primask\n\tcpsid i" : "=r"(primask)::"memory");
   std::uint64_t wraps = g_wraps;
   std::uint32_t value = reg(kSystCvr);
-  std::uint64_t ticks;
+  std::uint64_t ticks = 0;
   if ((reg(kIcsr) & kPendStSet) != 0) {
     // Reached 0 before the ICSR read. Read again: 0 is still the last tick of that period,
     // anything else is the next period.

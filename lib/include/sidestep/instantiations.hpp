@@ -6,7 +6,9 @@
 
 #include "sidestep/planner.hpp"
 
-// PREFIX is `extern template` (this header) or `template` (the library's definitions).
+// PREFIX is `extern template` (this header) or `template` (the library's definitions). Neither it
+// (keywords) nor S (a type in a template argument list) can be parenthesised, hence the NOLINT.
+// NOLINTBEGIN(bugprone-macro-parentheses)
 #define SIDESTEP_DEFAULT_INSTANTIATIONS(PREFIX, S)                                           \
   PREFIX class Trajectory<S, kMaxJoints, kMaxWindows>;                                      \
   PREFIX class Robot<S, kMaxJoints>;                                                        \
@@ -19,6 +21,7 @@
   PREFIX void tip_jacobian<S, kMaxJoints>(const Robot<S, kMaxJoints>&,                      \
                                           const JointVector<S, kMaxJoints>&, Vec3<S>&,      \
                                           PositionJacobian<S, kMaxJoints>&);
+// NOLINTEND(bugprone-macro-parentheses)
 
 #ifndef SIDESTEP_DEFINING_INSTANTIATIONS
 namespace sidestep {

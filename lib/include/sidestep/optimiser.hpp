@@ -440,8 +440,7 @@ class WindowOptimiser {
                              Vector* starts, int& zero_start) {
     const int n = p.joints();
     // configure() refuses max_starts outside [1, kMaxStarts]; the clamp only keeps the arrays safe.
-    int max = s.max_starts < kMaxStarts ? s.max_starts : kMaxStarts;
-    if (max < 1) max = 1;
+    const int max = s.max_starts < 1 ? 1 : (s.max_starts < kMaxStarts ? s.max_starts : kMaxStarts);
     const Vector zero = Vector::Zero(n);
     int k = hazard_sample;
     if (k < p.first_sample()) k = p.first_sample();

@@ -80,7 +80,9 @@ struct OptimiserBudget {
 template <typename Scalar>
 struct PlannerSettings : ProblemSettings<Scalar>, OptimiserBudget<Scalar> {
   PlannerSettings() = default;
-  PlannerSettings(const ProblemSettings<Scalar>& problem,  // NOLINT: implicit on purpose
+  // Implicit on purpose: a ProblemSettings is a PlannerSettings with the default budget.
+  // cppcheck-suppress noExplicitConstructor
+  PlannerSettings(const ProblemSettings<Scalar>& problem,  // NOLINT(google-explicit-constructor)
                   const OptimiserBudget<Scalar>& budget = {})
       : ProblemSettings<Scalar>(problem), OptimiserBudget<Scalar>(budget) {}
 

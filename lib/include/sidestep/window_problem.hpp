@@ -48,8 +48,10 @@ struct ConstraintSite {
   }
 };
 
+// (The NOLINT: clang-tidy 14 reports the loop variable __i0 of the implicit copy of the array
+// members as a reserved identifier declared here; it is the compiler's, not this code's.)
 template <typename Scalar, int MaxJoints>
-struct WindowEvaluation {
+struct WindowEvaluation {  // NOLINT(bugprone-reserved-identifier)
   using Vector = JointVector<Scalar, MaxJoints>;
   using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, MaxJoints,
                                MaxJoints>;
@@ -470,12 +472,15 @@ class WindowProblem {
   int settle(int k, int m, int b, const Vector& rho) const {
     if (full_grid()) return k;
     Scalar ck = distance_at(k, m, b, rho);
+    // Downhill to the right, else to the left, else k is the minimum already.
     int dir = 0;
-    Scalar cn = Scalar(0);
-    if (k < last_ && (cn = distance_at(k + 1, m, b, rho)) < ck) {
+    const Scalar right = k < last_ ? distance_at(k + 1, m, b, rho) : ck;
+    Scalar cn = right;
+    if (right < ck) {
       dir = 1;
-    } else if (k > first_ && (cn = distance_at(k - 1, m, b, rho)) < ck) {
-      dir = -1;
+    } else if (k > first_) {
+      cn = distance_at(k - 1, m, b, rho);
+      if (cn < ck) dir = -1;
     }
     const int limit = static_cast<int>(spacing_) + 1;
     for (int step = 0; dir != 0 && step < limit; ++step) {

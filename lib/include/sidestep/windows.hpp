@@ -112,6 +112,8 @@ void place_for_hazard(const SampleGrid<Scalar>& grid, const HazardInterval<Scala
       placed.closest_clearance = before.closest_clearance;
       placed.closest = before.closest;
     }
+    // end(): a window's end time (cppcheck takes any end() for a container's iterator).
+    // cppcheck-suppress mismatchingContainerExpression
     const Scalar end = placed.end() > before.end() ? placed.end() : before.end();
     placed.start = placed.start < before.start ? placed.start : before.start;
     placed.duration = end - placed.start;
