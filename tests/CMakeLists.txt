@@ -58,7 +58,8 @@ endif()
 if(TARGET sidestep_host_sim_core AND TARGET host_sim)
   sidestep_test(test_host_sim_batch test_host_sim_batch.cpp)
   target_link_libraries(test_host_sim_batch PRIVATE sidestep_host_sim_core)
-  target_compile_definitions(test_host_sim_batch PRIVATE HOST_SIM_EXE="$<TARGET_FILE:host_sim>")
+  target_compile_definitions(test_host_sim_batch PRIVATE HOST_SIM_EXE="$<TARGET_FILE:host_sim>"
+    HOST_SIM_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/host_sim/scenarios")
   add_dependencies(test_host_sim_batch host_sim)
 endif()
 # The shared scenarios against their independent reference figures.

@@ -321,3 +321,31 @@ TEST(host_sim_batch, trajectory_csv_rederived) {
 }
 
 }  // namespace
+
+// Determinism across processes (issue #13 item 5): host_sim run in two separate processes on
+// scenarios of every kind writes the same trajectory, byte for byte, and the same amplitudes.
+// (Within one process, and after a refused replan, test_stress checks it on thousands.)
+TEST(HostSimDeterminism, TwoProcessesWriteTheSameTrajectoryByteForByte) {
+  TempDir dir;
+  int compared = 0;
+  for (const char* name : {"paper_like", "three_spheres", "ellipsoid_exact", "panda_sphere",
+                           "link_and_tip", "rate_limits_active", "duration_chosen"}) {
+    const std::string file = std::string(HOST_SIM_SCENARIO_DIR) + "/" + name + ".json";
+    std::string csv[2];
+    json rho[2];
+    for (int run = 0; run < 2; ++run) {
+      const fs::path out = dir.path() / (std::string(name) + "_" + std::to_string(run));
+      const int code = host_sim_cli("run '" + file + "' --out '" + out.string() +
+                                        "' --assume-plan-us 1",
+                                    dir.path() / "log");
+      ASSERT_EQ(code, 0) << name << ": " << read_file(dir.path() / "log");
+      csv[run] = read_file(out / "trajectory.csv");
+      rho[run] = json::parse(read_file(out / "report.json"))["rho"];
+    }
+    ASSERT_FALSE(csv[0].empty()) << name;
+    EXPECT_EQ(csv[0], csv[1]) << name;
+    EXPECT_EQ(rho[0], rho[1]) << name;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 7);
+}
