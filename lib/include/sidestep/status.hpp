@@ -12,7 +12,8 @@ enum class [[nodiscard]] Status : std::uint8_t {
   invalid_joint_count,     // zero joints, or more than the compile-time capacity
   invalid_duration,        // duration not finite or not > 0
   invalid_window,          // window duration <= 0, or window not inside [0, T]
-  invalid_value,           // a non-finite number where a finite one is required
+  invalid_value,           // a non-finite number where a finite one is required (or finite ends
+                           // whose motion's rates would overflow)
   invalid_obstacle,        // negative radius / semi-axis, or non-finite geometry
   invalid_limits,          // lower > upper, or a rate limit NaN or <= 0
   start_outside_limits,    // start configuration violates a joint limit
