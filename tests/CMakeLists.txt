@@ -23,6 +23,7 @@ sidestep_test(test_inverse_kinematics test_inverse_kinematics.cpp)
 sidestep_test(test_ellipsoid_distance test_ellipsoid_distance.cpp)
 sidestep_test(test_segment_distance test_segment_distance.cpp)
 sidestep_test(test_arm_bodies test_arm_bodies.cpp)
+sidestep_test(test_bad_input test_bad_input.cpp)
 # Replaces the global allocator: a binary of its own (under AddressSanitizer it counts through
 # the sanitizer's allocation hooks instead, see heap_guard.cpp).
 sidestep_test(test_no_heap test_no_heap.cpp heap_guard.cpp)
