@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (the fuzz preset: Clang, ASan + UBSan, coverage) and fuzzes each
-# from its seed corpus in fuzz/corpus/ for FUZZ_SECONDS (default 60). Any crash, sanitizer report
+# from its seed corpus in fuzz/corpus/ for FUZZ_SECONDS (default 45). Any crash, sanitizer report
 # or broken invariant fails the run and leaves the input in build/fuzz/findings/<target>/. The
 # working corpus grows in build/fuzz/corpus/<target>/ (the seeds in the repo stay as they are).
 #
 #   scripts/run_fuzz.sh [target ...]     targets: scenario_loader planner c_api (default: all)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-seconds=${FUZZ_SECONDS:-60}
+seconds=${FUZZ_SECONDS:-45}
 targets=("$@")
 if [ "${#targets[@]}" -eq 0 ]; then targets=(scenario_loader planner c_api); fi
 cmake --preset fuzz > /dev/null

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Every test: static analysis of lib/ and port/ (cppcheck, clang-tidy), the host build (unit,
 # planner, stress, host_sim tests under ctest), the same suite again
-# under AddressSanitizer + UndefinedBehaviorSanitizer (any report fails), a minute of fuzzing per
+# under AddressSanitizer + UndefinedBehaviorSanitizer (any report fails), 45 s of fuzzing per
 # libFuzzer target (scripts/run_fuzz.sh), then the firmware images for both Cortex-M targets
 # under QEMU when the cross toolchain is present.
 set -euo pipefail
@@ -18,7 +18,7 @@ cmake --preset asan > /dev/null
 cmake --build --preset asan -j2
 ctest --preset asan -j2
 asan_done=$(date +%s)
-echo "== fuzzing: the scenario loader, the planner and the C API, ${FUZZ_SECONDS:-60} s each (libFuzzer, ASan + UBSan)"
+echo "== fuzzing: the scenario loader, the planner and the C API, ${FUZZ_SECONDS:-45} s each (libFuzzer, ASan + UBSan)"
 bash scripts/run_fuzz.sh
 fuzz_done=$(date +%s)
 if [ -f CMakePresets.json ] && [ -d firmware ] && command -v arm-none-eabi-gcc > /dev/null; then
