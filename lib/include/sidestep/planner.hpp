@@ -374,7 +374,7 @@ class Planner {
     bool iteration_limit = false, evaluation_limit = false;
     Measurement m;
     Scalar raise = Scalar(0);
-    for (int round = 0;; ++round) {
+    for (int retry = 0;; ++retry) {  // retry 0: the first optimisation
       all_feasible = true;
       for (int i = 0; i < placement.count; ++i) {
         const int w = kept + i;
@@ -382,9 +382,9 @@ class Planner {
         window_problem(traj, w, p, settings_.coarse_samples, raise);
         // A retry starts from the answer it raises: the basin is already chosen.
         const typename Optimiser::Result r =
-            round == 0 ? Optimiser::run(p, obstacles_, placement.window[i].closest, settings_, budget,
-                                          workspace_)
-                         : Optimiser::refine(p, settings_, budget, traj.window(w).rho, workspace_);
+            retry == 0 ? Optimiser::run(p, obstacles_, placement.window[i].closest, settings_,
+                                        budget, workspace_)
+                       : Optimiser::refine(p, settings_, budget, traj.window(w).rho, workspace_);
         iteration_limit = iteration_limit || r.hit_iteration_limit;
         evaluation_limit = evaluation_limit || r.hit_evaluation_limit;
         if (r.feasible) {
@@ -399,7 +399,7 @@ class Planner {
       m = measure_changed(traj, placement, kept);
       const Scalar deficit = settings_.clearance - m.certified_clearance;
       if (!all_feasible || !at_samples(m) || !(deficit > Scalar(0)) ||
-          round >= kCertificateRetries || budget.evaluations_left <= 0)
+          retry >= kCertificateRetries || budget.evaluations_left <= 0)
         break;
       // The samples hold but an interval may dip below a. Where the certificate's halving saw
       // the motion dip below a, aim higher by that dip (with room for the curvature the move
