@@ -13,6 +13,7 @@
 #include <cstring>
 #include <limits>
 
+#include "fuzz_support.hpp"
 #include "sidestep.h"
 
 extern "C" {
@@ -25,31 +26,14 @@ void fuzz_settings_enums(sidestep_settings* s, int amplitude, int policy, int mo
 const char* fuzz_status_string(int status);
 }
 
-// A broken invariant: say which, then abort (libFuzzer keeps the input).
-#define SIDESTEP_FUZZ_REQUIRE(condition)                                                  \
-  do {                                                                                    \
-    if (!(condition)) {                                                                   \
-      std::fprintf(stderr, "invariant broken at %s:%d: %s\n", __FILE__, __LINE__, #condition); \
-      std::abort();                                                                       \
-    }                                                                                     \
-  } while (0)
 
 namespace {
 
+constexpr auto number = sidestep::fuzz::hostile_number;
 
 void named(sidestep_status s) {
   SIDESTEP_FUZZ_REQUIRE(static_cast<int>(s) >= 0 && static_cast<int>(s) < SIDESTEP_STATUS_COUNT);
   SIDESTEP_FUZZ_REQUIRE(sidestep_status_string(s) != nullptr);
-}
-
-double number(FuzzedDataProvider& in, double lo, double hi) {
-  switch (in.ConsumeIntegralInRange<int>(0, 11)) {
-    case 0: return std::numeric_limits<double>::quiet_NaN();
-    case 1: return std::numeric_limits<double>::infinity();
-    case 2: return in.ConsumeFloatingPoint<double>();
-    case 3: return -in.ConsumeFloatingPointInRange<double>(lo, hi);
-    default: return in.ConsumeFloatingPointInRange<double>(lo, hi);
-  }
 }
 
 // Enum values as a C caller may pass them: out of range too.

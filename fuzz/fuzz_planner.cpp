@@ -15,39 +15,17 @@
 #include <memory>
 #include <string>
 
+#include "fuzz_support.hpp"
 #include "sidestep/sidestep.hpp"
 
-// A broken invariant: say which, then abort (libFuzzer keeps the input).
-#define SIDESTEP_FUZZ_REQUIRE(condition)                                                  \
-  do {                                                                                    \
-    if (!(condition)) {                                                                   \
-      std::fprintf(stderr, "invariant broken at %s:%d: %s\n", __FILE__, __LINE__, #condition); \
-      std::abort();                                                                       \
-    }                                                                                     \
-  } while (0)
 
 namespace {
 
 using namespace sidestep;
 using PlannerD = Planner<double>;
 using Vec = PlannerD::Vector;
-
-
-bool named(Status s) { return std::string(to_string(s)) != "unknown"; }
-
-// A number the way hostile input gives them: mostly in a useful range, sometimes not finite,
-// huge or negative.
-double number(FuzzedDataProvider& in, double lo, double hi) {
-  switch (in.ConsumeIntegralInRange<int>(0, 15)) {
-    case 0: return std::numeric_limits<double>::quiet_NaN();
-    case 1: return std::numeric_limits<double>::infinity();
-    case 2: return -std::numeric_limits<double>::infinity();
-    case 3: return in.ConsumeFloatingPoint<double>();
-    case 4: return 0.0;
-    case 5: return -in.ConsumeFloatingPointInRange<double>(lo, hi);
-    default: return in.ConsumeFloatingPointInRange<double>(lo, hi);
-  }
-}
+using fuzz::named;
+constexpr auto number = fuzz::hostile_number;
 
 Robot<double, kMaxJoints> fuzz_robot(FuzzedDataProvider& in, bool& ok) {
   Robot<double, kMaxJoints> robot;

@@ -9,17 +9,10 @@
 #include <memory>
 #include <string>
 
+#include "fuzz_support.hpp"
 #include "scenario.hpp"
 #include "sidestep/sidestep.hpp"
 
-// A broken invariant: say which, then abort (libFuzzer keeps the input).
-#define SIDESTEP_FUZZ_REQUIRE(condition)                                                  \
-  do {                                                                                    \
-    if (!(condition)) {                                                                   \
-      std::fprintf(stderr, "invariant broken at %s:%d: %s\n", __FILE__, __LINE__, #condition); \
-      std::abort();                                                                       \
-    }                                                                                     \
-  } while (0)
 
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -35,13 +28,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   SIDESTEP_FUZZ_REQUIRE(s.joints() >= 1 && s.joints() <= sidestep::kMaxJoints);
   host_sim::ObstacleSetD obstacles;
   const sidestep::Status so = host_sim::make_obstacle_set(s, obstacles);
-  SIDESTEP_FUZZ_REQUIRE(std::string(sidestep::to_string(so)) != "unknown");
+  SIDESTEP_FUZZ_REQUIRE(sidestep::fuzz::named(so));
   host_sim::TrajectoryD traj;
   const sidestep::Status st = host_sim::make_trajectory(s, traj);
-  SIDESTEP_FUZZ_REQUIRE(std::string(sidestep::to_string(st)) != "unknown");
+  SIDESTEP_FUZZ_REQUIRE(sidestep::fuzz::named(st));
   // What the loader accepted, the planner takes (or refuses by name).
   static auto planner = std::make_unique<sidestep::Planner<double>>();
   const sidestep::Status sc = planner->configure(s.robot.robot, host_sim::planner_settings(s));
-  SIDESTEP_FUZZ_REQUIRE(std::string(sidestep::to_string(sc)) != "unknown");
+  SIDESTEP_FUZZ_REQUIRE(sidestep::fuzz::named(sc));
   return 0;
 }

@@ -7,7 +7,6 @@
 #include <limits>
 #include <memory>
 
-#include "paper_like_fixture.hpp"
 #include "test_support.hpp"
 
 namespace sidestep::test {
@@ -17,16 +16,11 @@ using PlannerD = Planner<double>;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// The paper_like plan from a fresh planner: what a reused one must reproduce.
+// paper_like (plan_paper_like, test_support.hpp) is the known plan a reused planner must
+// reproduce; its numbers are used for the bad inputs too.
 struct Known {
   fixture::PaperLike pl;
-  Status plan(PlannerD& p) const {
-    Status st = p.configure(melfa_rv1a<double, J>(), PlannerSettings<double>{});
-    if (st != Status::ok) return st;
-    p.obstacles().clear();
-    st = p.obstacles().add(pl.sphere());
-    return st != Status::ok ? st : p.plan(pl.start, pl.goal, pl.duration);
-  }
+  static Status plan(PlannerD& p) { return plan_paper_like(p); }
 };
 
 class BadInput : public ::testing::Test {
@@ -38,9 +32,7 @@ class BadInput : public ::testing::Test {
   // The planner after a refusal: configured again, it plans the known scenario bit for bit.
   void expect_reusable() {
     ASSERT_EQ(known_.plan(*planner_), Status::ok);
-    ASSERT_EQ(planner_->trajectory().window_count(), fresh_->trajectory().window_count());
-    for (int w = 0; w < fresh_->trajectory().window_count(); ++w)
-      EXPECT_EQ(planner_->trajectory().window(w).rho, fresh_->trajectory().window(w).rho);
+    expect_same_windows(planner_->trajectory(), fresh_->trajectory(), 0);
     EXPECT_EQ(planner_->statistics().evaluations, fresh_->statistics().evaluations);
   }
   // An ok plan keeps a at every sample (tip and links) and every rate is finite.

@@ -19,16 +19,15 @@ using ProblemD = PlannerD::Problem;
 
 using fixture::PaperLike;
 
-PlannerD make_paper_planner(const PaperLike& s) {
+PlannerD make_paper_planner() {
   PlannerD p;
-  EXPECT_EQ(p.configure(melfa_rv1a<double, J>(), PlannerSettings<double>{}), Status::ok);
-  EXPECT_EQ(p.obstacles().add(Obstacle<double>::sphere(s.centre, s.radius)), Status::ok);
+  EXPECT_EQ(configure_paper_like(p), Status::ok);
   return p;
 }
 
 TEST(WindowProblem, GradientsMatchFiniteDifferences) {
   const PaperLike s;
-  PlannerD planner = make_paper_planner(s);
+  PlannerD planner = make_paper_planner();
   ASSERT_EQ(planner.plan(s.start, s.goal, s.duration), Status::ok);
   Rng rng(61);
   for (int coarse : {0, 40}) {
@@ -107,7 +106,7 @@ TEST(WindowProblem, TipPointsAreTheTrajectorysBitForBit) {
 // A planar-ish check of placement: a straight pre-designed sweep past one sphere.
 TEST(WindowPlacement, CentredOnEntryMergedAndEndPoints) {
   const PaperLike s;
-  PlannerD planner = make_paper_planner(s);
+  PlannerD planner = make_paper_planner();
   ASSERT_EQ(planner.plan(s.start, s.goal, s.duration), Status::ok);
   const auto& P = planner.placement();
   // Reference block of paper_like.json: one window, start 4.926 s, 5.148 s long.
@@ -130,7 +129,7 @@ TEST(WindowPlacement, CentredOnEntryMergedAndEndPoints) {
   EXPECT_LT(entry.placement().window[0].start, P.window[0].start + P.window[0].duration / 2);
 
   // A second sphere next to the first: overlapping windows merge into one that covers both.
-  PlannerD two = make_paper_planner(s);
+  PlannerD two = make_paper_planner();
   Trajectory<double, J, W> pre;
   EXPECT_EQ(pre.configure(s.start, s.goal, s.duration), Status::ok);
   const Vec3<double> x9 = tip_position(two.robot(), pre.position(12.0));
@@ -142,14 +141,14 @@ TEST(WindowPlacement, CentredOnEntryMergedAndEndPoints) {
   EXPECT_GT(two.placement().window[0].start + two.placement().window[0].duration, 12.0);
 
   // An obstacle at the start tip: no window can help.
-  PlannerD blocked = make_paper_planner(s);
+  PlannerD blocked = make_paper_planner();
   EXPECT_EQ(blocked.obstacles().add(Obstacle<double>::sphere(tip_position(blocked.robot(), s.start), 0.02)), Status::ok);
   EXPECT_EQ(blocked.plan(s.start, s.goal, s.duration), Status::start_in_collision);
 }
 
 TEST(Planner, PaperLikeReproducesItsReferenceFigures) {
   const PaperLike s;
-  PlannerD planner = make_paper_planner(s);
+  PlannerD planner = make_paper_planner();
   ASSERT_EQ(planner.plan(s.start, s.goal, s.duration), Status::ok);
   const auto& st = planner.statistics();
   EXPECT_NEAR(st.predesigned_length, 0.532605, 1e-6);

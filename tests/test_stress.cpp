@@ -22,7 +22,6 @@
 #include <memory>
 #include <string>
 
-#include "paper_like_fixture.hpp"
 #include "test_support.hpp"
 
 namespace sidestep::test {
@@ -126,7 +125,7 @@ struct Tally {
 };
 
 // The invariants of one ok plan, re-derived from the returned trajectory.
-void check_ok_plan(const PlannerD& planner, const Case& c, int index) {
+void check_ok_plan(const PlannerD& planner, int index) {
   const auto& traj = planner.trajectory();
   const auto& s = planner.settings();
   const auto& stats = planner.statistics();
@@ -182,25 +181,12 @@ void check_ok_plan(const PlannerD& planner, const Case& c, int index) {
   EXPECT_EQ(traj.sample(-1.0).q, traj.sample(0.0).q) << index;
   EXPECT_EQ(traj.sample(T + 1.0).q, traj.sample(T).q) << index;
   EXPECT_TRUE(traj.sample(-1.0).qd.isZero()) << index;
-  (void)c;
-}
-
-Status plan_paper_like(PlannerD& planner) {
-  const fixture::PaperLike pl;
-  Status st = planner.configure(melfa_rv1a<double, J>(), PlannerSettings<double>{});
-  if (st != Status::ok) return st;
-  planner.obstacles().clear();
-  st = planner.obstacles().add(pl.sphere());
-  if (st != Status::ok) return st;
-  return planner.plan(pl.start, pl.goal, pl.duration);
 }
 
 // A known plan after any outcome: the planner is as good as new.
 void check_reusable(PlannerD& planner, const PlannerD& fresh_result, int index) {
   ASSERT_EQ(plan_paper_like(planner), Status::ok) << index;
-  ASSERT_EQ(planner.trajectory().window_count(), fresh_result.trajectory().window_count());
-  for (int w = 0; w < planner.trajectory().window_count(); ++w)
-    EXPECT_EQ(planner.trajectory().window(w).rho, fresh_result.trajectory().window(w).rho) << index;
+  expect_same_windows(planner.trajectory(), fresh_result.trajectory(), index);
 }
 
 // planned: configure and the obstacles were accepted, so plan() ran (a refused configure leaves
@@ -247,13 +233,11 @@ TEST(Stress, RandomScenariosKeepEveryInvariant) {
     if (st == Status::ok) {
       ++tally.ok;
       tally.windows += planner->trajectory().window_count();
-      check_ok_plan(*planner, c, i);
+      check_ok_plan(*planner, i);
       // The same input plans bit for bit the same, in another planner object.
       if (i % 10 == 0) {
         ASSERT_EQ(run_case(*twin, c), Status::ok) << i;
-        ASSERT_EQ(twin->trajectory().window_count(), planner->trajectory().window_count());
-        for (int w = 0; w < planner->trajectory().window_count(); ++w)
-          EXPECT_EQ(twin->trajectory().window(w).rho, planner->trajectory().window(w).rho) << i;
+        expect_same_windows(twin->trajectory(), planner->trajectory(), i);
         EXPECT_EQ(twin->trajectory().duration(), planner->trajectory().duration()) << i;
       }
       // A replan with one more obstacle: refused, it leaves the running motion bit for bit;
@@ -274,22 +258,16 @@ TEST(Stress, RandomScenariosKeepEveryInvariant) {
         ++tally.replans[to_string(rs)];
         const auto& after = planner->trajectory();
         if (rs != Status::ok) {
-          ASSERT_EQ(after.window_count(), before.window_count()) << i;
-          for (int w = 0; w < before.window_count(); ++w) {
-            EXPECT_EQ(after.window(w).rho, before.window(w).rho) << i;
-            EXPECT_EQ(after.window(w).start, before.window(w).start) << i;
-          }
+          expect_same_windows(after, before, i);
         } else {
           for (int w = 0; w < before.window_count() && before.window(w).start < earliest; ++w)
             EXPECT_EQ(after.window(w).rho, before.window(w).rho) << i;
-          check_ok_plan(*planner, c, i);
+          check_ok_plan(*planner, i);
         }
         EXPECT_LE(planner->attempt().statistics.evaluations, c.settings.max_evaluations) << i;
-        Case again = c;  // the first plan's input: the replan's obstacle is not in it
-        ASSERT_EQ(run_case(*planner, again), Status::ok) << i;
-        ASSERT_EQ(planner->trajectory().window_count(), before.window_count()) << i;
-        for (int w = 0; w < before.window_count(); ++w)
-          EXPECT_EQ(planner->trajectory().window(w).rho, before.window(w).rho) << i;
+        // The first plan's input again (run_case replaces the replan's obstacle).
+        ASSERT_EQ(run_case(*planner, c), Status::ok) << i;
+        expect_same_windows(planner->trajectory(), before, i);
       }
     } else if (i % 25 == 0) {
       check_reusable(*planner, *reference, i);

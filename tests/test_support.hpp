@@ -11,6 +11,7 @@
 #include <Eigen/Eigenvalues>  // definiteness in checks
 #include <Eigen/LU>  // determinants in checks
 
+#include "paper_like_fixture.hpp"
 #include "sidestep/sidestep.hpp"
 
 namespace sidestep::test {
@@ -78,6 +79,31 @@ inline void random_ends(Rng& rng, const RobotD& robot, double margin, double cap
     const double hi = std::min(robot.joint(j).upper - margin, cap);
     start[j] = rng.uniform(lo, hi);
     goal[j] = rng.uniform(lo, hi);
+  }
+}
+
+// `planner` configured afresh for the paper_like scenario: the RV-1A, default settings, its
+// sphere alone (other obstacles removed).
+inline Status configure_paper_like(Planner<double>& planner) {
+  const Status st = planner.configure(melfa_rv1a<double, J>(), PlannerSettings<double>{});
+  if (st != Status::ok) return st;
+  planner.obstacles().clear();
+  return planner.obstacles().add(fixture::PaperLike().sphere());
+}
+
+// ... and planned: the known plan the robustness tests compare a reused planner with.
+inline Status plan_paper_like(Planner<double>& planner) {
+  const fixture::PaperLike pl;
+  const Status st = configure_paper_like(planner);
+  return st != Status::ok ? st : planner.plan(pl.start, pl.goal, pl.duration);
+}
+
+// The same windows bit for bit: their count, starts and amplitudes. `where` names the case.
+inline void expect_same_windows(const TrajD& a, const TrajD& b, int where) {
+  ASSERT_EQ(a.window_count(), b.window_count()) << where;
+  for (int w = 0; w < a.window_count(); ++w) {
+    EXPECT_EQ(a.window(w).start, b.window(w).start) << where;
+    EXPECT_EQ(a.window(w).rho, b.window(w).rho) << where;
   }
 }
 
