@@ -116,10 +116,14 @@ TEST(Certificate, IntervalBoundNeverAboveTheDenseClearance) {
     arm_pose(robot, traj.position(t1), p1);
     const double bound = certified_interval_clearance(obstacles, tip_only, p0, p1, dt,
                                                       tip_bounds(traj, reach, t0, t1));
-    // A target just under the true minimum: the halving goes as deep as it may.
-    double observed = std::numeric_limits<double>::infinity();
-    const double halved = certify_interval(robot, obstacles, tip_only, traj, reach, t0, p0, t1, p1,
-                                           dense - 1e-9, kCertificateDepth, observed);
+    // A target just under the true minimum: the halving goes as deep as it may. observed starts
+    // at the ends' clearance, as TrajectoryCertifier::interval starts it.
+    const double target = dense - 1e-9;
+    const double c0 = arm_clearance(obstacles, tip_only, p0, 2 * target).distance;
+    const double c1 = arm_clearance(obstacles, tip_only, p1, 2 * target).distance;
+    double observed = std::min(c0, c1);
+    const double halved = certify_interval(robot, obstacles, tip_only, traj, reach, t0, p0, c0, t1,
+                                           p1, c1, target, kCertificateDepth, observed);
     ++tried;
     EXPECT_LE(bound, dense + 1e-12) << "trial " << trial;
     EXPECT_LE(halved, dense + 1e-12) << "trial " << trial;

@@ -219,9 +219,11 @@ Scalar certified_interval_clearance(const ObstacleSet<Scalar, MaxObstacles>& obs
 // obstacle. No work is spent where it cannot succeed (an end below the target). Bounded: at
 // most 2^depth - 1 extra FK per interval.
 //
-// observed (lowered, never raised) receives the least clearance at the instants the halving
-// evaluated: an upper bound on the interval's true least clearance, and close to it (the
-// halving goes down to the dip). Where the certificate fails, a - observed says how far the
+// c0, c1: the clearances at t0, t1 (arm_clearance with exact ellipsoids exact below 2 target,
+// as the scan computes them): each halving point's is computed once, for both halves.
+// observed (lowered, never raised) receives the least clearance at the halving points; with
+// the ends' (the caller's) it is an upper bound on the interval's true least clearance, and
+// close to it (the halving goes down to the dip). Where the certificate fails, a - observed says how far the
 // motion truly dips below a, while a - certified also counts the bound's own slack, which
 // shrinks as the samples get denser but can be many times the dip (the planner's retry aims
 // by the first).
@@ -231,24 +233,23 @@ Scalar certify_interval(const Robot<Scalar, MaxJoints>& robot,
                         const ArmBodies<Scalar, MaxJoints>& bodies,
                         const Trajectory<Scalar, MaxJoints, MaxWindows>& traj,
                         const JointVector<Scalar, MaxJoints>& reach, Scalar t0,
-                        const ArmPose<Scalar, MaxJoints>& p0, Scalar t1,
-                        const ArmPose<Scalar, MaxJoints>& p1, Scalar target, int depth,
-                        Scalar& observed) {
+                        const ArmPose<Scalar, MaxJoints>& p0, Scalar c0, Scalar t1,
+                        const ArmPose<Scalar, MaxJoints>& p1, Scalar c1, Scalar target,
+                        int depth, Scalar& observed) {
   const Scalar c = certified_interval_clearance(obstacles, bodies, p0, p1, t1 - t0,
                                                 tip_bounds(traj, reach, t0, t1));
   if (c >= target || depth <= 0) return c;
-  const Scalar c0 = arm_clearance(obstacles, bodies, p0, Scalar(2) * target).distance;
-  const Scalar c1 = arm_clearance(obstacles, bodies, p1, Scalar(2) * target).distance;
   const Scalar ends = c0 < c1 ? c0 : c1;
-  if (ends < observed) observed = ends;
   if (!(ends > target)) return c;
   const Scalar tm = Scalar(0.5) * (t0 + t1);
   ArmPose<Scalar, MaxJoints> pm;
   body_pose(robot, bodies, traj.position(tm), pm);
-  const Scalar left = certify_interval(robot, obstacles, bodies, traj, reach, t0, p0, tm, pm,
-                                       target, depth - 1, observed);
-  const Scalar right = certify_interval(robot, obstacles, bodies, traj, reach, tm, pm, t1, p1,
-                                        target, depth - 1, observed);
+  const Scalar cm = arm_clearance(obstacles, bodies, pm, Scalar(2) * target).distance;
+  if (cm < observed) observed = cm;
+  const Scalar left = certify_interval(robot, obstacles, bodies, traj, reach, t0, p0, c0, tm, pm,
+                                       cm, target, depth - 1, observed);
+  const Scalar right = certify_interval(robot, obstacles, bodies, traj, reach, tm, pm, cm, t1, p1,
+                                        c1, target, depth - 1, observed);
   const Scalar split = left < right ? left : right;
   return split > c ? split : c;  // both are lower bounds: the larger is the better one
 }
@@ -300,8 +301,8 @@ class TrajectoryCertifier {
     // An end below the target fails the interval whatever the bound: the first-order one is a
     // true lower bound too, and costs nothing more.
     if (first_order >= target_ || !(ends >= target_)) return first_order;
-    return certify_interval(robot_, obstacles_, bodies_, traj_, reach_, t0, p0, t1, p1, target_,
-                            kCertificateDepth, observed);
+    return certify_interval(robot_, obstacles_, bodies_, traj_, reach_, t0, p0, c0, t1, p1, c1,
+                            target_, kCertificateDepth, observed);
   }
 
  private:
