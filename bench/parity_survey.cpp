@@ -12,6 +12,10 @@
 // every link a capsule of radius R (m) with link collisions on, and puts every other sphere
 // beside a random link (of at least 10 cm) instead of the tip's path: the whole-arm survey.
 // --baseline also counts plans longer than the one-common-rho baseline (slow: 2^n subsets).
+// SURVEY_CSV=FILE appends one row per scenario (N, robot, attempt, the library's status, length,
+// time, evaluations and certificate retries, NLopt's feasibility, length and time), so that two
+// builds can be compared scenario by scenario: a scenario is named by its draw (robot, attempt),
+// which does not depend on what the planner answers.
 //
 // Scenarios: melfa_rv1a, panda and ur5e in turn; random start and goal inside the limits, T =
 // 15 s, one to three spheres near the pre-designed tip path at random times in [4, 11] s.
@@ -61,7 +65,7 @@ double median_time_us(PlannerD& planner, const Vec& start, const Vec& goal, Stat
   return best[1];
 }
 
-Figures survey(int samples, int per_robot, unsigned seed, bool with_baseline) {
+Figures survey(int samples, int per_robot, unsigned seed, bool with_baseline, std::FILE* csv) {
   Figures f;
   const Robot<double, kMaxJoints> robots[3] = {melfa_rv1a<double, kMaxJoints>(),
                                                panda<double, kMaxJoints>(),
@@ -157,6 +161,11 @@ Figures survey(int samples, int per_robot, unsigned seed, bool with_baseline) {
       ++f.scenarios;
       const reference::NloptPlanResult nl = reference::solve_plan_nlopt(*planner);
       const bool ok = st == Status::ok;
+      if (csv)
+        std::fprintf(csv, "%d,%d,%d,%s,%.12g,%.1f,%d,%d,%d,%.12g,%.1f\n", samples, r, attempts,
+                     to_string(st), planner->statistics().optimised_length, us,
+                     planner->statistics().evaluations, planner->statistics().certificate_retries,
+                     nl.feasible ? 1 : 0, nl.path_length, nl.time_us);
       if (ok && nl.feasible) {
         ++f.both_ok;
         f.length_ratio.push_back(planner->statistics().optimised_length / nl.path_length);
@@ -222,12 +231,20 @@ int main(int argc, char** argv) {
       }
     }
   }
+  std::FILE* csv = nullptr;
+  if (const char* path = std::getenv("SURVEY_CSV")) {
+    csv = std::fopen(path, "a");
+    if (!csv) {
+      std::fprintf(stderr, "parity_survey: cannot open SURVEY_CSV %s\n", path);
+      return 2;
+    }
+  }
   std::printf("parity survey: %d scenarios per robot (melfa_rv1a, panda, ur5e), seed %u\n",
               per_robot, seed);
   std::printf("%6s %5s %6s | %-27s | %-27s | %9s %9s %6s | %s\n", "N", "n", "both", "time ratio med/p95/max",
               "length ratio med/p95/max", "plan us", "nlopt us", "evals", "lib-only/nlopt-only/neither, >baseline, >1.005, >1.01");
   for (const int N : sample_counts) {
-    const Figures f = survey(N, per_robot, seed, with_baseline);
+    const Figures f = survey(N, per_robot, seed, with_baseline, csv);
     const auto count_above = [&](double x) {
       return std::count_if(f.length_ratio.begin(), f.length_ratio.end(), [&](double r) { return r > x; });
     };
@@ -240,5 +257,6 @@ int main(int argc, char** argv) {
                 static_cast<long>(count_above(1.005)), static_cast<long>(count_above(1.01)));
     std::fflush(stdout);
   }
+  if (csv) std::fclose(csv);
   return 0;
 }

@@ -13,6 +13,9 @@
 #                             the port's 64-bit extension of the 24-bit counter)
 #   firmware_run_whole_arm    the same program on scenarios/link_only.hpp (link capsules kept
 #                             clear), against that scenario's host reference
+#   firmware_run_<scenario>   (double only) the same on panda_sphere (7 joints), ellipsoid_exact
+#                             (the exact ellipsoid distance) and rate_limits_active (joint rate
+#                             limits in the box): the host agreement on more kinds of problem
 #   firmware_no_heap_symbols  nm -C on the library archive: no malloc/free/new/delete/__cxa_/_Unwind_
 #   firmware_no_heap_symbols_c_api  the same on the C API's archive (sidestep_c)
 #   firmware_memory_report    code in the image by origin (library, libm, newlib, ...), from the map
@@ -87,9 +90,21 @@ endif()
 add_test(NAME firmware_run COMMAND sidestep_firmware)
 add_test(NAME firmware_run_systick_wraps COMMAND sidestep_firmware_fast_wraps)
 add_test(NAME firmware_run_whole_arm COMMAND sidestep_firmware_whole_arm)
+set(_sidestep_firmware_runs firmware_run firmware_run_systick_wraps firmware_run_whole_arm)
+# More scenarios against the host, in double only: there the target must agree with the host to
+# 1e-9 (replay) and 1e-6 (plan) relative, so each one checks the same arithmetic on another path
+# through the library (7 joints, the exact ellipsoid distance and its rotation, rate limits).
+# In float the agreement is to a millimetre and paper_like and link_only cover it.
+if(SIDESTEP_FIRMWARE_SCALAR STREQUAL "double")
+  foreach(_scenario panda_sphere ellipsoid_exact rate_limits_active)
+    sidestep_add_firmware(sidestep_firmware_${_scenario} sidestep_port_cortex_m
+                          ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/${_scenario}.hpp)
+    add_test(NAME firmware_run_${_scenario} COMMAND sidestep_firmware_${_scenario})
+    list(APPEND _sidestep_firmware_runs firmware_run_${_scenario})
+  endforeach()
+endif()
 # plan() runs the optimiser under QEMU: generous time-out (a run takes well under a minute).
-set_tests_properties(firmware_run firmware_run_systick_wraps firmware_run_whole_arm PROPERTIES
-  TIMEOUT 300 LABELS firmware)
+set_tests_properties(${_sidestep_firmware_runs} PROPERTIES TIMEOUT 300 LABELS firmware)
 
 add_test(NAME firmware_no_heap_symbols
   COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DFILE=$<TARGET_FILE:sidestep>

@@ -14,9 +14,10 @@ if [[ $# -lt 1 || $# -gt 2 || ( $# -eq 2 && "$2" != "--update" ) ]]; then
 fi
 host_sim="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-# The firmware's scenarios: paper_like (the main image) and link_only (the whole-arm image).
+# The firmware's scenarios: paper_like (the main image), link_only (the whole-arm image) and the
+# double images' further scenarios (firmware/CMakeLists.txt).
 status=0
-for name in paper_like link_only; do
+for name in paper_like link_only panda_sphere ellipsoid_exact rate_limits_active; do
   scenario=host_sim/scenarios/$name.json
   header="$root/firmware/scenarios/$name.hpp"
   new="$(mktemp)"

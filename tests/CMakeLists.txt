@@ -108,7 +108,7 @@ target_link_libraries(test_c_api_c PRIVATE sidestep::c m)
 target_compile_options(test_c_api_c PRIVATE ${SIDESTEP_C_WARNINGS} -pedantic)
 add_test(NAME c_api_c99 COMMAND test_c_api_c)
 set_tests_properties(c_api_c99 PROPERTIES LABELS unit)
-sidestep_test(test_c_api test_c_api.cpp)
+sidestep_test(test_c_api test_c_api.cpp test_c_api_bad_input.cpp)
 target_link_libraries(test_c_api PRIVATE sidestep::c)
 target_include_directories(test_c_api PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # The Python module: its unittest suite (paper_like's figures, bad input) and the example script

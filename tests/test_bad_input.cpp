@@ -2,8 +2,8 @@
 // never undefined behaviour (the sanitizer run covers that), never an ok plan that breaks a
 // constraint, and the planner as good as new afterwards (a known plan after the refusal is the
 // same bit for bit as a fresh planner's). The loader's side of each category (exit 2 naming the
-// key) is in test_host_sim_loader.cpp; the C API's in test_c_api.cpp; the fuzzers (fuzz/) and the
-// random stress (test_stress.cpp) go through the same space at random.
+// key) is in test_host_sim_loader.cpp, the C API's in test_c_api_bad_input.cpp; the fuzzers
+// (fuzz/) and the random stress (test_stress.cpp) go through the same space at random.
 #include <limits>
 #include <memory>
 
