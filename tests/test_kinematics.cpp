@@ -115,6 +115,70 @@ TEST(Kinematics, FramesAgreeWithTipAndAreRigid) {
   }
 }
 
+// Tip-only kinematics skips the last joint's sin/cos where the tool point lies on that joint's
+// axis (Robot::tip_ignores_last_angle). Where it does, the tip, the Jacobian and the pose are the
+// full walk's (forward_kinematics) to the bit and do not move with the last angle; where it does
+// not (a tool off the axis, a standard a_n, a twist that tilts z_n), nothing is skipped.
+TEST(Kinematics, TipOnlyWalkSkipsTheLastAngleOnlyWhereTheTipIgnoresIt) {
+  EXPECT_TRUE((melfa_rv1a<double, J>().tip_ignores_last_angle()));
+  EXPECT_TRUE((ur5e<double, J>().tip_ignores_last_angle()));
+  EXPECT_TRUE((panda<double, J>().tip_ignores_last_angle()));
+  Rng rng(34);
+  int skipped = 0, kept = 0;
+  for (DhConvention conv : {DhConvention::modified, DhConvention::standard}) {
+    for (int trial = 0; trial < 200; ++trial) {
+      const int n = rng.integer(1, J);
+      const RobotD base = random_robot(rng, conv, n);
+      DhJoint<double> t[J];
+      for (int i = 0; i < n; ++i) t[i] = base.joint(i);
+      // Half the robots get a tool on the last axis (and, standard, a_n = 0 and alpha_n 0 or pi).
+      const int kind = rng.integer(0, 3);
+      Vec3<double> tool = base.tool();
+      bool expect_skip = false;
+      if (kind > 0) {
+        tool = Vec3<double>(0, 0, kind == 3 ? 0.0 : rng.uniform(-0.2, 0.2));
+        expect_skip = true;
+        if (conv == DhConvention::standard) {
+          t[n - 1].a = kind == 2 ? 0.1 : 0.0;  // kind 2: an a_n that swings with the angle
+          t[n - 1].alpha = rng.integer(0, 1) ? kPi<double> : (kind == 1 ? kHalfPi : 0.0);
+          expect_skip = kind != 2 && t[n - 1].alpha != kHalfPi;
+        }
+      }
+      RobotD r;
+      ASSERT_EQ(r.configure(conv, t, n, tool), Status::ok);
+      ASSERT_EQ(r.tip_ignores_last_angle(), expect_skip) << to_string(conv) << " kind " << kind;
+      (expect_skip ? skipped : kept) += 1;
+      const Vec q = rng.vector(n, -kPi<double>, kPi<double>);
+      Frames<double, J> f;
+      forward_kinematics(r, q, f);  // the full walk, never skipped
+      Vec3<double> tip;
+      PositionJacobian<double, J> Jac;
+      tip_jacobian(r, q, tip, Jac);
+      EXPECT_EQ(tip_position(r, q), f.tip);
+      EXPECT_EQ(tip, f.tip);
+      for (int i = 0; i < n; ++i) EXPECT_EQ(Jac.col(i), Vec3<double>(f.axis[i].cross(f.tip - f.axis_point[i])));
+      ArmPose<double, J> pose;
+      arm_pose(r, q, pose);
+      EXPECT_EQ(pose.tip(), f.tip);
+      for (int i = 0; i <= n; ++i) EXPECT_EQ(pose.point[i], f.origin[i]);
+      // The last angle moves the tip exactly when nothing is skipped (a random robot's tool
+      // is off the axis, so it does move then).
+      Vec q2 = q;
+      q2[n - 1] += 1.0;
+      if (expect_skip) {
+        EXPECT_EQ(tip_position(r, q2), tip_position(r, q));
+        Frames<double, J> g;
+        forward_kinematics(r, q2, g);
+        EXPECT_LT((g.tip - f.tip).norm(), 1e-15);
+      } else {
+        EXPECT_GT((tip_position(r, q2) - tip_position(r, q)).norm(), 1e-9);
+      }
+    }
+  }
+  EXPECT_GT(skipped, 100);
+  EXPECT_GT(kept, 100);
+}
+
 TEST(Kinematics, FloatTracksDouble) {
   const RobotD rd = melfa_rv1a<double, J>();
   const Robot<float, J> rf = melfa_rv1a<float, J>();

@@ -44,7 +44,7 @@ void arm_pose(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scalar, M
   out.joints = n;
   out.point[0].setZero();
   Mat3<Scalar> R;
-  out.point[n + 1] = detail::walk_chain(
+  out.point[n + 1] = detail::walk_chain<true>(
       robot, q, R,
       [&out](int i, const Vec3<Scalar>&, const Vec3<Scalar>&, const Vec3<Scalar>& origin) {
         out.point[i + 1] = origin;
@@ -75,7 +75,7 @@ void arm_pose_jacobian(const Robot<Scalar, MaxJoints>& robot,
   out.joints = n;
   out.point[0].setZero();
   Mat3<Scalar> R;
-  const Vec3<Scalar> tip = detail::walk_chain(
+  const Vec3<Scalar> tip = detail::walk_chain<true>(
       robot, q, R,
       [&](int i, const Vec3<Scalar>& z, const Vec3<Scalar>& p, const Vec3<Scalar>& origin) {
         axis[i] = z;

@@ -29,11 +29,16 @@ struct BoxQp {
   // not_positive_definite: H (or an active set's projected matrix) could not be factored; d = 0.
   enum class Outcome : std::uint8_t { solved, infeasible, step_limit, not_positive_definite };
 
-  // The solver's matrices (about 2.4 KB for double, 7 joints): the caller keeps them, so that a
+  // The solver's matrices (about 2 KB for double, 7 joints): the caller keeps them, so that a
   // firmware caller's stack holds none of them (the planner keeps one inside itself).
   struct Workspace {
     Cholesky<Scalar, MaxN> chol, mk;
-    Matrix Hinv, N, HN, M;
+    Matrix Hinv, M;
+    // The active set's data, kept in step with it as constraints come and go (the set changes by
+    // one constraint a step, so nothing is formed again): hn[i] = Hinv n_i, and
+    // gram[i][j] = n_i . Hinv n_j, the matrix N^T Hinv N of the dual step.
+    Vector hn[static_cast<std::size_t>(MaxN)];
+    Scalar gram[static_cast<std::size_t>(MaxN)][static_cast<std::size_t>(MaxN)] = {};
   };
 
   // mu[i] receives the multiplier of general constraint i (0 when inactive).
@@ -57,7 +62,10 @@ struct BoxQp {
     const Matrix& Hinv = w.Hinv;
     d = -(Hinv * g);
     int active[static_cast<std::size_t>(MaxN)];
+    bool is_active[static_cast<std::size_t>(kMaxRows)] = {};
     Scalar u[static_cast<std::size_t>(MaxN) + 1];
+    Scalar scale[static_cast<std::size_t>(kMaxRows)];  // |n_r|: violations compare scaled
+    for (int r = 0; r < rows; ++r) scale[r] = r < m ? a[r].norm() : Scalar(1);
     int k = 0;  // active count
     Outcome outcome = Outcome::step_limit;
     const Scalar eps = Scalar(1e3) * std::numeric_limits<Scalar>::epsilon();
@@ -67,14 +75,11 @@ struct BoxQp {
       int p = -1;
       Scalar worst = Scalar(0);
       for (int r = 0; r < rows; ++r) {
-        bool is_active = false;
-        for (int i = 0; i < k; ++i) is_active = is_active || active[i] == r;
-        if (is_active) continue;
+        if (is_active[r]) continue;
         const Scalar s = slack(r, d, a, b, lo, hi, m, n);
-        const Scalar scale = r < m ? a[r].norm() : Scalar(1);
         const Scalar tol = eps * (Scalar(1) + std::abs(rhs(r, b, lo, hi, m, n)));
-        if (s < -tol * scale && s / scale < worst) {
-          worst = s / scale;
+        if (s < -tol * scale[r] && s / scale[r] < worst) {
+          worst = s / scale[r];
           p = r;
         }
       }
@@ -82,29 +87,35 @@ struct BoxQp {
         outcome = Outcome::solved;
         break;
       }
-      const Vector np = normal(p, a, m, n);
+      // Primal direction z = Hinv (n_p - N r) and dual direction r = (N' Hinv N)^-1 N' Hinv n_p:
+      // hp = Hinv n_p (a column of Hinv for a bound) and N' hp do not change while constraints
+      // are dropped for p, and N' Hinv N loses a row and column with each drop.
+      const Vector hp = hinv_normal(p, Hinv, a, m, n);
+      const Scalar np_hp = dot_normal(p, hp, a, m, n);
+      Scalar nt_hp[static_cast<std::size_t>(MaxN)];
+      for (int i = 0; i < k; ++i) nt_hp[i] = dot_normal(active[i], hp, a, m, n);
       u[k] = Scalar(0);
       bool added = false;
       for (int inner = 0; inner < max_steps && !added; ++inner) {
-        // Primal direction z = Hinv (n_p - N r) and dual direction r = (N' Hinv N)^-1 N' Hinv n_p.
-        Vector hp = Hinv * np;
         Vector r = Vector::Zero(k);
         Vector z = hp;
         if (k > 0) {
-          Matrix& N = w.N;
-          N.resize(n, k);
-          for (int i = 0; i < k; ++i) N.col(i) = normal(active[i], a, m, n);
-          w.HN.noalias() = Hinv * N;
-          w.M.noalias() = N.transpose() * w.HN;
-          // N has independent columns, so M is positive definite; rounding can still break that
-          // for a nearly dependent set, and then the step is not defined.
+          w.M.resize(k, k);
+          for (int i = 0; i < k; ++i)
+            for (int j = 0; j < k; ++j) w.M(i, j) = w.gram[i][j];
+          // The active normals are independent, so M is positive definite; rounding can still
+          // break that for a nearly dependent set, and then the step is not defined.
           if (!w.mk.factor(w.M)) {
             outcome = Outcome::not_positive_definite;
             step = max_steps;
             break;
           }
-          r = w.mk.solve(N.transpose() * hp);
-          z = hp - w.HN * r;
+          Vector rhs_r(k);
+          for (int i = 0; i < k; ++i) rhs_r[i] = nt_hp[i];
+          r = w.mk.solve(rhs_r);
+          Vector back = Vector::Zero(n);  // N r, summed as a matrix-vector product sums
+          for (int i = 0; i < k; ++i) back += r[i] * w.hn[i];
+          z = hp - back;
         }
         // n independent active constraints span the space: no primal move is left, only a
         // change of active set (rounding could otherwise leave a tiny z and overflow the set).
@@ -118,8 +129,8 @@ struct BoxQp {
             drop = i;
           }
         // Full step: constraint p becomes satisfied.
-        const Scalar zn = z.dot(np);
-        const Scalar t2 = zn > eps * np.squaredNorm()
+        const Scalar zn = dot_normal(p, z, a, m, n);
+        const Scalar t2 = zn > eps * (p < m ? a[p].squaredNorm() : Scalar(1))
                               ? -slack(p, d, a, b, lo, hi, m, n) / zn
                               : std::numeric_limits<Scalar>::infinity();
         const Scalar t = t1 < t2 ? t1 : t2;
@@ -138,12 +149,29 @@ struct BoxQp {
             step = max_steps;
             break;
           }
+          // p joins the set: its column of N' Hinv N is N' hp, its row n_p . Hinv n_i.
+          for (int i = 0; i < k; ++i) {
+            w.gram[i][k] = nt_hp[i];
+            w.gram[k][i] = dot_normal(p, w.hn[i], a, m, n);
+          }
+          w.gram[k][k] = np_hp;
+          w.hn[k] = hp;
           active[k++] = p;
+          is_active[p] = true;
           added = true;
         } else {  // drop the constraint whose multiplier reached zero (t1 finite: drop >= 0)
           // u has one entry more than active: u[k] is p's multiplier so far, and it moves down
           // with the others. active stops at k - 1 (with a full set, active[k] is past its end).
-          for (int i = drop; i + 1 < k; ++i) active[i] = active[i + 1];
+          is_active[active[drop]] = false;
+          for (int i = drop; i + 1 < k; ++i) {
+            active[i] = active[i + 1];
+            w.hn[i] = w.hn[i + 1];
+            nt_hp[i] = nt_hp[i + 1];
+          }
+          for (int i = 0; i < k; ++i)
+            for (int j = drop; j + 1 < k; ++j) w.gram[i][j] = w.gram[i][j + 1];
+          for (int i = drop; i + 1 < k; ++i)
+            for (int j = 0; j + 1 < k; ++j) w.gram[i][j] = w.gram[i + 1][j];
           for (int i = drop; i < k; ++i) u[i] = u[i + 1];
           --k;
         }
@@ -157,16 +185,18 @@ struct BoxQp {
   }
 
  private:
-  // r is a row index in [0, m + 2n) by construction; the r >= 0 test is for the compiler's
-  // bounds analysis, which cannot see that through the active-set array.
-  static Vector normal(int r, const Vector* a, int m, int n) {
-    if (r >= 0 && r < m) return a[r];
-    Vector e = Vector::Zero(n);
-    if (r < m + n)
-      e[r - m] = Scalar(1);  // d_j >= lo_j
-    else
-      e[r - m - n] = Scalar(-1);  // -d_j >= -hi_j
-    return e;
+  // Row r's normal n_r: a[r] for a general row, e_j (d_j >= lo_j) or -e_j (-d_j >= -hi_j) for a
+  // bound. Its products: Hinv n_r (a signed column of Hinv for a bound) and n_r . v (a signed
+  // entry). r is a row index in [0, m + 2n) by construction; the r >= 0 test is for the
+  // compiler's bounds analysis, which cannot see that through the active-set array.
+  static Vector hinv_normal(int r, const Matrix& Hinv, const Vector* a, int m, int n) {
+    if (r >= 0 && r < m) return Hinv * a[r];
+    if (r < m + n) return Hinv.col(r - m);
+    return -Hinv.col(r - m - n);
+  }
+  static Scalar dot_normal(int r, const Vector& v, const Vector* a, int m, int n) {
+    if (r >= 0 && r < m) return a[r].dot(v);
+    return r < m + n ? v[r - m] : -v[r - m - n];
   }
   static Scalar rhs(int r, const Scalar* b, const Vector& lo, const Vector& hi, int m, int n) {
     if (r < m) return b[r];

@@ -45,15 +45,20 @@ SIDESTEP_ALWAYS_INLINE void rotate_x(const Robot<Scalar, MaxJoints>& robot, int 
 }
 
 // Walks the chain. visit(i, axis, point_on_axis, frame_origin_after_joint) is called per joint;
-// returns the tip. R and p end as the last frame's rotation and origin.
-template <typename Scalar, int MaxJoints, typename Visit>
+// returns the tip. R and p end as the last frame's rotation and origin. TipOnly: the caller needs
+// the tip, the axes and the origins but not R; where the tool point lies on the last joint's axis
+// (Robot::tip_ignores_last_angle, true of the presets) that joint's sin/cos and rotation are then
+// skipped, one joint in six or seven. The tip is the same to the bit: R tool = c0 0 + c1 0 + c2 t_z
+// is c2 t_z whatever the skipped columns hold.
+template <bool TipOnly = false, typename Scalar, int MaxJoints, typename Visit>
 SIDESTEP_ALWAYS_INLINE Vec3<Scalar> walk_chain(const Robot<Scalar, MaxJoints>& robot,
                         const JointVector<Scalar, MaxJoints>& q, Mat3<Scalar>& R, Visit&& visit) {
   Vec3<Scalar> c0(Scalar(1), Scalar(0), Scalar(0));
   Vec3<Scalar> c1(Scalar(0), Scalar(1), Scalar(0));
   Vec3<Scalar> c2(Scalar(0), Scalar(0), Scalar(1));
   Vec3<Scalar> p = Vec3<Scalar>::Zero();
-  const int n = robot.joints();
+  const bool skip_last = TipOnly && robot.tip_ignores_last_angle();
+  const int n = skip_last ? robot.joints() - 1 : robot.joints();
   if (robot.convention() == DhConvention::modified) {
     for (int i = 0; i < n; ++i) {
       const DhJoint<Scalar>& jt = robot.joint(i);
@@ -69,6 +74,16 @@ SIDESTEP_ALWAYS_INLINE Vec3<Scalar> walk_chain(const Robot<Scalar, MaxJoints>& r
       c0 = x;
       c2 = z;
       visit(i, c2, p, p);
+    }
+    if (skip_last) {  // the last joint's frame without its angle: its axis and origin only
+      const int i = n;
+      const DhJoint<Scalar>& jt = robot.joint(i);
+      if (jt.a != Scalar(0)) p += jt.a * c0;
+      Vec3<Scalar> y, z;
+      rotate_x(robot, i, c1, c2, y, z);
+      if (jt.d != Scalar(0)) p += jt.d * z;
+      visit(i, z, p, p);
+      return p + z * robot.tool().z();
     }
   } else {
     for (int i = 0; i < n; ++i) {
@@ -87,6 +102,16 @@ SIDESTEP_ALWAYS_INLINE Vec3<Scalar> walk_chain(const Robot<Scalar, MaxJoints>& r
       rotate_x(robot, i, y, z, c1, c2);              // RotX(alpha_i)
       visit(i, axis, on_axis, p);
     }
+    if (skip_last) {  // a_n = 0 and alpha_n 0 or pi: z_n is +-z_{n-1} whatever the angle
+      const int i = n;
+      const DhJoint<Scalar>& jt = robot.joint(i);
+      const Vec3<Scalar> axis = c2;
+      const Vec3<Scalar> on_axis = p;
+      if (jt.d != Scalar(0)) p += jt.d * c2;
+      const Vec3<Scalar> z = robot.twist(i) == Twist::pi ? Vec3<Scalar>(-c2) : c2;
+      visit(i, axis, on_axis, p);
+      return p + z * robot.tool().z();
+    }
   }
   R.col(0) = c0;
   R.col(1) = c1;
@@ -101,8 +126,8 @@ template <typename Scalar, int MaxJoints>
 Vec3<Scalar> tip_position(const Robot<Scalar, MaxJoints>& robot,
                           const JointVector<Scalar, MaxJoints>& q) {
   Mat3<Scalar> R;
-  return detail::walk_chain(robot, q, R, [](int, const Vec3<Scalar>&, const Vec3<Scalar>&,
-                                            const Vec3<Scalar>&) {});
+  return detail::walk_chain<true>(robot, q, R, [](int, const Vec3<Scalar>&, const Vec3<Scalar>&,
+                                                  const Vec3<Scalar>&) {});
 }
 
 // Every frame origin, every joint axis, and the tip.
@@ -127,9 +152,9 @@ void tip_jacobian(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scala
   Vec3<Scalar> axis[static_cast<std::size_t>(MaxJoints)];
   Vec3<Scalar> on_axis[static_cast<std::size_t>(MaxJoints)];
   Mat3<Scalar> R;
-  tip = detail::walk_chain(robot, q, R,
-                           [&](int i, const Vec3<Scalar>& z, const Vec3<Scalar>& p,
-                               const Vec3<Scalar>&) {
+  tip = detail::walk_chain<true>(robot, q, R,
+                                 [&](int i, const Vec3<Scalar>& z, const Vec3<Scalar>& p,
+                                     const Vec3<Scalar>&) {
                              axis[i] = z;
                              on_axis[i] = p;
                            });

@@ -88,6 +88,15 @@ class Robot {
                   : ca == Scalar(0) && std::abs(sa + Scalar(1)) < tol ? Twist::minus_half_pi
                                                                       : Twist::general;
     }
+    // The tool point on the last joint's axis: the last angle turns the tool about the point
+    // itself, so tip-only kinematics can skip that joint's sin/cos (kinematics.hpp). Modified
+    // DH: the tool on z_n. Standard DH: no a_n (which swings with the angle), and a twist alpha_n
+    // that keeps z_n on the joint's axis.
+    const Twist last = twist_[count - 1];
+    tip_ignores_last_angle_ =
+        tool_.x() == Scalar(0) && tool_.y() == Scalar(0) &&
+        (convention == DhConvention::modified ||
+         (joints[count - 1].a == Scalar(0) && (last == Twist::zero || last == Twist::pi)));
     return Status::ok;
   }
 
@@ -107,6 +116,8 @@ class Robot {
     return std::isfinite(joints_[i].max_velocity) || std::isfinite(joints_[i].max_acceleration);
   }
   bool rate_limited() const { return rate_limited_; }  // some joint has a rate limit
+  // The tip does not depend on the last joint's angle (the tool point lies on its axis).
+  bool tip_ignores_last_angle() const { return tip_ignores_last_angle_; }
 
   // The link after joint i has a capsule (link_radius >= 0).
   bool has_capsule(int i) const { return joints_[i].link_radius >= Scalar(0); }
@@ -162,6 +173,7 @@ class Robot {
   Twist twist_[static_cast<std::size_t>(MaxJoints)] = {};
   Vec3<Scalar> tool_ = Vec3<Scalar>::Zero();
   bool rate_limited_ = false;
+  bool tip_ignores_last_angle_ = false;
 };
 
 }  // namespace sidestep
