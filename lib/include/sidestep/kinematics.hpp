@@ -48,8 +48,8 @@ SIDESTEP_ALWAYS_INLINE void rotate_x(const Robot<Scalar, MaxJoints>& robot, int 
 // returns the tip. R and p end as the last frame's rotation and origin. TipOnly: the caller needs
 // the tip, the axes and the origins but not R; where the tool point lies on the last joint's axis
 // (Robot::tip_ignores_last_angle, true of the presets) that joint's sin/cos and rotation are then
-// skipped, one joint in six or seven. The tip is the same to the bit: R tool = c0 0 + c1 0 + c2 t_z
-// is c2 t_z whatever the skipped columns hold.
+// skipped, one joint in six or seven, and R is left unset. The tip is the same to the bit:
+// R tool = c0 0 + c1 0 + c2 t_z is c2 t_z whatever the skipped columns would hold.
 template <bool TipOnly = false, typename Scalar, int MaxJoints, typename Visit>
 SIDESTEP_ALWAYS_INLINE Vec3<Scalar> walk_chain(const Robot<Scalar, MaxJoints>& robot,
                         const JointVector<Scalar, MaxJoints>& q, Mat3<Scalar>& R, Visit&& visit) {
@@ -57,42 +57,43 @@ SIDESTEP_ALWAYS_INLINE Vec3<Scalar> walk_chain(const Robot<Scalar, MaxJoints>& r
   Vec3<Scalar> c1(Scalar(0), Scalar(1), Scalar(0));
   Vec3<Scalar> c2(Scalar(0), Scalar(0), Scalar(1));
   Vec3<Scalar> p = Vec3<Scalar>::Zero();
-  const bool skip_last = TipOnly && robot.tip_ignores_last_angle();
-  const int n = skip_last ? robot.joints() - 1 : robot.joints();
+  const int n = robot.joints();
+  // The joint whose angle is skipped (-1: none): at it the walk takes the axis and the origin
+  // and returns the tip.
+  const int free_joint = TipOnly && robot.tip_ignores_last_angle() ? n - 1 : -1;
   if (robot.convention() == DhConvention::modified) {
     for (int i = 0; i < n; ++i) {
       const DhJoint<Scalar>& jt = robot.joint(i);
-      const Scalar th = q[i] + jt.offset;
-      Scalar st, ct;
-      sincos(th, st, ct);
       if (jt.a != Scalar(0)) p += jt.a * c0;         // TransX(a_{i-1}) along the old x
       Vec3<Scalar> y, z;
       rotate_x(robot, i, c1, c2, y, z);              // RotX(alpha_{i-1})
       if (jt.d != Scalar(0)) p += jt.d * z;          // TransZ(d_i) along the new z
+      if (i == free_joint) {                         // the tool on z_n: RotZ(theta_n) moves nothing
+        visit(i, z, p, p);
+        return p + z * robot.tool().z();
+      }
+      const Scalar th = q[i] + jt.offset;
+      Scalar st, ct;
+      sincos(th, st, ct);
       const Vec3<Scalar> x = ct * c0 + st * y;       // RotZ(theta_i)
       c1 = ct * y - st * c0;
       c0 = x;
       c2 = z;
       visit(i, c2, p, p);
     }
-    if (skip_last) {  // the last joint's frame without its angle: its axis and origin only
-      const int i = n;
-      const DhJoint<Scalar>& jt = robot.joint(i);
-      if (jt.a != Scalar(0)) p += jt.a * c0;
-      Vec3<Scalar> y, z;
-      rotate_x(robot, i, c1, c2, y, z);
-      if (jt.d != Scalar(0)) p += jt.d * z;
-      visit(i, z, p, p);
-      return p + z * robot.tool().z();
-    }
   } else {
     for (int i = 0; i < n; ++i) {
       const DhJoint<Scalar>& jt = robot.joint(i);
+      const Vec3<Scalar> axis = c2;                  // joint i turns about z_{i-1} ...
+      const Vec3<Scalar> on_axis = p;                // ... through origin_{i-1}
+      if (i == free_joint) {  // a_n = 0, alpha_n 0 or pi, the tool on z_n = +-z_{n-1}
+        if (jt.d != Scalar(0)) p += jt.d * c2;
+        visit(i, axis, on_axis, p);
+        return p + (robot.twist(i) == Twist::pi ? Vec3<Scalar>(-c2) : c2) * robot.tool().z();
+      }
       const Scalar th = q[i] + jt.offset;
       Scalar st, ct;
       sincos(th, st, ct);
-      const Vec3<Scalar> axis = c2;                  // joint i turns about z_{i-1} ...
-      const Vec3<Scalar> on_axis = p;                // ... through origin_{i-1}
       const Vec3<Scalar> x = ct * c0 + st * c1;      // RotZ(theta_i)
       const Vec3<Scalar> y = ct * c1 - st * c0;
       if (jt.d != Scalar(0)) p += jt.d * c2;         // TransZ(d_i)
@@ -101,16 +102,6 @@ SIDESTEP_ALWAYS_INLINE Vec3<Scalar> walk_chain(const Robot<Scalar, MaxJoints>& r
       const Vec3<Scalar> z = c2;
       rotate_x(robot, i, y, z, c1, c2);              // RotX(alpha_i)
       visit(i, axis, on_axis, p);
-    }
-    if (skip_last) {  // a_n = 0 and alpha_n 0 or pi: z_n is +-z_{n-1} whatever the angle
-      const int i = n;
-      const DhJoint<Scalar>& jt = robot.joint(i);
-      const Vec3<Scalar> axis = c2;
-      const Vec3<Scalar> on_axis = p;
-      if (jt.d != Scalar(0)) p += jt.d * c2;
-      const Vec3<Scalar> z = robot.twist(i) == Twist::pi ? Vec3<Scalar>(-c2) : c2;
-      visit(i, axis, on_axis, p);
-      return p + z * robot.tool().z();
     }
   }
   R.col(0) = c0;
