@@ -136,6 +136,24 @@ void forward_kinematics(const Robot<Scalar, MaxJoints>& robot,
       });
 }
 
+// Every frame origin, every joint axis and the tip, without the tip's rotation (left unset):
+// what a body's distance and its gradient read, for one sin/cos less where the tool lies on the
+// last joint's axis.
+template <typename Scalar, int MaxJoints>
+void chain_points(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scalar, MaxJoints>& q,
+                  Frames<Scalar, MaxJoints>& out) {
+  out.origin[0].setZero();
+  Mat3<Scalar> R;
+  out.tip = detail::walk_chain<true>(
+      robot, q, R,
+      [&out](int i, const Vec3<Scalar>& axis, const Vec3<Scalar>& on_axis,
+             const Vec3<Scalar>& origin) {
+        out.axis[i] = axis;
+        out.axis_point[i] = on_axis;
+        out.origin[i + 1] = origin;
+      });
+}
+
 // Tip position and its 3 x n position Jacobian d tip / d q.
 template <typename Scalar, int MaxJoints>
 void tip_jacobian(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scalar, MaxJoints>& q,

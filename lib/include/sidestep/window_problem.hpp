@@ -202,7 +202,7 @@ class WindowProblem {
       return body_distance(*obstacles_, m, *bodies_, body, body_pose_).distance;
     }
     Frames<Scalar, MaxJoints>& f = body_frames_;
-    forward_kinematics(*robot_, q, f);
+    chain_points(*robot_, q, f);  // the axes and points body_distance_gradient reads
     Vector gq;
     const Scalar d = body_distance_gradient(*obstacles_, m, *bodies_, body, f, n, gq, closest,
                                             closest_jacobian);
