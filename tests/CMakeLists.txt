@@ -108,8 +108,13 @@ target_link_libraries(test_c_api_c PRIVATE sidestep::c m)
 target_compile_options(test_c_api_c PRIVATE ${SIDESTEP_C_WARNINGS} -pedantic)
 add_test(NAME c_api_c99 COMMAND test_c_api_c)
 set_tests_properties(c_api_c99 PROPERTIES LABELS unit)
+# Calls with out-of-range enum arguments, made from C (c_api/enum_calls.c says why).
+add_library(test_c_enum_calls STATIC c_api/enum_calls.c)
+set_target_properties(test_c_enum_calls PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_link_libraries(test_c_enum_calls PRIVATE sidestep::c)
+target_compile_options(test_c_enum_calls PRIVATE ${SIDESTEP_C_WARNINGS} -pedantic)
 sidestep_test(test_c_api test_c_api.cpp test_c_api_bad_input.cpp)
-target_link_libraries(test_c_api PRIVATE sidestep::c)
+target_link_libraries(test_c_api PRIVATE test_c_enum_calls sidestep::c)
 target_include_directories(test_c_api PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # The Python module: its unittest suite (paper_like's figures, bad input) and the example script
 # with the Agg backend writing into the build tree. Label python: not in the sanitizer run.

@@ -13,6 +13,7 @@
 #include <limits>
 #include <memory>
 
+#include "c_api/enum_calls.h"
 #include "c_api/paper_like_fixture.h"
 #include "sidestep.h"
 #include "test_support.hpp"
@@ -43,6 +44,8 @@ struct DoubleApi {
   static constexpr auto duration = &sidestep_duration;
   static constexpr auto window_count = &sidestep_window_count;
   static constexpr auto window = &sidestep_window;
+  static constexpr auto configure_convention = &test_configure_convention;  // from C: any int
+  static constexpr auto configure_preset_raw = &test_configure_preset;
 };
 struct FloatApi {
   using Storage = sidestep_plannerf;
@@ -63,6 +66,8 @@ struct FloatApi {
   static constexpr auto duration = &sidestep_f_duration;
   static constexpr auto window_count = &sidestep_f_window_count;
   static constexpr auto window = &sidestep_f_window;
+  static constexpr auto configure_convention = &test_f_configure_convention;
+  static constexpr auto configure_preset_raw = &test_f_configure_preset;
 };
 
 // A status is named when it is one of the enum's values (the C API's one-to-one mirror of
@@ -197,12 +202,10 @@ TYPED_TEST(CApiBadInput, NotFiniteNumbersInTheRobot) {
             SIDESTEP_INVALID_VALUE);
   EXPECT_EQ(Api::configure(this->planner_.get(), r.convention, nullptr, r.count, r.tool, nullptr),
             SIDESTEP_INVALID_VALUE);
-  poke_enum(r.convention, 2);
-  EXPECT_EQ(Api::configure(this->planner_.get(), r.convention, r.row, 6, nullptr, nullptr),
-            SIDESTEP_INVALID_VALUE);
-  sidestep_robot_preset preset{};
-  poke_enum(preset, -1);
-  EXPECT_EQ(Api::configure_preset(this->planner_.get(), preset, nullptr), SIDESTEP_INVALID_VALUE);
+  // Enum arguments past their enums, passed from C (c_api/enum_calls.c).
+  EXPECT_EQ(Api::configure_convention(this->planner_.get(), 2, r.row, 6), SIDESTEP_INVALID_VALUE);
+  EXPECT_EQ(Api::configure_preset_raw(this->planner_.get(), -1), SIDESTEP_INVALID_VALUE);
+  EXPECT_EQ(Api::configure_preset_raw(this->planner_.get(), 3), SIDESTEP_INVALID_VALUE);
   this->expect_reusable();
 }
 
