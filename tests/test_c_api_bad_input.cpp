@@ -367,11 +367,9 @@ TYPED_TEST(CApiBadInput, StartOrGoalInsideTheClearanceShellOfTipOrLink) {
   using Api = TypeParam;
   auto* p = this->planner_.get();
   const RobotD rv1a = melfa_rv1a<double, J>();
-  Vec qs(6), qg(6);
-  for (int j = 0; j < 6; ++j) {
-    qs[j] = paper_like_start[j];
-    qg[j] = paper_like_goal[j];
-  }
+  const fixture::PaperLike pl;  // the same numbers as the C fixture (CApi.CFixtureHolds...)
+  const Vec& qs = pl.start;
+  const Vec& qg = pl.goal;
   ASSERT_EQ(Api::configure_preset(p, SIDESTEP_ROBOT_MELFA_RV1A, nullptr), SIDESTEP_OK);
   const Vec3<double> start_tip = tip_position(rv1a, qs), goal_tip = tip_position(rv1a, qg);
   const double near_start[3] = {start_tip.x(), start_tip.y(), start_tip.z() + 0.05};
@@ -458,11 +456,9 @@ TYPED_TEST(CApiBadInput, MoreJointsObstaclesOrWindowsThanTheCapacity) {
   ASSERT_EQ(Api::configure_preset(p, SIDESTEP_ROBOT_MELFA_RV1A, &s), SIDESTEP_OK);
   ASSERT_EQ(Api::clear_obstacles(p), SIDESTEP_OK);
   TrajD pre;
-  Vec qs(6), qg(6);
-  for (int j = 0; j < 6; ++j) {
-    qs[j] = paper_like_start[j];
-    qg[j] = paper_like_goal[j];
-  }
+  const fixture::PaperLike pl;  // the same numbers as the C fixture (CApi.CFixtureHolds...)
+  const Vec& qs = pl.start;
+  const Vec& qg = pl.goal;
   ASSERT_EQ(pre.configure(qs, qg, 15.0), Status::ok);
   const RobotD rv1a = melfa_rv1a<double, J>();
   for (const double t : {4.0, 5.6, 7.2, 8.8, 10.4}) {

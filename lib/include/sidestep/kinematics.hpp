@@ -121,37 +121,37 @@ Vec3<Scalar> tip_position(const Robot<Scalar, MaxJoints>& robot,
                                                   const Vec3<Scalar>&) {});
 }
 
+namespace detail {
+// Every frame origin and joint axis of q into out, and the tip; R: the tip's rotation (unset
+// with TipOnly, see walk_chain).
+template <bool TipOnly, typename Scalar, int MaxJoints>
+void fill_frames(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scalar, MaxJoints>& q,
+                 Frames<Scalar, MaxJoints>& out, Mat3<Scalar>& R) {
+  out.origin[0].setZero();
+  out.tip = walk_chain<TipOnly>(robot, q, R,
+                                [&out](int i, const Vec3<Scalar>& axis, const Vec3<Scalar>& on_axis,
+                                       const Vec3<Scalar>& origin) {
+                                  out.axis[i] = axis;
+                                  out.axis_point[i] = on_axis;
+                                  out.origin[i + 1] = origin;
+                                });
+}
+}  // namespace detail
+
 // Every frame origin, every joint axis, and the tip.
 template <typename Scalar, int MaxJoints>
 void forward_kinematics(const Robot<Scalar, MaxJoints>& robot,
                         const JointVector<Scalar, MaxJoints>& q, Frames<Scalar, MaxJoints>& out) {
-  out.origin[0].setZero();
-  out.tip = detail::walk_chain(
-      robot, q, out.tip_rotation,
-      [&out](int i, const Vec3<Scalar>& axis, const Vec3<Scalar>& on_axis,
-             const Vec3<Scalar>& origin) {
-        out.axis[i] = axis;
-        out.axis_point[i] = on_axis;
-        out.origin[i + 1] = origin;
-      });
+  detail::fill_frames<false>(robot, q, out, out.tip_rotation);
 }
 
-// Every frame origin, every joint axis and the tip, without the tip's rotation (left unset):
-// what a body's distance and its gradient read, for one sin/cos less where the tool lies on the
-// last joint's axis.
+// The same without the tip's rotation (left unset): what a body's distance and its gradient
+// read, for one sin/cos less where the tool lies on the last joint's axis.
 template <typename Scalar, int MaxJoints>
 void chain_points(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scalar, MaxJoints>& q,
                   Frames<Scalar, MaxJoints>& out) {
-  out.origin[0].setZero();
   Mat3<Scalar> R;
-  out.tip = detail::walk_chain<true>(
-      robot, q, R,
-      [&out](int i, const Vec3<Scalar>& axis, const Vec3<Scalar>& on_axis,
-             const Vec3<Scalar>& origin) {
-        out.axis[i] = axis;
-        out.axis_point[i] = on_axis;
-        out.origin[i + 1] = origin;
-      });
+  detail::fill_frames<true>(robot, q, out, R);
 }
 
 // Tip position and its 3 x n position Jacobian d tip / d q.
