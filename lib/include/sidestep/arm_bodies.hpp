@@ -153,6 +153,11 @@ BodyDistance<Scalar> body_distance(const ObstacleSet<Scalar, MaxObstacles>& obst
                                    const ArmPose<Scalar, MaxJoints>& p) {
   if (b == 0) return {obstacles.distance_to(m, p.tip()), Scalar(0)};
   const typename ArmBodies<Scalar, MaxJoints>::Capsule& c = bodies.capsule(b - 1);
+  if (!obstacles.exact_ellipsoid(m)) {  // the same figures as segment_distance's, without its gradients
+    const Vec3<Scalar>& A = p.point[c.from];
+    const SegmentPoint<Scalar> sp = segment_point(A, Vec3<Scalar>(p.point[c.to] - A), obstacles[m].center);
+    return {sp.distance - obstacles[m].bounding_radius() - c.radius, sp.s};
+  }
   const SegmentDistance<Scalar> d = segment_distance(obstacles, m, p.point[c.from], p.point[c.to]);
   return {d.distance - c.radius, d.s};
 }
@@ -169,11 +174,8 @@ Scalar body_distance_bound(const ObstacleSet<Scalar, MaxObstacles>& obstacles, i
   if (b == 0) return (p.tip() - o.center).norm() - o.bounding_radius();
   const typename ArmBodies<Scalar, MaxJoints>::Capsule& c = bodies.capsule(b - 1);
   const Vec3<Scalar>& A = p.point[c.from];
-  const Vec3<Scalar> ab = p.point[c.to] - A;
-  const Scalar len2 = ab.squaredNorm();
-  Scalar s = len2 > Scalar(0) ? (o.center - A).dot(ab) / len2 : Scalar(0);
-  s = s < Scalar(0) ? Scalar(0) : (s > Scalar(1) ? Scalar(1) : s);
-  return (A + s * ab - o.center).norm() - o.bounding_radius() - c.radius;
+  return segment_point(A, Vec3<Scalar>(p.point[c.to] - A), o.center).distance - o.bounding_radius() -
+         c.radius;
 }
 
 // The least clearance over every body and obstacle at pose p, and which pair it is.

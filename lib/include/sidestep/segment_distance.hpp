@@ -31,6 +31,27 @@ struct SegmentDistance {
 // where the derivative is smooth; 48 bound the worst case.
 inline constexpr int kSegmentIterations = 48;
 
+// The closest point of segment A B to point c (as A + s (B - A)) and its distance: the sphere
+// case, without the gradients (the scans and the optimiser's plain distances need none).
+template <typename Scalar>
+struct SegmentPoint {
+  Scalar s = Scalar(0);
+  Vec3<Scalar> offset = Vec3<Scalar>::Zero();  // A + s (B - A) - c
+  Scalar distance = Scalar(0);                 // |offset|
+};
+template <typename Scalar>
+SegmentPoint<Scalar> segment_point(const Vec3<Scalar>& a, const Vec3<Scalar>& ab,
+                                   const Vec3<Scalar>& c) {
+  const Scalar len2 = ab.squaredNorm();
+  Scalar s = len2 > Scalar(0) ? (c - a).dot(ab) / len2 : Scalar(0);
+  s = s < Scalar(0) ? Scalar(0) : (s > Scalar(1) ? Scalar(1) : s);
+  SegmentPoint<Scalar> out;
+  out.s = s;
+  out.offset = a + s * ab - c;
+  out.distance = out.offset.norm();
+  return out;
+}
+
 template <typename Scalar, int MaxObstacles>
 SegmentDistance<Scalar> segment_distance(const ObstacleSet<Scalar, MaxObstacles>& obstacles, int m,
                                          const Vec3<Scalar>& a, const Vec3<Scalar>& b) {
@@ -39,15 +60,13 @@ SegmentDistance<Scalar> segment_distance(const ObstacleSet<Scalar, MaxObstacles>
   const Scalar len2 = ab.squaredNorm();
   SegmentDistance<Scalar> out;
   if (!obstacles.exact_ellipsoid(m)) {
-    Scalar s = len2 > Scalar(0) ? (o.center - a).dot(ab) / len2 : Scalar(0);
-    s = s < Scalar(0) ? Scalar(0) : (s > Scalar(1) ? Scalar(1) : s);
-    const Vec3<Scalar> r = a + s * ab - o.center;
-    const Scalar len = r.norm();
-    const Vec3<Scalar> n = len > Scalar(0) ? Vec3<Scalar>(r / len) : Vec3<Scalar>::UnitZ();
+    const SegmentPoint<Scalar> sp = segment_point(a, ab, o.center);
+    const Scalar len = sp.distance;
+    const Vec3<Scalar> n = len > Scalar(0) ? Vec3<Scalar>(sp.offset / len) : Vec3<Scalar>::UnitZ();
     out.distance = len - o.bounding_radius();
-    out.s = s;
-    out.grad_a = (Scalar(1) - s) * n;
-    out.grad_b = s * n;
+    out.s = sp.s;
+    out.grad_a = (Scalar(1) - sp.s) * n;
+    out.grad_b = sp.s * n;
     return out;
   }
   const auto at = [&](Scalar s) { return ellipsoid_distance(o.center, o.semi_axes, o.rotation, Vec3<Scalar>(a + s * ab)); };

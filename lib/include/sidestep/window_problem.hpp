@@ -240,6 +240,12 @@ class WindowProblem {
       c[count] = body_at(kk, m, body, rho, gradient ? &g[count] : nullptr) - target_;
       ++count;
     }
+    return dip_vertex(c, g, count, gradient);
+  }
+
+  // The dip model on the in-window samples of k - 1, k, k + 1 (count of them, in order, their
+  // distances less the target in c, their gradients in g when gradient is asked for).
+  static Scalar dip_vertex(const Scalar* c, const Vector* g, int count, Vector* gradient) {
     if (count == 3) {
       const Scalar den = c[0] - Scalar(2) * c[1] + c[2];
       const Scalar num = c[2] - c[0];
@@ -451,11 +457,6 @@ class WindowProblem {
                   : body_distance(*obstacles_, m, *bodies_, b, pose).distance;
   }
 
-  // Body b's distance to obstacle m at full-grid sample k.
-  Scalar distance_at(int k, int m, int b, const Vector& rho) const {
-    return body_at(k, m, b, rho, nullptr);
-  }
-
   // The pose at full-grid sample k and d tip / d rho (3 x n), in one walk along the chain.
   void pose_at(int k, const Vector& rho, ArmPose<Scalar, MaxJoints>& pose,
                PositionJacobian<Scalar, MaxJoints>& G) const {
@@ -466,20 +467,43 @@ class WindowProblem {
     for (int j = 0; j < q.size(); ++j) G.col(j) *= scale_[j] * b;
   }
 
+  // Body b's distance to obstacle m less the target, with its gradient, at full-grid sample k:
+  // kept in a ring of the last kWalkSlots samples settle() saw, so that the dip model reads the
+  // samples the walk evaluated instead of evaluating them again.
+  static constexpr int kWalkSlots = 4;
+  struct WalkSample {
+    int k = -1;
+    Scalar c = Scalar(0);
+    Vector g;
+  };
+  const WalkSample& walk_at(int k, int m, int b, const Vector& rho, int& next_slot) const {
+    for (const WalkSample& w : walk_)
+      if (w.k == k) return w;
+    WalkSample& w = walk_[next_slot];
+    next_slot = (next_slot + 1) % kWalkSlots;
+    w.k = k;
+    w.c = body_at(k, m, b, rho, &w.g) - target_;
+    return w;
+  }
+
   // The full-grid local minimum of obstacle m's distance next to sample k: the coarse vertex
   // aims within a few samples of it, and the dip model (three neighbouring samples) only
   // follows the minimum when it brackets it. Walks downhill, at most about one coarse spacing.
+  // Every sample it sees is evaluated with its gradient once (walk_at): the dip model at the
+  // minimum needs that sample and its two neighbours, the last ones the walk saw.
   int settle(int k, int m, int b, const Vector& rho) const {
+    for (WalkSample& w : walk_) w.k = -1;
+    int slot = 0;
     if (full_grid()) return k;
-    Scalar ck = distance_at(k, m, b, rho);
+    Scalar ck = walk_at(k, m, b, rho, slot).c;
     // Downhill to the right, else to the left, else k is the minimum already.
     int dir = 0;
-    const Scalar right = k < last_ ? distance_at(k + 1, m, b, rho) : ck;
+    const Scalar right = k < last_ ? walk_at(k + 1, m, b, rho, slot).c : ck;
     Scalar cn = right;
     if (right < ck) {
       dir = 1;
     } else if (k > first_) {
-      cn = distance_at(k - 1, m, b, rho);
+      cn = walk_at(k - 1, m, b, rho, slot).c;
       if (cn < ck) dir = -1;
     }
     const int limit = static_cast<int>(spacing_) + 1;
@@ -488,7 +512,7 @@ class WindowProblem {
       ck = cn;
       const int next = k + dir;
       if (next < first_ || next > last_) break;
-      cn = distance_at(next, m, b, rho);
+      cn = walk_at(next, m, b, rho, slot).c;
       if (!(cn < ck)) break;
     }
     return k;
@@ -501,7 +525,19 @@ class WindowProblem {
     if (e.constraints >= kMaxActiveConstraints) return;
     const int i = e.constraints++;
     e.site[i] = site;
-    e.value[i] = dip(site.sample, m, b, rho, &e.constraint_gradient[i]);
+    // dip() at site.sample, from the walk's samples (the same figures: one body_at each).
+    Scalar c[3];
+    Vector g[3];
+    int count = 0;
+    int slot = 0;
+    for (int kk = site.sample - 1; kk <= site.sample + 1; ++kk) {
+      if (kk < first_ || kk > last_) continue;
+      const WalkSample& w = walk_at(kk, m, b, rho, slot);
+      c[count] = w.c;
+      g[count] = w.g;
+      ++count;
+    }
+    e.value[i] = dip_vertex(c, g, count, &e.constraint_gradient[i]);
   }
 
   // The window's tip polyline at rho: from the fixed point before the window through samples
@@ -609,6 +645,8 @@ class WindowProblem {
   // Scratch of evaluate()'s coarse loop and of body_at(): here, not on plan()'s deepest chain.
   mutable ArmPose<Scalar, MaxJoints> coarse_pose_, body_pose_;
   mutable Frames<Scalar, MaxJoints> body_frames_;
+  // settle()'s samples, read again by add_constraint().
+  mutable WalkSample walk_[kWalkSlots];
 };
 
 }  // namespace sidestep
