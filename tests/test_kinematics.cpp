@@ -161,6 +161,20 @@ TEST(Kinematics, TipOnlyWalkSkipsTheLastAngleOnlyWhereTheTipIgnoresIt) {
       arm_pose(r, q, pose);
       EXPECT_EQ(pose.tip(), f.tip);
       for (int i = 0; i <= n; ++i) EXPECT_EQ(pose.point[i], f.origin[i]);
+      // A walk through pose point `through` only: every point and axis up to it as the full walk.
+      for (int through = 0; through <= n + 1; ++through) {
+        Frames<double, J> g;
+        chain_points(r, q, g, through);
+        const int joints = through < n ? through : n;
+        for (int i = 0; i <= joints; ++i) EXPECT_EQ(g.origin[i], f.origin[i]) << through << " " << i;
+        for (int i = 0; i < joints; ++i) {
+          EXPECT_EQ(g.axis[i], f.axis[i]) << through << " " << i;
+          EXPECT_EQ(g.axis_point[i], f.axis_point[i]) << through << " " << i;
+        }
+        if (through == n + 1) {
+          EXPECT_EQ(g.tip, f.tip);
+        }
+      }
       // The last angle moves the tip exactly when nothing is skipped (a random robot's tool
       // is off the axis, so it does move then).
       Vec q2 = q;

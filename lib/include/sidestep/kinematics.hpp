@@ -50,17 +50,21 @@ SIDESTEP_ALWAYS_INLINE void rotate_x(const Robot<Scalar, MaxJoints>& robot, int 
 // (Robot::tip_ignores_last_angle, true of the presets) that joint's sin/cos and rotation are then
 // skipped, one joint in six or seven, and R is left unset. The tip is the same to the bit:
 // R tool = c0 0 + c1 0 + c2 t_z is c2 t_z whatever the skipped columns would hold.
+// walk < joints: only the first `walk` joints are visited (what a body near the base reads),
+// and the return value and R mean nothing.
 template <bool TipOnly = false, typename Scalar, int MaxJoints, typename Visit>
 SIDESTEP_ALWAYS_INLINE Vec3<Scalar> walk_chain(const Robot<Scalar, MaxJoints>& robot,
-                        const JointVector<Scalar, MaxJoints>& q, Mat3<Scalar>& R, Visit&& visit) {
+                        const JointVector<Scalar, MaxJoints>& q, Mat3<Scalar>& R, Visit&& visit,
+                        int walk = MaxJoints) {
   Vec3<Scalar> c0(Scalar(1), Scalar(0), Scalar(0));
   Vec3<Scalar> c1(Scalar(0), Scalar(1), Scalar(0));
   Vec3<Scalar> c2(Scalar(0), Scalar(0), Scalar(1));
   Vec3<Scalar> p = Vec3<Scalar>::Zero();
-  const int n = robot.joints();
+  const int joints = robot.joints();
+  const int n = walk < joints ? walk : joints;
   // The joint whose angle is skipped (-1: none): at it the walk takes the axis and the origin
   // and returns the tip.
-  const int free_joint = TipOnly && robot.tip_ignores_last_angle() ? n - 1 : -1;
+  const int free_joint = TipOnly && robot.tip_ignores_last_angle() ? joints - 1 : -1;
   if (robot.convention() == DhConvention::modified) {
     for (int i = 0; i < n; ++i) {
       const DhJoint<Scalar>& jt = robot.joint(i);
@@ -104,6 +108,7 @@ SIDESTEP_ALWAYS_INLINE Vec3<Scalar> walk_chain(const Robot<Scalar, MaxJoints>& r
       visit(i, axis, on_axis, p);
     }
   }
+  if (n < joints) return p;
   R.col(0) = c0;
   R.col(1) = c1;
   R.col(2) = c2;
@@ -126,7 +131,7 @@ namespace detail {
 // with TipOnly, see walk_chain).
 template <bool TipOnly, typename Scalar, int MaxJoints>
 void fill_frames(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scalar, MaxJoints>& q,
-                 Frames<Scalar, MaxJoints>& out, Mat3<Scalar>& R) {
+                 Frames<Scalar, MaxJoints>& out, Mat3<Scalar>& R, int walk = MaxJoints) {
   out.origin[0].setZero();
   out.tip = walk_chain<TipOnly>(robot, q, R,
                                 [&out](int i, const Vec3<Scalar>& axis, const Vec3<Scalar>& on_axis,
@@ -134,7 +139,8 @@ void fill_frames(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scalar
                                   out.axis[i] = axis;
                                   out.axis_point[i] = on_axis;
                                   out.origin[i + 1] = origin;
-                                });
+                                },
+                                walk);
 }
 }  // namespace detail
 
@@ -146,12 +152,14 @@ void forward_kinematics(const Robot<Scalar, MaxJoints>& robot,
 }
 
 // The same without the tip's rotation (left unset): what a body's distance and its gradient
-// read, for one sin/cos less where the tool lies on the last joint's axis.
+// read, for one sin/cos less where the tool lies on the last joint's axis. through: the last
+// pose point needed (ArmPose numbering: origin[0 .. joints], then the tip); a point before the
+// tip needs only the joints up to it, so the frames after it (and the tip) are left unset.
 template <typename Scalar, int MaxJoints>
 void chain_points(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scalar, MaxJoints>& q,
-                  Frames<Scalar, MaxJoints>& out) {
+                  Frames<Scalar, MaxJoints>& out, int through = MaxJoints + 1) {
   Mat3<Scalar> R;
-  detail::fill_frames<true>(robot, q, out, R);
+  detail::fill_frames<true>(robot, q, out, R, through);
 }
 
 // Tip position and its 3 x n position Jacobian d tip / d q.

@@ -192,8 +192,9 @@ class WindowProblem {
       if (gradient) *gradient = G.transpose() * cv.gradient;
       return cv.distance;
     }
-    const Scalar b = traj_->window_shape(window_, grid_.time(k));
-    const Vector q = configuration(k, rho);
+    const Scalar t = grid_.time(k);
+    const Scalar b = traj_->window_shape(window_, t);
+    const Vector q = traj_->predesigned(t) + scale_.cwiseProduct(rho) * b;  // configuration(k, rho)
     const int n = joints();
     // The pose and frames live in the problem (scratch), not on the stack: this is the deepest
     // call chain of plan() (evaluate, dip, here, the segment distance).
@@ -202,7 +203,8 @@ class WindowProblem {
       return body_distance(*obstacles_, m, *bodies_, body, body_pose_).distance;
     }
     Frames<Scalar, MaxJoints>& f = body_frames_;
-    chain_points(*robot_, q, f);  // the axes and points body_distance_gradient reads
+    // The axes and points body_distance_gradient reads: the joints up to the capsule's far end.
+    chain_points(*robot_, q, f, bodies_->capsule(body - 1).to);
     Vector gq;
     const Scalar d = body_distance_gradient(*obstacles_, m, *bodies_, body, f, n, gq, closest,
                                             closest_jacobian);
