@@ -20,7 +20,9 @@
 // the local minima of clearance, each refined on the full grid. verify() checks the full grid.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <utility>
 
@@ -479,8 +481,9 @@ class WindowProblem {
     Vector g;
   };
   const WalkSample& walk_at(int k, int m, int b, const Vector& rho, int& next_slot) const {
-    for (const WalkSample& w : walk_)
-      if (w.k == k) return w;
+    const WalkSample* seen = std::find_if(std::begin(walk_), std::end(walk_),
+                                          [k](const WalkSample& w) { return w.k == k; });
+    if (seen != std::end(walk_)) return *seen;
     WalkSample& w = walk_[next_slot];
     next_slot = (next_slot + 1) % kWalkSlots;
     w.k = k;
