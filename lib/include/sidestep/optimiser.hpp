@@ -430,6 +430,48 @@ class WindowOptimiser {
     return true;
   }
 
+  // The aimed starts of starting_points(): for each direction, the rho that moves the body's
+  // closest point x (d x / d rho = G) out of every obstacle's shell along it; at most `max`.
+  // Out of line: its normal matrix and factor would otherwise sit in the frame that calls
+  // body_at(), on plan()'s deepest chain.
+  SIDESTEP_NOINLINE static int aimed_starts(const Problem& p,
+                                            const ObstacleSet<Scalar, MaxObstacles>& obstacles,
+                                            int body, const Vec3<Scalar>& x,
+                                            const PositionJacobian<Scalar, MaxJoints>& G,
+                                            const Vec3<Scalar>& tangent, const Vec3<Scalar>& normal,
+                                            int max, Vector* starts) {
+    const int n = p.joints();
+    const Vec3<Scalar> binormal = tangent.cross(normal);
+    const Scalar h = Scalar(0.7071067811865476);
+    const Vec3<Scalar> dirs[6] = {normal, binormal, -binormal, h * (normal + binormal),
+                                  h * (normal - binormal), -normal};
+    // rho = argmin |G rho - delta|^2 + mu |rho|^2, mu small against G's scale.
+    Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, 0, MaxJoints, MaxJoints> N =
+        G.transpose() * G;
+    const Scalar mu = Scalar(1e-3) * (N.trace() / Scalar(n)) + Scalar(1e-12);
+    N.diagonal().array() += mu;
+    Cholesky<Scalar, MaxJoints> llt;
+    // N = G^T G + mu I is positive definite unless G is not finite; then no start is aimed.
+    if (!llt.factor(N)) return 0;
+    int count = 0;
+    for (int i = 0; i < 6 && count < max; ++i) {
+      // Move along the direction until clear of every obstacle's shell (the union of shells
+      // matters when obstacles sit close together).
+      Scalar reach = Scalar(0);
+      for (int m = 0; m < obstacles.size(); ++m) {
+        const Vec3<Scalar> rel = x - obstacles[m].center;
+        const Scalar R = obstacles[m].bounding_radius() + p.target() + p.bodies().radius(body);
+        const Scalar bq = rel.dot(dirs[i]), cq = rel.squaredNorm() - R * R;
+        const Scalar disc = bq * bq - cq;
+        if (disc > Scalar(0)) reach = std::max(reach, -bq + std::sqrt(disc));
+      }
+      const Vec3<Scalar> delta = reach * dirs[i];
+      const Vector rho = llt.solve(G.transpose() * delta);
+      starts[count++] = p.clamp(rho);
+    }
+    return count;
+  }
+
   // Starting points aimed to pass the obstacle on different sides: at the hazard's least-clearance
   // sample, the closest body's closest point (the tip, or a point on a link capsule's axis) is
   // asked to move in a direction e perpendicular to its path until it is clear of every
@@ -475,34 +517,7 @@ class WindowOptimiser {
     Vec3<Scalar> normal = c.gradient - tangent * tangent.dot(c.gradient);
     if (!(normal.norm() > Scalar(1e-6))) normal = tangent.unitOrthogonal();
     normal.normalize();
-    const Vec3<Scalar> binormal = tangent.cross(normal);
-    const Scalar h = Scalar(0.7071067811865476);
-    const Vec3<Scalar> dirs[6] = {normal, binormal, -binormal, h * (normal + binormal),
-                                  h * (normal - binormal), -normal};
-    // rho = argmin |G rho - delta|^2 + mu |rho|^2, mu small against G's scale.
-    Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, 0, MaxJoints, MaxJoints> N =
-        G.transpose() * G;
-    const Scalar mu = Scalar(1e-3) * (N.trace() / Scalar(n)) + Scalar(1e-12);
-    N.diagonal().array() += mu;
-    Cholesky<Scalar, MaxJoints> llt;
-    // N = G^T G + mu I is positive definite unless G is not finite; then no start is aimed.
-    const bool aimed = llt.factor(N);
-    int count = 0;
-    for (int i = 0; i < 6 && aimed && count < max - 1; ++i) {
-      // Move along the direction until clear of every obstacle's shell (the union of shells
-      // matters when obstacles sit close together).
-      Scalar reach = Scalar(0);
-      for (int m = 0; m < obstacles.size(); ++m) {
-        const Vec3<Scalar> rel = x - obstacles[m].center;
-        const Scalar R = obstacles[m].bounding_radius() + p.target() + p.bodies().radius(body);
-        const Scalar bq = rel.dot(dirs[i]), cq = rel.squaredNorm() - R * R;
-        const Scalar disc = bq * bq - cq;
-        if (disc > Scalar(0)) reach = std::max(reach, -bq + std::sqrt(disc));
-      }
-      const Vec3<Scalar> delta = reach * dirs[i];
-      const Vector rho = llt.solve(G.transpose() * delta);
-      starts[count++] = p.clamp(rho);
-    }
+    int count = aimed_starts(p, obstacles, body, x, G, tangent, normal, max - 1, starts);
     zero_start = count;
     starts[count++] = zero;  // the pre-designed path itself: the SQP pushes it out
     // The rest: seeded pseudo-random points in the inner half of the box. Aimed starts cover the

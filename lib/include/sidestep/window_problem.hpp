@@ -179,21 +179,20 @@ class WindowProblem {
 
   // Body `body`'s distance to obstacle m at full-grid sample k for amplitudes rho, with
   // d distance / d rho, and the body's closest point with d point / d rho (3 x n) when asked.
-  Scalar body_at(int k, int m, int body, const Vector& rho, Vector* gradient,
-                 Vec3<Scalar>* closest = nullptr,
-                 PositionJacobian<Scalar, MaxJoints>* closest_jacobian = nullptr) const {
-    if (body == 0) {
-      Vec3<Scalar> x;
-      PositionJacobian<Scalar, MaxJoints> G(3, joints());
-      const bool jac = gradient != nullptr || closest_jacobian != nullptr;
-      tip_at(k, rho, x, jac ? &G : nullptr);
-      if (closest) *closest = x;
-      if (closest_jacobian) *closest_jacobian = G;
-      if (!jac) return obstacles_->distance_to(m, x);
-      const ClearanceValue<Scalar> cv = obstacles_->distance_gradient(m, x);
-      if (gradient) *gradient = G.transpose() * cv.gradient;
-      return cv.distance;
-    }
+  // The tip and the capsules each have their own frame below the caller's (a shared one would
+  // hold the locals of both on plan()'s deepest chain).
+  SIDESTEP_ALWAYS_INLINE Scalar body_at(int k, int m, int body, const Vector& rho, Vector* gradient,
+                                        Vec3<Scalar>* closest = nullptr,
+                                        PositionJacobian<Scalar, MaxJoints>* closest_jacobian =
+                                            nullptr) const {
+    return body == 0 ? tip_distance_at(k, m, rho, gradient, closest, closest_jacobian)
+                     : capsule_distance_at(k, m, body, rho, gradient, closest, closest_jacobian);
+  }
+
+  // body_at() for capsule `body` (>= 1).
+  SIDESTEP_NOINLINE Scalar capsule_distance_at(int k, int m, int body, const Vector& rho,
+                                               Vector* gradient, Vec3<Scalar>* closest,
+                                               PositionJacobian<Scalar, MaxJoints>* closest_jacobian) const {
     const Scalar t = grid_.time(k);
     const Scalar b = traj_->window_shape(window_, t);
     const Vector q = traj_->predesigned(t) + scale_.cwiseProduct(rho) * b;  // configuration(k, rho)
@@ -201,8 +200,8 @@ class WindowProblem {
     // The pose and frames live in the problem (scratch), not on the stack: this is the deepest
     // call chain of plan() (evaluate, dip, here, the segment distance).
     if (gradient == nullptr && closest == nullptr && closest_jacobian == nullptr) {
-      arm_pose(*robot_, q, body_pose_);
-      return body_distance(*obstacles_, m, *bodies_, body, body_pose_).distance;
+      arm_pose(*robot_, q, pose_);
+      return body_distance(*obstacles_, m, *bodies_, body, pose_).distance;
     }
     Frames<Scalar, MaxJoints>& f = body_frames_;
     // The axes and points body_distance_gradient reads: the joints up to the capsule's far end.
@@ -215,6 +214,22 @@ class WindowProblem {
     if (closest_jacobian)
       for (int j = 0; j < n; ++j) closest_jacobian->col(j) *= chain[j];
     return d;
+  }
+
+  // body_at() for the tip.
+  SIDESTEP_NOINLINE Scalar tip_distance_at(int k, int m, const Vector& rho, Vector* gradient,
+                                           Vec3<Scalar>* closest,
+                                           PositionJacobian<Scalar, MaxJoints>* closest_jacobian) const {
+    Vec3<Scalar> x;
+    PositionJacobian<Scalar, MaxJoints> G(3, joints());
+    const bool jac = gradient != nullptr || closest_jacobian != nullptr;
+    tip_at(k, rho, x, jac ? &G : nullptr);
+    if (closest) *closest = x;
+    if (closest_jacobian) *closest_jacobian = G;
+    if (!jac) return obstacles_->distance_to(m, x);
+    const ClearanceValue<Scalar> cv = obstacles_->distance_gradient(m, x);
+    if (gradient) *gradient = G.transpose() * cv.gradient;
+    return cv.distance;
   }
 
   // The least clearance over every body and obstacle at full-grid sample k (the NLopt
@@ -288,8 +303,12 @@ class WindowProblem {
     e.constraints = 0;
     Scalar length = Scalar(0);
     Vec3<Scalar> prev_x = before_;
-    PositionJacobian<Scalar, MaxJoints> prev_g = PositionJacobian<Scalar, MaxJoints>::Zero(3, n);
-    PositionJacobian<Scalar, MaxJoints> g(3, n);
+    // d tip / d rho at this coarse sample and the one before, taking turns (no copy); zero
+    // before the window: the samples outside it do not move.
+    PositionJacobian<Scalar, MaxJoints>* jac = coarse_jacobian_;
+    jac[0].setZero(3, n);
+    jac[1].resize(3, n);
+    int now = 1;
     Vec3<Scalar> x;
     // Coarse distance history per (body, obstacle) pair for local-minimum detection: c[k-2],
     // c[k-1] (pair b M + m). Each pair has its own dips: where two distances cross, the least of
@@ -302,18 +321,19 @@ class WindowProblem {
     for (int i = 0; i < pairs; ++i) c_prev2[i] = c_prev[i] = std::numeric_limits<Scalar>::infinity();
     int k_prev = -1;
     Candidates cand;
-    ArmPose<Scalar, MaxJoints>& pose = coarse_pose_;
+    ArmPose<Scalar, MaxJoints>& pose = pose_;
     for (int i = 0; i < coarse_; ++i) {
       const int k = coarse_index(i);
+      PositionJacobian<Scalar, MaxJoints>& g = jac[now];
       if (bodies_->links()) {
         pose_at(k, rho, pose, g);
         x = pose.tip();
       } else {
         tip_at(k, rho, x, &g);
       }
-      accumulate_segment(x - prev_x, g - prev_g, length, e, with_curvature);
+      accumulate_segment(x - prev_x, g, jac[1 - now], length, e, with_curvature);
       prev_x = x;
-      prev_g = g;
+      now = 1 - now;
       for (int b = 0; b < b_count; ++b) {
         for (int m = 0; m < m_count; ++m) {
           const int pr = b * m_count + m;
@@ -331,7 +351,8 @@ class WindowProblem {
       if (c_prev[pr] <= c_prev2[pr])
         cand.add(k_prev, pr % m_count, pr / m_count, c_prev[pr], c_prev2[pr],
                  std::numeric_limits<Scalar>::infinity());
-    accumulate_segment(after_ - prev_x, -prev_g, length, e, with_curvature);
+    jac[now].setZero();  // the sample after the window
+    accumulate_segment(after_ - prev_x, jac[now], jac[1 - now], length, e, with_curvature);
     e.objective = length - base_length_;
     const Vector amp = scale_.cwiseProduct(rho);
     // Not amp.squaredNorm(): arm-none-eabi-g++ 12 -O2 flags that as maybe-uninitialized (a false
@@ -399,11 +420,17 @@ class WindowProblem {
     }
   };
 
-  void accumulate_segment(const Vec3<Scalar>& d, const PositionJacobian<Scalar, MaxJoints>& dd,
-                          Scalar& length, Evaluation& e, bool with_curvature) const {
+  // The segment d = x_k - x_{k-1} with d x / d rho at its two ends (g, prev): the change is
+  // formed here, in a leaf's frame, rather than as a temporary under evaluate()'s whole chain.
+  SIDESTEP_NOINLINE void accumulate_segment(const Vec3<Scalar>& d,
+                                            const PositionJacobian<Scalar, MaxJoints>& g,
+                                            const PositionJacobian<Scalar, MaxJoints>& prev,
+                                            Scalar& length, Evaluation& e,
+                                            bool with_curvature) const {
     const Scalar len = d.norm();
     length += len;
     if (!(len > Scalar(0))) return;
+    const PositionJacobian<Scalar, MaxJoints> dd = g - prev;
     const Vec3<Scalar> u = d / len;
     e.gradient.noalias() += dd.transpose() * u;
     if (!with_curvature) return;
@@ -648,7 +675,10 @@ class WindowProblem {
   static constexpr int kMaxPairs = MaxObstacles * ArmBodies<Scalar, MaxJoints>::kMaxBodies;
   mutable Scalar history_[2][static_cast<std::size_t>(kMaxPairs)] = {};
   // Scratch of evaluate()'s coarse loop and of body_at(): here, not on plan()'s deepest chain.
-  mutable ArmPose<Scalar, MaxJoints> coarse_pose_, body_pose_;
+  // One pose serves both: the coarse loop calls no body_at(), and nothing it fills outlives
+  // its sample (which keeps Planner<double> inside the C API's 16 KB).
+  mutable ArmPose<Scalar, MaxJoints> pose_;
+  mutable PositionJacobian<Scalar, MaxJoints> coarse_jacobian_[2];
   mutable Frames<Scalar, MaxJoints> body_frames_;
   // settle()'s samples, read again by add_constraint().
   mutable WalkSample walk_[kWalkSlots];

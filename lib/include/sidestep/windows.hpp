@@ -135,9 +135,10 @@ void place_for_hazard(const SampleGrid<Scalar>& grid, const HazardInterval<Scala
 // Replanning passes earliest > 0: a hazard sample before it cannot be helped
 // (late_detection), and no new window starts before min_start (>= earliest, after every window
 // kept); a window that would is shifted later, never earlier. Writes `out` in place (it is
-// about 1 KB: a returned copy would sit on the caller's stack).
+// about 1 KB: a returned copy would sit on the caller's stack). Out of line: its scan's poses
+// and certifier would otherwise sit in the planner's frame, under the optimiser's whole chain.
 template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
-void place_windows(const Robot<Scalar, MaxJoints>& robot,
+SIDESTEP_NOINLINE void place_windows(const Robot<Scalar, MaxJoints>& robot,
                    const ObstacleSet<Scalar, MaxObstacles>& obstacles,
                    const ArmBodies<Scalar, MaxJoints>& bodies,
                    const Trajectory<Scalar, MaxJoints, MaxWindows>& traj,
