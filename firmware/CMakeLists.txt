@@ -79,9 +79,17 @@ if(Python3_Interpreter_FOUND AND SIDESTEP_CXXFILT)
   add_test(NAME firmware_memory_report
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/memory_report.py code $<TARGET_FILE_DIR:sidestep_firmware>/sidestep_firmware.map --cxxfilt ${SIDESTEP_CXXFILT}
       --library-text-target 49152)
+  # The certificate's halving recurses at most kCertificateDepth levels below its first call:
+  # that many + 1 frames of it can be on the stack at once (read from the header, so the figure
+  # follows the constant).
+  file(STRINGS ${PROJECT_SOURCE_DIR}/lib/include/sidestep/certificate.hpp _sidestep_depth_line
+    REGEX "constexpr int kCertificateDepth = [0-9]+;")
+  string(REGEX REPLACE ".*= ([0-9]+);.*" "\\1" _sidestep_certificate_depth "${_sidestep_depth_line}")
+  math(EXPR _sidestep_halving_levels "${_sidestep_certificate_depth} + 1")
   add_test(NAME firmware_stack_static
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/memory_report.py
       stack --cxxfilt ${SIDESTEP_CXXFILT}
+      --recursion "detail::halve\\(=${_sidestep_halving_levels}"
       --root "Planner<Scalar, MaxJoints, MaxWindows, MaxObstacles>::plan\\(.*Scalar = ${SIDESTEP_FIRMWARE_SCALAR}; int MaxJoints = 7; int MaxWindows = 4; int MaxObstacles = 8"
       ${CMAKE_BINARY_DIR}/lib ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/sidestep_firmware.dir)
   set_tests_properties(firmware_memory_report firmware_stack_static PROPERTIES LABELS firmware)

@@ -8,12 +8,15 @@
       "library" means every C++ symbol in namespace sidestep (less sidestep::firmware and
       sidestep::port) or Eigen; C symbols go by the archive they come from (libm, libc, ...).
 
-  memory_report.py stack --root REGEX CI_FILE_OR_DIR...
+  memory_report.py stack --root REGEX [--recursion REGEX=LEVELS]... CI_FILE_OR_DIR...
       Worst static stack depth from the functions whose demangled names match REGEX, along the
       call graphs of GCC's -fcallgraph-info=su (.ci files, one per object), frames from
       -fstack-usage. Calls to functions without a node (libm, other objects built without the
       flag) count 0 and are listed; "dynamic" frames (alloca) on the worst path are flagged: the
-      figure is then a lower bound. Directories are searched for *.ci files.
+      figure is then a lower bound. Directories are searched for *.ci files. A function that
+      calls itself counts one pass, unless --recursion names it with the most levels of it that
+      can be on the stack at once (a bound the code guarantees): then its frame counts that many
+      times, under the deepest of its other callees.
 """
 import argparse
 import os
@@ -153,6 +156,18 @@ def stack_report(args):
     memo = {}
     unknown = set()
     state = {"recursive": False, "dynamic": False}
+    levels_of = []
+    for spec in args.recursion:
+        pattern, _, levels = spec.rpartition("=")
+        levels_of.append((re.compile(pattern), int(levels)))
+
+    def levels(k):
+        if k not in edges.get(k, ()):
+            return 1
+        for pattern, n in levels_of:
+            if pattern.search(nodes[k][0]):
+                return n
+        return 1
 
     def depth(k, onpath):
         if k in memo:
@@ -165,13 +180,17 @@ def stack_report(args):
             return 0, [nodes[k][0] + " (recursion)"]
         onpath.add(k)
         label, size, dyn = nodes[k]
+        n = levels(k)
         best, path = 0, []
         for c in sorted(edges.get(k, ())):
+            if c == k and n > 1:
+                continue  # counted below, n times
             d, p = depth(c, onpath)
             if d > best:
                 best, path = d, p
         onpath.discard(k)
-        memo[k] = (size + best, [f"{size:6d}{'+' if dyn else ' '} {label}"] + path)
+        times = f" (x {n} levels)" if n > 1 else ""
+        memo[k] = (n * size + best, [f"{n * size:6d}{'+' if dyn else ' '} {label}{times}"] + path)
         return memo[k]
 
     for r in roots:
@@ -208,6 +227,8 @@ def main():
     s = sub.add_parser("stack")
     s.add_argument("--root", required=True)
     s.add_argument("--cxxfilt", default="arm-none-eabi-c++filt")
+    s.add_argument("--recursion", action="append", default=[], metavar="REGEX=LEVELS",
+                   help="a self-recursive function and the most levels of it on the stack")
     s.add_argument("ci", nargs="+")
     args = ap.parse_args()
     if args.command == "code":

@@ -227,6 +227,57 @@ Scalar certified_interval_clearance(const ObstacleSet<Scalar, MaxObstacles>& obs
 // motion truly dips below a, while a - certified also counts the bound's own slack, which
 // shrinks as the samples get denser but can be many times the dip (the planner's retry aims
 // by the first).
+namespace detail {
+// What every level of certify_interval()'s halving shares, passed as one pointer: the recursion
+// keeps a frame per level (kCertificateDepth + 1 of them at once on the stack), and a dozen
+// arguments would be spilled to every one.
+template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
+struct Halving {
+  const Robot<Scalar, MaxJoints>& robot;
+  const ObstacleSet<Scalar, MaxObstacles>& obstacles;
+  const ArmBodies<Scalar, MaxJoints>& bodies;
+  const Trajectory<Scalar, MaxJoints, MaxWindows>& traj;
+  const JointVector<Scalar, MaxJoints>& reach;
+  Scalar target;
+  Scalar& observed;
+};
+
+// The two steps of a level besides the halving, out of line, so that the bound's TipBounds
+// and the halving point's q do not sit in every level's frame.
+template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
+SIDESTEP_NOINLINE Scalar interval_bound(const Halving<Scalar, MaxJoints, MaxWindows, MaxObstacles>& h,
+                                        Scalar t0, const ArmPose<Scalar, MaxJoints>& p0,
+                                        Scalar t1, const ArmPose<Scalar, MaxJoints>& p1) {
+  return certified_interval_clearance(h.obstacles, h.bodies, p0, p1, t1 - t0,
+                                      tip_bounds(h.traj, h.reach, t0, t1));
+}
+// The pose at time t into pose, and its clearance (arm_clearance, exact below 2 target).
+template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
+SIDESTEP_NOINLINE Scalar clearance_at_time(const Halving<Scalar, MaxJoints, MaxWindows, MaxObstacles>& h,
+                                           Scalar t, ArmPose<Scalar, MaxJoints>& pose) {
+  body_pose(h.robot, h.bodies, h.traj.position(t), pose);
+  return arm_clearance(h.obstacles, h.bodies, pose, Scalar(2) * h.target).distance;
+}
+
+template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
+Scalar halve(const Halving<Scalar, MaxJoints, MaxWindows, MaxObstacles>& h, Scalar t0,
+             const ArmPose<Scalar, MaxJoints>& p0, Scalar c0, Scalar t1,
+             const ArmPose<Scalar, MaxJoints>& p1, Scalar c1, int depth) {
+  const Scalar c = interval_bound(h, t0, p0, t1, p1);
+  if (c >= h.target || depth <= 0) return c;
+  const Scalar ends = c0 < c1 ? c0 : c1;
+  if (!(ends > h.target)) return c;
+  const Scalar tm = Scalar(0.5) * (t0 + t1);
+  ArmPose<Scalar, MaxJoints> pm;
+  const Scalar cm = clearance_at_time(h, tm, pm);
+  if (cm < h.observed) h.observed = cm;
+  const Scalar left = halve(h, t0, p0, c0, tm, pm, cm, depth - 1);
+  const Scalar right = halve(h, tm, pm, cm, t1, p1, c1, depth - 1);
+  const Scalar split = left < right ? left : right;
+  return split > c ? split : c;  // both are lower bounds: the larger is the better one
+}
+}  // namespace detail
+
 template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
 Scalar certify_interval(const Robot<Scalar, MaxJoints>& robot,
                         const ObstacleSet<Scalar, MaxObstacles>& obstacles,
@@ -236,22 +287,10 @@ Scalar certify_interval(const Robot<Scalar, MaxJoints>& robot,
                         const ArmPose<Scalar, MaxJoints>& p0, Scalar c0, Scalar t1,
                         const ArmPose<Scalar, MaxJoints>& p1, Scalar c1, Scalar target,
                         int depth, Scalar& observed) {
-  const Scalar c = certified_interval_clearance(obstacles, bodies, p0, p1, t1 - t0,
-                                                tip_bounds(traj, reach, t0, t1));
-  if (c >= target || depth <= 0) return c;
-  const Scalar ends = c0 < c1 ? c0 : c1;
-  if (!(ends > target)) return c;
-  const Scalar tm = Scalar(0.5) * (t0 + t1);
-  ArmPose<Scalar, MaxJoints> pm;
-  body_pose(robot, bodies, traj.position(tm), pm);
-  const Scalar cm = arm_clearance(obstacles, bodies, pm, Scalar(2) * target).distance;
-  if (cm < observed) observed = cm;
-  const Scalar left = certify_interval(robot, obstacles, bodies, traj, reach, t0, p0, c0, tm, pm,
-                                       cm, target, depth - 1, observed);
-  const Scalar right = certify_interval(robot, obstacles, bodies, traj, reach, tm, pm, cm, t1, p1,
-                                        c1, target, depth - 1, observed);
-  const Scalar split = left < right ? left : right;
-  return split > c ? split : c;  // both are lower bounds: the larger is the better one
+  const detail::Halving<Scalar, MaxJoints, MaxWindows, MaxObstacles> h{robot, obstacles, bodies,
+                                                                        traj,  reach,     target,
+                                                                        observed};
+  return detail::halve(h, t0, p0, c0, t1, p1, c1, depth);
 }
 
 // Levels of halving certify_interval may use (16 pieces: the curvature term / 256).

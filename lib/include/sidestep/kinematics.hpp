@@ -166,18 +166,22 @@ void chain_points(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scala
 template <typename Scalar, int MaxJoints>
 void tip_jacobian(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scalar, MaxJoints>& q,
                   Vec3<Scalar>& tip, PositionJacobian<Scalar, MaxJoints>& J) {
-  Vec3<Scalar> axis[static_cast<std::size_t>(MaxJoints)];
+  // The axes wait in J's own columns until the tip is known (one array less on the stack:
+  // this is the bottom of the planner's tip-only call chain).
   Vec3<Scalar> on_axis[static_cast<std::size_t>(MaxJoints)];
   Mat3<Scalar> R;
+  const int n = robot.joints();
+  J.resize(3, n);
   tip = detail::walk_chain<true>(robot, q, R,
                                  [&](int i, const Vec3<Scalar>& z, const Vec3<Scalar>& p,
                                      const Vec3<Scalar>&) {
-                             axis[i] = z;
+                             J.col(i) = z;
                              on_axis[i] = p;
                            });
-  const int n = robot.joints();
-  J.resize(3, n);
-  for (int i = 0; i < n; ++i) J.col(i) = axis[i].cross(tip - on_axis[i]);
+  for (int i = 0; i < n; ++i) {
+    const Vec3<Scalar> axis = J.col(i);
+    J.col(i) = axis.cross(tip - on_axis[i]);
+  }
 }
 
 }  // namespace sidestep
