@@ -70,21 +70,25 @@ void arm_pose_jacobian(const Robot<Scalar, MaxJoints>& robot,
                        const JointVector<Scalar, MaxJoints>& q, ArmPose<Scalar, MaxJoints>& out,
                        PositionJacobian<Scalar, MaxJoints>& J) {
   const int n = robot.joints();
-  Vec3<Scalar> axis[static_cast<std::size_t>(MaxJoints)];
-  Vec3<Scalar> on_axis[static_cast<std::size_t>(MaxJoints)];
   out.joints = n;
   out.point[0].setZero();
+  J.resize(3, n);
   Mat3<Scalar> R;
+  // The axes wait in J's columns until the tip is known. The point on joint i's axis is a frame
+  // origin the pose keeps anyway: frame i's (modified DH: the axis is z_i) or frame i-1's
+  // (standard DH: z_{i-1}), as walk_chain passes it.
   const Vec3<Scalar> tip = detail::walk_chain<true>(
       robot, q, R,
-      [&](int i, const Vec3<Scalar>& z, const Vec3<Scalar>& p, const Vec3<Scalar>& origin) {
-        axis[i] = z;
-        on_axis[i] = p;
+      [&](int i, const Vec3<Scalar>& z, const Vec3<Scalar>&, const Vec3<Scalar>& origin) {
+        J.col(i) = z;
         out.point[i + 1] = origin;
       });
   out.point[n + 1] = tip;
-  J.resize(3, n);
-  for (int i = 0; i < n; ++i) J.col(i) = axis[i].cross(tip - on_axis[i]);
+  const int on_axis = robot.convention() == DhConvention::modified ? 1 : 0;
+  for (int i = 0; i < n; ++i) {
+    const Vec3<Scalar> axis = J.col(i);
+    J.col(i) = axis.cross(tip - out.point[i + on_axis]);
+  }
 }
 
 // Pose point f of a full FK result (the same numbering as ArmPose).
