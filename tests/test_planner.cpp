@@ -71,6 +71,30 @@ TEST(WindowProblem, GradientsMatchFiniteDifferences) {
 
 // The window problem moves one window's amplitudes on top of the trajectory's own terms: its tip
 // points are the trajectory's, bit for bit, at any rho (both amplitude conventions), and its
+// A failed check that names no obstacle (it failed on the box: worst_obstacle -1, worst_sample
+// -1) must not become a constraint: found by fuzz_planner under UBSan, an evaluation then read
+// obstacle -1.
+TEST(WindowProblem, PinRefusesSitesThatNameNoSampleObstacleOrBody) {
+  const PaperLike s;
+  PlannerD planner = make_paper_planner();
+  ASSERT_EQ(planner.plan(s.start, s.goal, s.duration), Status::ok);
+  ProblemD p;
+  planner.window_problem(0, p, 40);
+  const int k = p.first_sample();
+  EXPECT_FALSE(p.pin(-1, -1, 0));
+  EXPECT_FALSE(p.pin(k, -1, 0));
+  EXPECT_FALSE(p.pin(k, planner.obstacles().size(), 0));
+  EXPECT_FALSE(p.pin(p.first_sample() - 1, 0, 0));
+  EXPECT_FALSE(p.pin(p.last_sample() + 1, 0, 0));
+  EXPECT_FALSE(p.pin(k, 0, -1));
+  EXPECT_FALSE(p.pin(k, 0, p.bodies().count()));
+  ASSERT_TRUE(p.pin(k, 0, 0));  // a real site is still taken
+  ProblemD::Evaluation e;
+  p.evaluate(PlannerD::Vector::Zero(p.joints()), e);
+  ASSERT_GE(e.constraints, 1);
+  for (int i = 0; i < e.constraints; ++i) EXPECT_TRUE(std::isfinite(e.value[i]));
+}
+
 // full-grid check measures the same least clearance as a scan of that trajectory.
 TEST(WindowProblem, TipPointsAreTheTrajectorysBitForBit) {
   const PaperLike s;

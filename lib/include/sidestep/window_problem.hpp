@@ -144,8 +144,14 @@ class WindowProblem {
   Scalar target() const { return target_; }
   const ArmBodies<Scalar, MaxJoints>& bodies() const { return *bodies_; }
 
-  // Pins a full-grid sample as a permanent constraint (after a failed check). False when full.
+  // Pins a full-grid sample as a permanent constraint (after a failed check). False when full,
+  // and when the site is not one of the window's samples with an obstacle and a body: a check
+  // that failed on the box alone (rho not finite, say) names none, and a pin at obstacle -1
+  // would index outside the obstacle set at every later evaluation.
   bool pin(int k, int m, int body = 0) {
+    if (k < first_ || k > last_ || m < 0 || m >= obstacles_->size() || body < 0 ||
+        body >= bodies_->count())
+      return false;
     const ConstraintSite site{k, m, body};
     for (int i = 0; i < pinned_; ++i)
       if (pinned_site_[i] == site) return true;
