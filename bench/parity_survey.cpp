@@ -5,7 +5,7 @@
 //
 //   parity_survey [--scenarios K] [--samples N,N,...] [--seed S] [--baseline]
 //
-// SURVEY_MAX_STARTS, SURVEY_PROBE_ITERATIONS, SURVEY_FINALISTS, SURVEY_COARSE_SAMPLES,
+// SURVEY_MAX_STARTS, SURVEY_MAX_EVALUATIONS, SURVEY_PROBE_ITERATIONS, SURVEY_FINALISTS, SURVEY_COARSE_SAMPLES,
 // SURVEY_MAX_ITERATIONS and SURVEY_OBJECTIVE_TOLERANCE in the
 // environment override the optimiser's budget settings; SURVEY_RATE_LIMITS=F gives every joint
 // velocity and acceleration limits F times the pre-designed motion's peaks. SURVEY_LINKS=R gives
@@ -79,6 +79,7 @@ Figures survey(int samples, int per_robot, unsigned seed, bool with_baseline, st
     if (const char* v = std::getenv(name)) field = std::atoi(v);
   };
   env("SURVEY_MAX_STARTS", settings.max_starts);
+  env("SURVEY_MAX_EVALUATIONS", settings.max_evaluations);
   env("SURVEY_PROBE_ITERATIONS", settings.probe_iterations);
   env("SURVEY_FINALISTS", settings.finalists);
   env("SURVEY_COARSE_SAMPLES", settings.coarse_samples);

@@ -298,6 +298,100 @@ TEST(Planner, WorstCaseEvaluationsIsATrueBoundAndTheCapIsExact) {
   EXPECT_EQ(planner.worst_case_evaluations(), used / 2);
 }
 
+// Once an answer is feasible, more descents only shorten it: run() then leaves the budget's
+// reserve untouched (it is the later windows' and the certificate refinements' share); before
+// that it may spend everything. paper_like's first feasible answer comes from the pre-designed
+// point's descent, the first final.
+TEST(Planner, OptionalDescentsLeaveTheBudgetsReserve) {
+  using Optimiser = PlannerD::Optimiser;
+  PlannerD planner;
+  ASSERT_EQ(configure_paper_like(planner), Status::ok);
+  ASSERT_EQ(plan_paper_like(planner), Status::ok);
+  ProblemD p;
+  planner.window_problem(0, p, planner.settings().coarse_samples);
+  const int hazard = planner.placement().window[0].closest;
+  static Optimiser::Workspace ws;  // 7 KB: not on the test's stack
+  const auto run = [&](int reserve, Optimiser::Budget& budget) {
+    budget.evaluations_left = 1000;
+    budget.reserve = reserve;
+    return Optimiser::run(p, planner.obstacles(), hazard, planner.settings(), budget, ws);
+  };
+  Optimiser::Budget unlimited;
+  const auto all = run(0, unlimited);
+  ASSERT_TRUE(all.feasible);
+  EXPECT_FALSE(all.hit_evaluation_limit);
+  EXPECT_EQ(unlimited.floor, 0);
+
+  // Reserve everything: nothing is spent after the first feasible answer.
+  Optimiser::Budget none;
+  const auto first = run(1000, none);
+  ASSERT_TRUE(first.feasible);
+  EXPECT_TRUE(first.hit_evaluation_limit);
+  EXPECT_LT(none.evaluations, unlimited.evaluations);
+  EXPECT_LE(all.objective, first.objective);  // the extra descents were worth something
+  EXPECT_EQ(none.floor, 0);                   // the floor is run()'s only while it runs
+
+  // A reserve that allows ten more: the next descent stops there, and its answer stays feasible.
+  Optimiser::Budget some;
+  const int reserve = 1000 - none.evaluations - 10;
+  const auto cut = run(reserve, some);
+  ASSERT_TRUE(cut.feasible);
+  EXPECT_EQ(some.evaluations_left, reserve);
+  EXPECT_LE(cut.objective, first.objective);
+  std::printf("reserve: %d evaluations free, %d to the first feasible answer (%.6f m -> %.6f m)\n",
+              unlimited.evaluations, none.evaluations, first.length, all.length);
+}
+
+// Under a tight max_evaluations a plan with several windows shares it: the first window's
+// optional descents leave the later windows and the certificate's refinements their share.
+// Seeded scenarios with two or three spheres along the pre-designed path (several hazards); of
+// the multi-window ones the default cap plans, a cap of 200 must plan two thirds. Measured over
+// 900 such trials (three seeds): before the budget was shared 99 of 250 planned at a cap of 200
+// (143 at 300), after 204 of 257 (225 at 300); the default cap planned 250, now 257.
+TEST(Planner, ATightEvaluationCapIsSharedByTheWindows) {
+  Rng rng(2027);
+  const RobotD robots[3] = {melfa_rv1a<double, J>(), panda<double, J>(), ur5e<double, J>()};
+  int planned = 0, planned_tight = 0;
+  static PlannerD roomy, tight;  // 16 KB each: not on the test's stack
+  PlannerSettings<double> tight_settings;
+  tight_settings.max_evaluations = 200;
+  for (int trial = 0; trial < 120; ++trial) {
+    const RobotD& robot = robots[trial % 3];
+    const int n = robot.joints();
+    Vec start(n), goal(n);
+    for (int j = 0; j < n; ++j) {
+      start[j] = rng.uniform(robot.joint(j).lower + 0.1, robot.joint(j).upper - 0.1);
+      goal[j] = rng.uniform(robot.joint(j).lower + 0.1, robot.joint(j).upper - 0.1);
+    }
+    TrajD pre;
+    ASSERT_EQ(pre.configure(start, goal, 15.0), Status::ok);
+    ASSERT_EQ(roomy.configure(robot, PlannerSettings<double>{}), Status::ok);
+    ASSERT_EQ(tight.configure(robot, tight_settings), Status::ok);
+    roomy.obstacles().clear();
+    tight.obstacles().clear();
+    const int spheres = rng.integer(2, 3);
+    for (int i = 0; i < spheres; ++i) {
+      const double t = 2.0 + (11.0 / spheres) * (i + rng.uniform(0.3, 0.7));
+      const Obstacle<double> o = Obstacle<double>::sphere(
+          tip_position(robot, pre.position(t)) + rng.vec3(-1, 1).normalized() * rng.uniform(0.0, 0.05),
+          rng.uniform(0.02, 0.06));
+      ASSERT_EQ(roomy.obstacles().add(o), Status::ok);
+      ASSERT_EQ(tight.obstacles().add(o), Status::ok);
+    }
+    if (roomy.plan(start, goal, 15.0) != Status::ok || roomy.statistics().windows < 2) continue;
+    ++planned;
+    const Status st = tight.plan(start, goal, 15.0);
+    EXPECT_LE(tight.statistics().evaluations, 200) << trial;
+    if (st != Status::ok) continue;
+    ++planned_tight;
+    EXPECT_TRUE(tight.feasible()) << trial;
+  }
+  std::printf("tight cap: %d of the %d multi-window plans the default cap makes are ok at 200\n",
+              planned_tight, planned);
+  ASSERT_GE(planned, 20);
+  EXPECT_GE(planned_tight, planned * 2 / 3);
+}
+
 }  // namespace
 }  // namespace sidestep::test
 

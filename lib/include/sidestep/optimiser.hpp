@@ -67,6 +67,12 @@ class WindowOptimiser {
     int verifications = 0;
     int starts = 0;
     int feasible_starts = 0;
+    // What run()'s optional work (the descents it makes once a feasible answer is known) must
+    // leave for the windows after this one and for the certificate's refinements; the caller
+    // sets it per window (Planner: an even share of what is left, plus a reserve).
+    int reserve = 0;
+    // Evaluations spend() leaves untouched: `reserve` while optional work runs, else 0.
+    int floor = 0;
   };
 
   // Optimises window w of problem p (already set up). hazard_sample: the pre-designed path's
@@ -118,7 +124,12 @@ class WindowOptimiser {
       }
       if (pick < 0) break;
       finished[pick] = true;
-      if (budget.evaluations_left <= 0) {
+      // Once an answer is feasible, more descents only shorten it: they may not eat into what
+      // the later windows and the certificate's refinements need (those would otherwise be
+      // starved under a tight max_evaluations and the whole plan fail for a shorter first
+      // window). While nothing is feasible, every evaluation left is this window's to use.
+      budget.floor = best.feasible ? budget.reserve : 0;
+      if (budget.evaluations_left <= budget.floor) {
         best.hit_evaluation_limit = true;
         break;
       }
@@ -126,6 +137,7 @@ class WindowOptimiser {
       descend(p, s, budget, ws, rho[pick], best, s.max_iterations);
       finish(p, s, budget, ws, rho[pick], best);
     }
+    budget.floor = 0;
     return best;
   }
 
@@ -424,7 +436,7 @@ class WindowOptimiser {
   }
 
   static bool spend(Budget& budget) {
-    if (budget.evaluations_left <= 0) return false;
+    if (budget.evaluations_left <= budget.floor) return false;
     --budget.evaluations_left;
     ++budget.evaluations;
     return true;

@@ -344,6 +344,20 @@ class Planner {
   // them does not (each shares the plan's evaluation budget, so the worst case is unchanged).
   static constexpr int kCertificateRetries = 2;
 
+  // What window optimisation may not spend on shortening an answer it already has (see
+  // WindowOptimiser::Budget::reserve): with `left` evaluations and `windows` windows still to
+  // optimise (this one included), the later windows' even share of `left`, and an eighth of the
+  // plan's cap for the certificate's refinements. The parity suite's plans (mostly one window)
+  // stay the same at the default cap (600); under a cap of 200 its plans that failed where NLopt
+  // found an answer went from 23 to 5 of 300 (N = 401) and from 23 to 6 (N = 1501). Plans with
+  // two or three hazards (tests/test_planner.cpp, 900 seeded trials): ok at a cap of 200 in 99 of
+  // 250 before, 204 of 257 after; at the default cap 250 -> 257.
+  int reserve_after(int left, int windows) const {
+    const int later = left - left / (windows > 0 ? windows : 1);
+    const int reserve = later + settings_.max_evaluations / 8;
+    return reserve < left ? reserve : left;
+  }
+
   // Places windows for the hazards of traj (see place_windows) and optimises the new ones;
   // windows already in traj stay as they are. Writes its three arguments and the scratch
   // members (problem_, workspace_).
@@ -380,6 +394,8 @@ class Planner {
         const int w = kept + i;
         Problem& p = problem_;
         window_problem(traj, w, p, settings_.coarse_samples, raise);
+        budget.reserve = retry == 0 ? reserve_after(budget.evaluations_left, placement.count - i)
+                                    : 0;
         // A retry starts from the answer it raises: the basin is already chosen.
         const typename Optimiser::Result r =
             retry == 0 ? Optimiser::run(p, obstacles_, placement.window[i].closest, settings_,
