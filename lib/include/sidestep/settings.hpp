@@ -55,7 +55,7 @@ struct OptimiserBudget {
   int probe_samples = 24;     // coarse samples of the probes' grid (sparser than the descents')
   int finalists = 1;          // probed starts run to convergence (besides the rho = 0 start)
   int max_iterations = 40;    // SQP iterations of one descent to convergence
-  int max_evaluations = 600;  // cap on coarse evaluations for the whole plan (its windows share it)
+  int max_evaluations = 600;  // cap on coarse evaluations, shared by the plan's windows
   int max_repairs = 2;        // re-optimisations after a full-grid check finds a violation
   Scalar step_tolerance = Scalar(1e-7);       // stop when the step is this small (rho units)
   Scalar objective_tolerance = Scalar(1e-6);  // ... or the path gains less than this (m)
