@@ -100,7 +100,7 @@ enum class OptimiserStatus : std::uint8_t {
   not_run,          // nothing to optimise (no hazard) or planning stopped before it
   converged,        // every start ended on the step tolerance
   iteration_limit,  // some start used all its iterations; the best feasible point is returned
-  evaluation_limit, // the cap (or a window's share of it) stopped the search; best point kept
+  evaluation_limit, // the cap (or a window's share) stopped the search; best feasible point kept
 };
 
 constexpr const char* to_string(OptimiserStatus s) {
