@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -161,10 +162,7 @@ TEST(Certificate, OkPlansKeepTheClearanceOnAFiftyTimesFinerGrid) {
       auto planner = std::make_unique<Planner<double>>();
       ASSERT_EQ(planner->configure(robot, settings), Status::ok);
       Vec start(n), goal(n);
-      for (int j = 0; j < n; ++j) {
-        start[j] = rng.uniform(robot.joint(j).lower + 0.1, robot.joint(j).upper - 0.1);
-        goal[j] = rng.uniform(robot.joint(j).lower + 0.1, robot.joint(j).upper - 0.1);
-      }
+      random_ends(rng, robot, 0.1, std::numeric_limits<double>::infinity(), start, goal);
       TrajD pre;
       ASSERT_EQ(pre.configure(start, goal, 15.0), Status::ok);
       const Vec3<double> x = tip_position(robot, pre.position(rng.uniform(5.0, 10.0)));

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -439,10 +440,7 @@ TEST(Parity, EverySeededEllipsoidScenarioPlansAndEveryOkIsFeasible) {
     const RobotD& robot = robots[i % 3];
     const int n = robot.joints();
     Vec start(n), goal(n);
-    for (int j = 0; j < n; ++j) {
-      start[j] = rng.uniform(robot.joint(j).lower + 0.1, robot.joint(j).upper - 0.1);
-      goal[j] = rng.uniform(robot.joint(j).lower + 0.1, robot.joint(j).upper - 0.1);
-    }
+    random_ends(rng, robot, 0.1, std::numeric_limits<double>::infinity(), start, goal);
     TrajD pre;
     ASSERT_EQ(pre.configure(start, goal, 15.0), Status::ok);
     const Vec3<double> x = tip_position(robot, pre.position(rng.uniform(5.0, 10.0)));

@@ -359,10 +359,7 @@ TEST(Planner, ATightEvaluationCapIsSharedByTheWindows) {
     const RobotD& robot = robots[trial % 3];
     const int n = robot.joints();
     Vec start(n), goal(n);
-    for (int j = 0; j < n; ++j) {
-      start[j] = rng.uniform(robot.joint(j).lower + 0.1, robot.joint(j).upper - 0.1);
-      goal[j] = rng.uniform(robot.joint(j).lower + 0.1, robot.joint(j).upper - 0.1);
-    }
+    random_ends(rng, robot, 0.1, std::numeric_limits<double>::infinity(), start, goal);
     TrajD pre;
     ASSERT_EQ(pre.configure(start, goal, 15.0), Status::ok);
     ASSERT_EQ(roomy.configure(robot, PlannerSettings<double>{}), Status::ok);
