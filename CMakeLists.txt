@@ -49,7 +49,8 @@ if(SIDESTEP_BUILD_FUZZERS)
     message(FATAL_ERROR "SIDESTEP_BUILD_FUZZERS needs Clang (libFuzzer): use the fuzz preset")
   endif()
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
-                      -fno-sanitize-recover=all)
+                      -fno-sanitize-recover=all
+                      -fsanitize-coverage-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/fuzz/coverage_ignorelist.txt)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
