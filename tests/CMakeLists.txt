@@ -1,14 +1,32 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# -Wmaybe-uninitialized: GCC 12 false positives on Eigen fixed-capacity storage past size().
+set(SIDESTEP_TEST_OPTIONS ${SIDESTEP_WARNINGS} -Wno-useless-cast -Wno-maybe-uninitialized)
+
+# One precompiled header for every test executable: GoogleTest, Eigen and the library's headers
+# took about 4.5 s to parse in each of some 25 test translation units, twice in CI (the host and
+# the sanitizer build). The first test target builds it, the others reuse it (the same compile
+# options, so the same header is valid for all).
+set(SIDESTEP_TEST_PCH_OWNER "")
+function(sidestep_test_pch name)
+  if(SIDESTEP_TEST_PCH_OWNER STREQUAL "")
+    target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/Eigenvalues>
+                              <Eigen/LU> <sidestep/sidestep.hpp> <random> <vector> <string>)
+    set(SIDESTEP_TEST_PCH_OWNER ${name} PARENT_SCOPE)
+  else()
+    target_precompile_headers(${name} REUSE_FROM ${SIDESTEP_TEST_PCH_OWNER})
+  endif()
+endfunction()
+
 # One executable per component, discovered test by test so ctest reports each one.
-function(sidestep_test name)
+macro(sidestep_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE sidestep::sidestep GTest::gtest_main)
-  # -Wmaybe-uninitialized: GCC 12 false positives on Eigen fixed-capacity storage past size().
-  target_compile_options(${name} PRIVATE ${SIDESTEP_WARNINGS} -Wno-useless-cast -Wno-maybe-uninitialized)
+  target_compile_options(${name} PRIVATE ${SIDESTEP_TEST_OPTIONS})
+  sidestep_test_pch(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)
-endfunction()
+endmacro()
 
 sidestep_test(test_shapes test_shapes.cpp)
 sidestep_test(test_sincos test_sincos.cpp)
@@ -33,7 +51,7 @@ find_program(SIDESTEP_VALGRIND valgrind)
 if(SIDESTEP_VALGRIND AND NOT SIDESTEP_SANITIZE)
   add_executable(memcheck_plans memcheck_plans.cpp)
   target_link_libraries(memcheck_plans PRIVATE sidestep::sidestep)
-  target_compile_options(memcheck_plans PRIVATE ${SIDESTEP_WARNINGS} -Wno-useless-cast -Wno-maybe-uninitialized)
+  target_compile_options(memcheck_plans PRIVATE ${SIDESTEP_TEST_OPTIONS})
   add_test(NAME memcheck_plans
            COMMAND ${SIDESTEP_VALGRIND} --tool=memcheck --error-exitcode=3 --leak-check=full
                    --errors-for-leak-kinds=all --track-origins=yes $<TARGET_FILE:memcheck_plans>)
@@ -52,7 +70,8 @@ endif()
 if(TARGET sidestep_nlopt_reference)
   add_executable(test_parity test_parity.cpp)
   target_link_libraries(test_parity PRIVATE sidestep_nlopt_reference GTest::gtest_main)
-  target_compile_options(test_parity PRIVATE ${SIDESTEP_WARNINGS} -Wno-useless-cast -Wno-maybe-uninitialized)
+  target_compile_options(test_parity PRIVATE ${SIDESTEP_TEST_OPTIONS})
+  sidestep_test_pch(test_parity)
   gtest_discover_tests(test_parity DISCOVERY_TIMEOUT 30 PROPERTIES LABELS parity TIMEOUT 300)
 endif()
 # host_sim batch and the trajectory.csv columns re-derived (needs the host_sim targets).
@@ -148,7 +167,8 @@ endforeach()
 # sanitizers (several times slower there), each checked for every invariant. Label stress.
 add_executable(test_stress test_stress.cpp)
 target_link_libraries(test_stress PRIVATE sidestep::sidestep GTest::gtest_main)
-target_compile_options(test_stress PRIVATE ${SIDESTEP_WARNINGS} -Wno-useless-cast -Wno-maybe-uninitialized)
+target_compile_options(test_stress PRIVATE ${SIDESTEP_TEST_OPTIONS})
+sidestep_test_pch(test_stress)
 if(SIDESTEP_SANITIZE)
   set(SIDESTEP_STRESS_SCENARIOS 500)
 else()
