@@ -5,9 +5,10 @@ include(GoogleTest)
 set(SIDESTEP_TEST_OPTIONS ${SIDESTEP_WARNINGS} -Wno-useless-cast -Wno-maybe-uninitialized)
 
 # One precompiled header for every test executable: GoogleTest, Eigen and the library's headers
-# took about 4.5 s to parse in each of some 25 test translation units, twice in CI (the host and
-# the sanitizer build). The first test target builds it, the others reuse it (the same compile
-# options, so the same header is valid for all).
+# take about 4.5 s to parse in each of some 25 test translation units, twice in CI (the host and
+# the sanitizer build). Loading the header is not free either: measured, each unit compiles
+# 1.2-1.5 s faster with it (test_shapes.cpp 5.3 -> 3.9 s). The first test target builds it, the
+# others reuse it (the same compile options, so the same header is valid for all).
 set(SIDESTEP_TEST_PCH_OWNER "")
 function(sidestep_test_pch name)
   if(SIDESTEP_TEST_PCH_OWNER STREQUAL "")
@@ -19,7 +20,8 @@ function(sidestep_test_pch name)
   endif()
 endfunction()
 
-# One executable per component, discovered test by test so ctest reports each one.
+# One executable per component, discovered test by test so ctest reports each one. (A macro, so
+# that sidestep_test_pch's PARENT_SCOPE is this directory's.)
 macro(sidestep_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE sidestep::sidestep GTest::gtest_main)
