@@ -25,6 +25,7 @@ eigen="-isystem ${eigen#-I}"  # Eigen's own warnings are not ours
   -I"$root/lib/include" -I"$root/port/include" $eigen \
   "$here/src/main.cpp" "$here/src/demo.cpp" "$here/src/heap_wrap.cpp" \
   "$root/port/host/port_host.cpp" "$root/port/common/format.cpp" \
+  "$root/lib/src/instantiations_double.cpp" "$root/lib/src/instantiations_float.cpp" \
   -Wl,--wrap=malloc,--wrap=free,--wrap=calloc,--wrap=realloc \
   -o "$out/sidestep_firmware_host"
 "$out/sidestep_firmware_host"

@@ -165,6 +165,17 @@ foreach(mode find_package add_subdirectory fetchcontent)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer.cmake)
   set_tests_properties(package_${mode} PROPERTIES LABELS package TIMEOUT 900 RUN_SERIAL ON)
 endforeach()
+# firmware/host_reference.sh (docs/firmware.md): the firmware's program built for the host with a
+# plain g++ command line outside CMake; it had stopped linking once when the library's
+# instantiations moved to lib/src, unnoticed. Label package: a compile of its own, not in the
+# sanitizer run.
+if(NOT SIDESTEP_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_test(NAME firmware_host_reference
+           COMMAND nice -n 10 bash ${PROJECT_SOURCE_DIR}/firmware/host_reference.sh double)
+  set_tests_properties(firmware_host_reference PROPERTIES LABELS package TIMEOUT 300
+                       ENVIRONMENT "CXX=${CMAKE_CXX_COMPILER}"
+                       PASS_REGULAR_EXPRESSION "sidestep firmware: PASS")
+endif()
 # Random stress over the whole input space (issue #13): 10,000 scenarios, fewer under the
 # sanitizers (several times slower there), each checked for every invariant. Label stress.
 add_executable(test_stress test_stress.cpp)
