@@ -15,7 +15,9 @@
 // SURVEY_CSV=FILE appends one row per scenario (N, robot, attempt, the library's status, length,
 // time, evaluations and certificate retries, NLopt's feasibility, length and time), so that two
 // builds can be compared scenario by scenario: a scenario is named by its draw (robot, attempt),
-// which does not depend on what the planner answers.
+// which does not depend on what the planner answers. SURVEY_FLOAT=1 also plans every scenario
+// with Planner<float> (the same scenario cast, as the Cortex-M4F build plans it) and reports its
+// length against NLopt's (double) and its evaluations on a second line per N.
 //
 // Scenarios: melfa_rv1a, panda and ur5e in turn; random start and goal inside the limits, T =
 // 15 s, one to three spheres near the pre-designed tip path at random times in [4, 11] s.
@@ -45,7 +47,23 @@ using bench::require_ok;
 struct Figures {
   std::vector<double> time_ratio, length_ratio, plan_us, nlopt_us, evaluations;
   int scenarios = 0, both_ok = 0, library_only = 0, nlopt_only = 0, neither = 0, above_baseline = 0;
+  // SURVEY_FLOAT: the float plan's length / NLopt's where both are ok, its evaluations, and the
+  // scenarios where NLopt is feasible and the float plan is not ok.
+  std::vector<double> float_length_ratio, float_evaluations;
+  int float_failed = 0;
 };
+
+// The scenario planner holds, planned again in float (robot, settings and obstacles cast).
+Status plan_float(const PlannerD& planner, const PlannerSettings<double>& settings,
+                  const Vec& start, const Vec& goal, Planner<float>& out) {
+  Robot<float, kMaxJoints> robot;
+  require_ok(planner.robot().cast_into(robot));
+  require_ok(out.configure(robot, settings.cast<float>()));
+  out.obstacles().clear();
+  for (int i = 0; i < planner.obstacles().size(); ++i)
+    require_ok(out.obstacles().add(planner.obstacles()[i].cast<float>()));
+  return out.plan(start.cast<float>(), goal.cast<float>(), 15.0f);
+}
 
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return std::nan("");
@@ -87,6 +105,8 @@ Figures survey(int samples, int per_robot, unsigned seed, bool with_baseline, st
   env("SURVEY_MAX_ITERATIONS", settings.max_iterations);
   if (const char* v = std::getenv("SURVEY_OBJECTIVE_TOLERANCE")) settings.objective_tolerance = std::atof(v);
   auto planner = std::make_unique<PlannerD>();
+  auto planner_float = std::make_unique<Planner<float>>();
+  const bool with_float = std::getenv("SURVEY_FLOAT") != nullptr;
   for (int r = 0; r < 3; ++r) {
     const Robot<double, kMaxJoints>& robot = robots[r];
     const int n = robot.joints();
@@ -162,6 +182,15 @@ Figures survey(int samples, int per_robot, unsigned seed, bool with_baseline, st
       ++f.scenarios;
       const reference::NloptPlanResult nl = reference::solve_plan_nlopt(*planner);
       const bool ok = st == Status::ok;
+      if (with_float && nl.feasible) {
+        if (plan_float(*planner, settings, start, goal, *planner_float) == Status::ok) {
+          f.float_length_ratio.push_back(
+              static_cast<double>(planner_float->statistics().optimised_length) / nl.path_length);
+          f.float_evaluations.push_back(planner_float->statistics().evaluations);
+        } else {
+          ++f.float_failed;
+        }
+      }
       if (csv)
         std::fprintf(csv, "%d,%d,%d,%s,%.12g,%.1f,%d,%d,%d,%.12g,%.1f\n", samples, r, attempts,
                      to_string(st), planner->statistics().optimised_length, us,
@@ -256,6 +285,18 @@ int main(int argc, char** argv) {
                 quantile(f.plan_us, 0.5), quantile(f.nlopt_us, 0.5), quantile(f.evaluations, 0.5),
                 f.library_only, f.nlopt_only, f.neither, f.above_baseline,
                 static_cast<long>(count_above(1.005)), static_cast<long>(count_above(1.01)));
+    if (!f.float_length_ratio.empty() || f.float_failed > 0) {
+      const auto float_above = [&](double x) {
+        return std::count_if(f.float_length_ratio.begin(), f.float_length_ratio.end(),
+                             [&](double r) { return r > x; });
+      };
+      std::printf("%6s float: %d ok, %d not ok where NLopt is feasible | length ratio %8.5f %8.5f "
+                  "%8.5f | evals %4.0f | >1.005 %ld, >1.01 %ld\n",
+                  "", static_cast<int>(f.float_length_ratio.size()), f.float_failed,
+                  quantile(f.float_length_ratio, 0.5), quantile(f.float_length_ratio, 0.95),
+                  quantile(f.float_length_ratio, 1.0), quantile(f.float_evaluations, 0.5),
+                  static_cast<long>(float_above(1.005)), static_cast<long>(float_above(1.01)));
+    }
     std::fflush(stdout);
   }
   if (csv) std::fclose(csv);

@@ -101,8 +101,8 @@ inline constexpr double kPredesignedMinClearanceFloat = -0.0773884579539299;  //
 inline constexpr double kOptimisedLengthFloat = 1.7173385620117188;  // m
 inline constexpr double kMinClearanceFloat = 0.10000761598348618;  // m
 inline constexpr int kWindowCountFloat = 1;
-inline constexpr int kEvaluationsFloat = 162;
-inline constexpr int kIterationsFloat = 64;
+inline constexpr int kEvaluationsFloat = 126;
+inline constexpr int kIterationsFloat = 59;
 inline constexpr int kStartsFloat = 10;
 inline constexpr int kVerificationsFloat = 2;
 }  // namespace host

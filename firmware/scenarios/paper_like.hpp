@@ -99,8 +99,8 @@ inline constexpr double kPredesignedMinClearanceFloat = 0.02539537474513054;  //
 inline constexpr double kOptimisedLengthFloat = 0.5815258026123047;  // m
 inline constexpr double kMinClearanceFloat = 0.10000768303871155;  // m
 inline constexpr int kWindowCountFloat = 1;
-inline constexpr int kEvaluationsFloat = 193;
-inline constexpr int kIterationsFloat = 73;
+inline constexpr int kEvaluationsFloat = 152;
+inline constexpr int kIterationsFloat = 68;
 inline constexpr int kStartsFloat = 10;
 inline constexpr int kVerificationsFloat = 2;
 }  // namespace host

@@ -256,6 +256,7 @@ class WindowOptimiser {
     int flat = 0;
     // A violation of the internal target below a tenth of its margin above a is still safe.
     const Scalar slack = Scalar(0.1) * (p.target() - s.clearance);
+    const Scalar noise = Scalar(16) * std::numeric_limits<Scalar>::epsilon() * p.coarse_base_length();
     for (int it = 0; it < max_iterations; ++it) {
       ++budget.iterations;
       if (!step_qp(p, ws, rho, radius)) return done(e, false);
@@ -265,6 +266,12 @@ class WindowOptimiser {
       const Scalar step = ws.d.cwiseAbs().maxCoeff();
       if (step <= s.step_tolerance && e.violation() <= slack) return done(e, true);
       const Scalar slope = e.gradient.dot(ws.d) - nu * e.violation();
+      // Converged when, at a feasible point, the step's first-order gain is below the rounding
+      // noise of the coarse path length (or the step is no descent at all): the line search
+      // could only compare noise. In float that noise is about 1e-6 m on a 0.6 m path, and
+      // such steps backtracked six times each (paper_like: 193 evaluations, now 152); in double
+      // it is 1e-14 m and the test hardly ever fires.
+      if (e.violation() <= Scalar(0) && -slope < noise) return done(e, true);
       const Scalar m0 = merit(e, nu);
       Scalar alpha = Scalar(1);
       const Search searched = line_search(p, budget, ws, rho, nu, m0, slope, alpha);

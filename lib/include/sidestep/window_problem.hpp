@@ -133,6 +133,9 @@ class WindowProblem {
     base_length_ = coarse_length(Vector::Zero(joints()));
   }
   int coarse_samples() const { return coarse_; }
+  // The pre-designed path's length over the window on the coarse grid (what the objective is
+  // measured from): the scale of its rounding noise.
+  Scalar coarse_base_length() const { return base_length_; }
 
   bool empty() const { return last_ < first_; }
   int first_sample() const { return first_; }
