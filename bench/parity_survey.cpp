@@ -187,6 +187,13 @@ Figures survey(int samples, int per_robot, unsigned seed, bool with_baseline, st
           f.float_length_ratio.push_back(
               static_cast<double>(planner_float->statistics().optimised_length) / nl.path_length);
           f.float_evaluations.push_back(planner_float->statistics().evaluations);
+          if (std::getenv("SURVEY_VERBOSE") && f.float_length_ratio.back() > 1.005)
+            std::printf("  N %d robot %d scenario %d: float length ratio %.5f (double %.5f), %d "
+                        "evaluations, %d windows\n",
+                        samples, r, made - 1, f.float_length_ratio.back(),
+                        ok ? planner->statistics().optimised_length / nl.path_length : 0.0,
+                        planner_float->statistics().evaluations,
+                        planner_float->statistics().windows);
         } else {
           ++f.float_failed;
         }

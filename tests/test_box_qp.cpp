@@ -174,5 +174,32 @@ TEST(BoxQp, ContradictoryRowsAreReportedInfeasible) {
   EXPECT_TRUE((d.array() >= lo.array()).all() && (d.array() <= hi.array()).all());
 }
 
+// A clearance row violated by tens of micrometres is a violation in float too. The rows' tolerance
+// was 1e3 epsilons absolute (1.2e-4 in float): at d = 0 the row d_0 >= 4e-5 below looked met, the
+// QP returned d = 0 as solved, and float descents stalled beside the shell. The answer by hand:
+// d = (4e-5, 0), the least move that meets the row.
+template <typename S>
+void small_violation_is_enforced() {
+  using Q = BoxQp<S, J, kMaxActiveConstraints>;
+  using V = typename Q::Vector;
+  const int n = 2;
+  const typename Q::Matrix H = Q::Matrix::Identity(n, n);
+  const V g = V::Zero(n), lo = V::Constant(n, S(-1)), hi = V::Constant(n, S(1));
+  V a[kMaxActiveConstraints];
+  S b[kMaxActiveConstraints], mu[kMaxActiveConstraints];
+  a[0] = V::Zero(n);
+  a[0][0] = S(1);
+  b[0] = S(4e-5);
+  V d;
+  ASSERT_EQ(Q::solve(H, g, lo, hi, a, b, 1, d, mu), Q::Outcome::solved);
+  EXPECT_NEAR(static_cast<double>(d[0]), 4e-5, 4e-5 * 1e-5);
+  EXPECT_NEAR(static_cast<double>(d[1]), 0.0, 1e-9);
+  EXPECT_GT(static_cast<double>(mu[0]), 0.0);
+}
+TEST(BoxQp, SmallViolationIsEnforcedInFloatAndDouble) {
+  small_violation_is_enforced<float>();
+  small_violation_is_enforced<double>();
+}
+
 }  // namespace
 }  // namespace sidestep::test

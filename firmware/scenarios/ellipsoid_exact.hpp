@@ -98,13 +98,13 @@ inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 0.7099164724349976;  // m
 inline constexpr double kPredesignedMinClearanceFloat = 0.05464022979140282;  // m
-inline constexpr double kOptimisedLengthFloat = 0.7203841209411621;  // m
-inline constexpr double kMinClearanceFloat = 0.1000075489282608;  // m
+inline constexpr double kOptimisedLengthFloat = 0.7203863263130188;  // m
+inline constexpr double kMinClearanceFloat = 0.100008025765419;  // m
 inline constexpr int kWindowCountFloat = 1;
-inline constexpr int kEvaluationsFloat = 385;
-inline constexpr int kIterationsFloat = 101;
+inline constexpr int kEvaluationsFloat = 174;
+inline constexpr int kIterationsFloat = 77;
 inline constexpr int kStartsFloat = 10;
-inline constexpr int kVerificationsFloat = 6;
+inline constexpr int kVerificationsFloat = 5;
 }  // namespace host
 
 }  // namespace sidestep_scenario

@@ -98,11 +98,11 @@ inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 1.7230100631713867;  // m
 inline constexpr double kPredesignedMinClearanceFloat = -0.0773884579539299;  // m
-inline constexpr double kOptimisedLengthFloat = 1.7173385620117188;  // m
-inline constexpr double kMinClearanceFloat = 0.10000761598348618;  // m
+inline constexpr double kOptimisedLengthFloat = 1.717340111732483;  // m
+inline constexpr double kMinClearanceFloat = 0.10000766068696976;  // m
 inline constexpr int kWindowCountFloat = 1;
-inline constexpr int kEvaluationsFloat = 126;
-inline constexpr int kIterationsFloat = 59;
+inline constexpr int kEvaluationsFloat = 111;
+inline constexpr int kIterationsFloat = 56;
 inline constexpr int kStartsFloat = 10;
 inline constexpr int kVerificationsFloat = 2;
 }  // namespace host

@@ -96,11 +96,11 @@ inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 0.915927529335022;  // m
 inline constexpr double kPredesignedMinClearanceFloat = 0.04000499099493027;  // m
-inline constexpr double kOptimisedLengthFloat = 0.9686330556869507;  // m
-inline constexpr double kMinClearanceFloat = 0.10000766068696976;  // m
+inline constexpr double kOptimisedLengthFloat = 0.9686333537101746;  // m
+inline constexpr double kMinClearanceFloat = 0.10000764578580856;  // m
 inline constexpr int kWindowCountFloat = 1;
-inline constexpr int kEvaluationsFloat = 182;
-inline constexpr int kIterationsFloat = 67;
+inline constexpr int kEvaluationsFloat = 177;
+inline constexpr int kIterationsFloat = 63;
 inline constexpr int kStartsFloat = 10;
 inline constexpr int kVerificationsFloat = 3;
 }  // namespace host

@@ -98,11 +98,11 @@ inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 0.532606303691864;  // m
 inline constexpr double kPredesignedMinClearanceFloat = 0.02539537474513054;  // m
-inline constexpr double kOptimisedLengthFloat = 0.6652252078056335;  // m
-inline constexpr double kMinClearanceFloat = 0.10000759363174438;  // m
+inline constexpr double kOptimisedLengthFloat = 0.6652257442474365;  // m
+inline constexpr double kMinClearanceFloat = 0.10000766813755035;  // m
 inline constexpr int kWindowCountFloat = 1;
-inline constexpr int kEvaluationsFloat = 64;
-inline constexpr int kIterationsFloat = 53;
+inline constexpr int kEvaluationsFloat = 67;
+inline constexpr int kIterationsFloat = 49;
 inline constexpr int kStartsFloat = 10;
 inline constexpr int kVerificationsFloat = 2;
 }  // namespace host

@@ -71,14 +71,18 @@ struct BoxQp {
     const Scalar eps = Scalar(1e3) * std::numeric_limits<Scalar>::epsilon();
     const int max_steps = 4 * kMaxRows;
     for (int step = 0; step < max_steps; ++step) {
-      // Most violated constraint, scaled by its normal's length.
+      // Most violated constraint, scaled by its normal's length. A row counts as violated beyond
+      // the rounding of its own terms, n_r . d and its right-hand side: eps (1 + |rhs|), as
+      // before, was an absolute 1.2e-4 in float, and clearance rows tens of micrometres short
+      // were taken as met (float descents then stalled beside the shell).
       int p = -1;
       Scalar worst = Scalar(0);
+      const Scalar d_norm = d.norm();
       for (int r = 0; r < rows; ++r) {
         if (is_active[r]) continue;
         const Scalar s = slack(r, d, a, b, lo, hi, m, n);
-        const Scalar tol = eps * (Scalar(1) + std::abs(rhs(r, b, lo, hi, m, n)));
-        if (s < -tol * scale[r] && s / scale[r] < worst) {
+        const Scalar tol = eps * (std::abs(rhs(r, b, lo, hi, m, n)) + scale[r] * d_norm);
+        if (s < -tol && s / scale[r] < worst) {
           worst = s / scale[r];
           p = r;
         }

@@ -246,7 +246,12 @@ class WindowOptimiser {
       if (check.feasible) consider(p, s, rho, check, best);
     }
     ws.H = e.curvature;
-    const Scalar reg = Scalar(1e-6) * (ws.H.trace() / Scalar(n)) + Scalar(1e-12);
+    // The regularisation bounds the metric's condition: at 1e-6 of the mean curvature in
+    // double; in float at 1e3 epsilons (1.2e-4), because the QP inverts the metric and a float
+    // inverse of a matrix conditioned 1e6 is wrong in its leading digit (a float plan then took
+    // solvable QPs for infeasible and stalled with its clearance violated).
+    const Scalar reg_ratio = std::max(Scalar(1e-6), Scalar(1e3) * std::numeric_limits<Scalar>::epsilon());
+    const Scalar reg = reg_ratio * (ws.H.trace() / Scalar(n)) + Scalar(1e-12);
     ws.H.diagonal().array() += reg;
     ws.H0 = ws.H;  // the metric to fall back to if BFGS updates ever break definiteness
     Scalar nu = Scalar(10);
