@@ -487,6 +487,140 @@ TEST(Parity, ExactEllipsoidScenariosMatchNlopt) {
   EXPECT_LT(e.quantile(0.5), 1.0);
 }
 
+// Float plans (the Cortex-M4F's) of seeded scenarios against the double plans of the same
+// scenarios: one to three spheres near the tip path, every preset, N = 401 / 751 / 1501 / 3001
+// in turn. A float plan may end in a basin of its own now and then, but it must be ok where the
+// double one is, and close to it nearly always: before the float tolerances were mended, float
+// descents stalled beside the shell and some plans came out 20-47 % longer (bench/parity_survey,
+// SURVEY_FLOAT=1).
+TEST(Parity, FloatPlansMatchDoublePlans) {
+  const RobotD robots[3] = {melfa_rv1a<double, J>(), panda<double, J>(), ur5e<double, J>()};
+  const int sample_counts[4] = {401, 751, 1501, 3001};
+  Rng rng(9500);
+  Ratios ratio;
+  int both = 0, double_only = 0, float_only = 0;
+  auto planner = std::make_unique<PlannerD>();
+  auto planner_float = std::make_unique<Planner<float>>();
+  for (int i = 0; i < 120; ++i) {
+    const RobotD& robot = robots[i % 3];
+    const int n = robot.joints();
+    PlannerSettings<double> settings;
+    settings.samples = sample_counts[(i / 3) % 4];
+    Vec start(n), goal(n);
+    random_ends(rng, robot, 0.1, std::numeric_limits<double>::infinity(), start, goal);
+    TrajD pre;
+    ASSERT_EQ(pre.configure(start, goal, 15.0), Status::ok);
+    ASSERT_EQ(planner->configure(robot, settings), Status::ok);
+    planner->obstacles().clear();
+    Robot<float, J> robot_float;
+    ASSERT_EQ(robot.cast_into(robot_float), Status::ok);
+    ASSERT_EQ(planner_float->configure(robot_float, settings.cast<float>()), Status::ok);
+    planner_float->obstacles().clear();
+    const int spheres = 1 + static_cast<int>(rng.uniform(0.0, 2.999));
+    for (int k = 0; k < spheres; ++k) {
+      const Vec3<double> x = tip_position(robot, pre.position(rng.uniform(4.0, 11.0)));
+      const Obstacle<double> o = Obstacle<double>::sphere(
+          x + rng.vec3(-1, 1).normalized() * rng.uniform(0.0, 0.05), rng.uniform(0.02, 0.06));
+      ASSERT_EQ(planner->obstacles().add(o), Status::ok);
+      ASSERT_EQ(planner_float->obstacles().add(o.cast<float>()), Status::ok);
+    }
+    const bool ok = planner->plan(start, goal, 15.0) == Status::ok;
+    const bool ok_float =
+        planner_float->plan(start.cast<float>(), goal.cast<float>(), 15.0f) == Status::ok;
+    if (ok_float) {
+      EXPECT_TRUE(planner_float->feasible()) << "scenario " << i;
+    }
+    if (ok && ok_float) {
+      ++both;
+      ratio.values.push_back(static_cast<double>(planner_float->statistics().optimised_length) /
+                             planner->statistics().optimised_length);
+      if (ratio.values.back() > 1.01)
+        std::printf("    scenario %d (N %d, %d spheres): float / double length %.5f\n", i,
+                    settings.samples, spheres, ratio.values.back());
+    } else if (ok) {
+      ++double_only;
+      std::printf("    scenario %d (N %d): double ok, float %s\n", i, settings.samples,
+                  to_string(planner_float->status()));
+    } else if (ok_float) {
+      ++float_only;
+    }
+  }
+  std::printf("float against double: %d both ok, %d double only, %d float only\n", both,
+              double_only, float_only);
+  ratio.print("float / double length");
+  EXPECT_GT(both, 60);
+  EXPECT_LE(double_only, 1);
+  EXPECT_GE(ratio.within(1.005), 0.95);
+  EXPECT_LE(ratio.max(), 1.05);
+}
+
+// Scenarios where float plans had gone wrong (found by bench/parity_survey with SURVEY_FLOAT=1;
+// the numbers are its SURVEY_DUMP): a QP tolerance absolute in float let clearance rows tens of
+// micrometres short pass as met, and descents stalled beside the shell. Each float plan must
+// now be ok and within 0.1 % of the double plan's length.
+struct HardFloatCase {
+  const char* what;
+  int robot;  // 0 melfa_rv1a, 1 panda, 2 ur5e
+  int samples;
+  int joints;
+  double start[7], goal[7];
+  int spheres;
+  double sphere[2][4];  // centre, radius
+};
+const HardFloatCase kHardFloatCases[] = {
+    {"panda, N = 751, two spheres: float 19.5 % longer", 1, 751, 7,
+     {1.1089487258951336, -0.92560112770569336, 0.43614711368028924, -0.35412074433921825, 2.0061323071132788, 0.53075252557930297, -2.6709077144189961},
+     {-2.3895538309714515, 0.31185488777755732, 2.1174839065294035, -0.80116284910416402, -2.5856340619249769, 1.1319731279979921, -2.1670669647575624},
+     2, {{0.2956531594745265, -0.120032198409765, 0.9954549922025235, 0.05868270506667772}, {-0.457393315211675, -0.018805941596097314, 0.8690271828775841, 0.052994295831950214}}},
+    {"ur5e, N = 3001, two spheres: float 10.1 % longer", 2, 3001, 6,
+     {-4.0536020415710716, -3.9603168641577473, -0.32334697636487197, -0.89098679916404411, 4.1440025213448042, 1.0280392714615889},
+     {0.87860587192585005, -3.4176853270266481, -0.40073343334615563, -3.9381444570025459, -2.1470310035283813, -3.3177883084999555},
+     2, {{-0.5510962465350038, 0.13274559456981153, -0.5362378339710998, 0.039842095130716904}, {0.5071819615010622, -0.4225168594594038, -0.42403135895235083, 0.056808601218985344}}},
+    {"panda, N = 1501, one sphere (float 80 % longer under one QP variant tried)", 1, 1501, 7,
+     {-2.6514760796290084, 0.21504733846194779, -1.5792042910339574, -1.6983787471653338, -0.52712553907896043, 3.0188245691440136, 1.7450551046729039},
+     {-2.093594872646042, -1.3090838191521281, -2.4353919637243702, -0.60749109087350384, 2.4781467545911697, 2.5748100572192594, -1.266150343677052},
+     1, {{-0.059909734977688284, 0.6193568377263254, 0.8136436612908812, 0.058922433673316205}, {0, 0, 0, 0}}},
+    {"ur5e, N = 751, two spheres (the double plan stalled under one QP variant tried)", 2, 751, 6,
+     {-4.0536020415710716, -3.9603168641577473, -0.32334697636487197, -0.89098679916404411, 4.1440025213448042, 1.0280392714615889},
+     {0.87860587192585005, -3.4176853270266481, -0.40073343334615563, -3.9381444570025459, -2.1470310035283813, -3.3177883084999555},
+     2, {{-0.5510962465350038, 0.13274559456981153, -0.5362378339710998, 0.039842095130716904}, {0.5071819615010622, -0.4225168594594038, -0.42403135895235083, 0.056808601218985344}}},
+};
+
+TEST(Parity, FloatPlansOfOnceHardScenariosMatchDouble) {
+  const RobotD robots[3] = {melfa_rv1a<double, J>(), panda<double, J>(), ur5e<double, J>()};
+  for (const HardFloatCase& c : kHardFloatCases) {
+    const RobotD& robot = robots[c.robot];
+    ASSERT_EQ(robot.joints(), c.joints) << c.what;
+    Vec start(c.joints), goal(c.joints);
+    for (int j = 0; j < c.joints; ++j) {
+      start[j] = c.start[j];
+      goal[j] = c.goal[j];
+    }
+    PlannerSettings<double> settings;
+    settings.samples = c.samples;
+    auto planner = std::make_unique<PlannerD>();
+    auto planner_float = std::make_unique<Planner<float>>();
+    ASSERT_EQ(planner->configure(robot, settings), Status::ok);
+    Robot<float, J> robot_float;
+    ASSERT_EQ(robot.cast_into(robot_float), Status::ok);
+    ASSERT_EQ(planner_float->configure(robot_float, settings.cast<float>()), Status::ok);
+    for (int k = 0; k < c.spheres; ++k) {
+      const Obstacle<double> o = Obstacle<double>::sphere(
+          Vec3<double>(c.sphere[k][0], c.sphere[k][1], c.sphere[k][2]), c.sphere[k][3]);
+      ASSERT_EQ(planner->obstacles().add(o), Status::ok);
+      ASSERT_EQ(planner_float->obstacles().add(o.cast<float>()), Status::ok);
+    }
+    ASSERT_EQ(planner->plan(start, goal, 15.0), Status::ok) << c.what;
+    ASSERT_EQ(planner_float->plan(start.cast<float>(), goal.cast<float>(), 15.0f), Status::ok)
+        << c.what;
+    EXPECT_TRUE(planner_float->feasible()) << c.what;
+    const double ratio = static_cast<double>(planner_float->statistics().optimised_length) /
+                         planner->statistics().optimised_length;
+    std::printf("  %s: float / double length %.6f\n", c.what, ratio);
+    EXPECT_NEAR(ratio, 1.0, 1e-3) << c.what;
+  }
+}
+
 TEST(Parity, RandomScenariosMatchNlopt) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "sanitizer build: the NLopt comparison runs in the normal build; "
