@@ -274,8 +274,8 @@ class WindowOptimiser {
       // Converged when, at a feasible point, the step's first-order gain is below the rounding
       // noise of the coarse path length (or the step is no descent at all): the line search
       // could only compare noise. In float that noise is about 1e-6 m on a 0.6 m path, and
-      // such steps backtracked six times each (paper_like: 193 evaluations, now 152); in double
-      // it is 1e-14 m and the test hardly ever fires.
+      // such steps backtracked six times each (float paper_like: 193 evaluations, 152 with this
+      // test alone); in double it is 1e-14 m and the test hardly ever fires.
       if (e.violation() <= Scalar(0) && -slope < noise) return done(e, true);
       const Scalar m0 = merit(e, nu);
       Scalar alpha = Scalar(1);
