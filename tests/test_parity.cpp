@@ -487,6 +487,30 @@ TEST(Parity, ExactEllipsoidScenariosMatchNlopt) {
   EXPECT_LT(e.quantile(0.5), 1.0);
 }
 
+// One scenario planned by a double planner and by a float one (robot, settings and obstacles
+// cast, as the Cortex-M4F build takes them): the two statuses.
+struct BothPlans {
+  bool ok = false, ok_float = false;
+};
+BothPlans plan_double_and_float(const RobotD& robot, const PlannerSettings<double>& settings,
+                                const Obstacle<double>* obstacles, int count, const Vec& start,
+                                const Vec& goal, PlannerD& planner, Planner<float>& planner_float) {
+  BothPlans out;
+  Robot<float, J> robot_float;
+  EXPECT_EQ(robot.cast_into(robot_float), Status::ok);
+  EXPECT_EQ(planner.configure(robot, settings), Status::ok);
+  EXPECT_EQ(planner_float.configure(robot_float, settings.cast<float>()), Status::ok);
+  planner.obstacles().clear();
+  planner_float.obstacles().clear();
+  for (int k = 0; k < count; ++k) {
+    EXPECT_EQ(planner.obstacles().add(obstacles[k]), Status::ok);
+    EXPECT_EQ(planner_float.obstacles().add(obstacles[k].cast<float>()), Status::ok);
+  }
+  out.ok = planner.plan(start, goal, 15.0) == Status::ok;
+  out.ok_float = planner_float.plan(start.cast<float>(), goal.cast<float>(), 15.0f) == Status::ok;
+  return out;
+}
+
 // Float plans (the Cortex-M4F's) of seeded scenarios against the double plans of the same
 // scenarios: one to three spheres near the tip path, every preset, N = 401 / 751 / 1501 / 3001
 // in turn. A float plan may end in a basin of its own now and then, but it must be ok where the
@@ -510,23 +534,16 @@ TEST(Parity, FloatPlansMatchDoublePlans) {
     random_ends(rng, robot, 0.1, std::numeric_limits<double>::infinity(), start, goal);
     TrajD pre;
     ASSERT_EQ(pre.configure(start, goal, 15.0), Status::ok);
-    ASSERT_EQ(planner->configure(robot, settings), Status::ok);
-    planner->obstacles().clear();
-    Robot<float, J> robot_float;
-    ASSERT_EQ(robot.cast_into(robot_float), Status::ok);
-    ASSERT_EQ(planner_float->configure(robot_float, settings.cast<float>()), Status::ok);
-    planner_float->obstacles().clear();
     const int spheres = 1 + static_cast<int>(rng.uniform(0.0, 2.999));
+    Obstacle<double> obstacles[3];
     for (int k = 0; k < spheres; ++k) {
       const Vec3<double> x = tip_position(robot, pre.position(rng.uniform(4.0, 11.0)));
-      const Obstacle<double> o = Obstacle<double>::sphere(
+      obstacles[k] = Obstacle<double>::sphere(
           x + rng.vec3(-1, 1).normalized() * rng.uniform(0.0, 0.05), rng.uniform(0.02, 0.06));
-      ASSERT_EQ(planner->obstacles().add(o), Status::ok);
-      ASSERT_EQ(planner_float->obstacles().add(o.cast<float>()), Status::ok);
     }
-    const bool ok = planner->plan(start, goal, 15.0) == Status::ok;
-    const bool ok_float =
-        planner_float->plan(start.cast<float>(), goal.cast<float>(), 15.0f) == Status::ok;
+    const BothPlans plans = plan_double_and_float(robot, settings, obstacles, spheres, start,
+                                                  goal, *planner, *planner_float);
+    const bool ok = plans.ok, ok_float = plans.ok_float;
     if (ok_float) {
       EXPECT_TRUE(planner_float->feasible()) << "scenario " << i;
     }
@@ -598,21 +615,16 @@ TEST(Parity, FloatPlansOfOnceHardScenariosMatchDouble) {
     }
     PlannerSettings<double> settings;
     settings.samples = c.samples;
+    Obstacle<double> obstacles[2];
+    for (int k = 0; k < c.spheres; ++k)
+      obstacles[k] = Obstacle<double>::sphere(
+          Vec3<double>(c.sphere[k][0], c.sphere[k][1], c.sphere[k][2]), c.sphere[k][3]);
     auto planner = std::make_unique<PlannerD>();
     auto planner_float = std::make_unique<Planner<float>>();
-    ASSERT_EQ(planner->configure(robot, settings), Status::ok);
-    Robot<float, J> robot_float;
-    ASSERT_EQ(robot.cast_into(robot_float), Status::ok);
-    ASSERT_EQ(planner_float->configure(robot_float, settings.cast<float>()), Status::ok);
-    for (int k = 0; k < c.spheres; ++k) {
-      const Obstacle<double> o = Obstacle<double>::sphere(
-          Vec3<double>(c.sphere[k][0], c.sphere[k][1], c.sphere[k][2]), c.sphere[k][3]);
-      ASSERT_EQ(planner->obstacles().add(o), Status::ok);
-      ASSERT_EQ(planner_float->obstacles().add(o.cast<float>()), Status::ok);
-    }
-    ASSERT_EQ(planner->plan(start, goal, 15.0), Status::ok) << c.what;
-    ASSERT_EQ(planner_float->plan(start.cast<float>(), goal.cast<float>(), 15.0f), Status::ok)
-        << c.what;
+    const BothPlans plans = plan_double_and_float(robot, settings, obstacles, c.spheres, start,
+                                                  goal, *planner, *planner_float);
+    ASSERT_TRUE(plans.ok) << c.what;
+    ASSERT_TRUE(plans.ok_float) << c.what;
     EXPECT_TRUE(planner_float->feasible()) << c.what;
     const double ratio = static_cast<double>(planner_float->statistics().optimised_length) /
                          planner->statistics().optimised_length;
