@@ -80,11 +80,11 @@ namespace host {
 inline constexpr sidestep::Status kStatus = sidestep::Status::ok;
 inline constexpr double kPredesignedLength = 0.7099153989557205;  // m
 inline constexpr double kPredesignedMinClearance = 0.05464023513770671;  // m
-inline constexpr double kOptimisedLength = 0.7203784650488154;  // m
-inline constexpr double kMinClearance = 0.10000010249522773;  // m
+inline constexpr double kOptimisedLength = 0.7203784650637175;  // m
+inline constexpr double kMinClearance = 0.10000010249594234;  // m
 inline constexpr int kWindowCount = 1;
-inline constexpr int kEvaluations = 202;
-inline constexpr int kIterations = 89;
+inline constexpr int kEvaluations = 241;
+inline constexpr int kIterations = 110;
 inline constexpr int kStarts = 10;
 inline constexpr int kVerifications = 5;
 inline constexpr int kWorstCaseEvaluations = 600;
@@ -93,16 +93,16 @@ struct WindowRow {
   double rho[kJoints];
 };
 inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
-    {5.87, 4.0, {-0.0745679462185513, 0.004003757832860649, -0.2023388304220007, -2.0, 0.9016232246103888, 0.0}},
+    {5.87, 4.0, {-0.07456794578490733, 0.004003755382582995, -0.2023388263030777, -2.0, 0.9016231564973127, 0.0}},
 };
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 0.7099164724349976;  // m
 inline constexpr double kPredesignedMinClearanceFloat = 0.05464022979140282;  // m
-inline constexpr double kOptimisedLengthFloat = 0.7203863263130188;  // m
-inline constexpr double kMinClearanceFloat = 0.100008025765419;  // m
+inline constexpr double kOptimisedLengthFloat = 0.7203842997550964;  // m
+inline constexpr double kMinClearanceFloat = 0.10000764578580856;  // m
 inline constexpr int kWindowCountFloat = 1;
-inline constexpr int kEvaluationsFloat = 174;
-inline constexpr int kIterationsFloat = 77;
+inline constexpr int kEvaluationsFloat = 207;
+inline constexpr int kIterationsFloat = 95;
 inline constexpr int kStartsFloat = 10;
 inline constexpr int kVerificationsFloat = 5;
 }  // namespace host

@@ -80,11 +80,11 @@ namespace host {
 inline constexpr sidestep::Status kStatus = sidestep::Status::ok;
 inline constexpr double kPredesignedLength = 1.7230026789974147;  // m
 inline constexpr double kPredesignedMinClearance = -0.07738842323982272;  // m
-inline constexpr double kOptimisedLength = 1.717326649431514;  // m
-inline constexpr double kMinClearance = 0.1000022167956118;  // m
+inline constexpr double kOptimisedLength = 1.7173266495080741;  // m
+inline constexpr double kMinClearance = 0.10000221679395405;  // m
 inline constexpr int kWindowCount = 1;
-inline constexpr int kEvaluations = 207;
-inline constexpr int kIterations = 77;
+inline constexpr int kEvaluations = 192;
+inline constexpr int kIterations = 78;
 inline constexpr int kStarts = 11;
 inline constexpr int kVerifications = 4;
 inline constexpr int kWorstCaseEvaluations = 600;
@@ -93,7 +93,7 @@ struct WindowRow {
   double rho[kJoints];
 };
 inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
-    {4.128, 4.0, {0.25664047964813697, -0.09982594754829002, 0.0775042786079719, -0.10589300347654933, 0.849052065390356, -4.725625488929315e-15}},
+    {4.128, 4.0, {0.2566404796443861, -0.09982594753330043, 0.07750427859626721, -0.10589297227830075, 0.8490520013902907, 1.0109546316585425e-16}},
 };
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 1.7230100631713867;  // m
@@ -101,8 +101,8 @@ inline constexpr double kPredesignedMinClearanceFloat = -0.0773884579539299;  //
 inline constexpr double kOptimisedLengthFloat = 1.717340111732483;  // m
 inline constexpr double kMinClearanceFloat = 0.10000766068696976;  // m
 inline constexpr int kWindowCountFloat = 1;
-inline constexpr int kEvaluationsFloat = 111;
-inline constexpr int kIterationsFloat = 56;
+inline constexpr int kEvaluationsFloat = 100;
+inline constexpr int kIterationsFloat = 57;
 inline constexpr int kStartsFloat = 10;
 inline constexpr int kVerificationsFloat = 2;
 }  // namespace host

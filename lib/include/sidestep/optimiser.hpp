@@ -57,6 +57,8 @@ class WindowOptimiser {
     Scalar mu[kMaxActiveConstraints] = {};
     Scalar b[kMaxActiveConstraints] = {};
     Scalar mu_correction[kMaxActiveConstraints] = {};
+    // Second-order corrections on (off while probing, see run()).
+    bool correct = true;
   };
 
   // Budget shared by every window of one plan.
@@ -96,9 +98,13 @@ class WindowOptimiser {
     // Probes rank basins, they need not find the minimum: a sparser grid does that for less.
     const int coarse = p.coarse_samples();
     p.set_coarse_samples(s.probe_samples);
+    // A probe is never near convergence, where the correction pays (the Maratos effect): on
+    // paper_like 1 of the probes' 12 corrections was accepted, against 8 of 13 in the descents.
+    ws.correct = false;
     for (int i = 0; i < count; ++i) {
       if (budget.evaluations_left <= 0) {
         best.hit_evaluation_limit = true;
+        ws.correct = true;
         return best;
       }
       ++budget.starts;
@@ -108,6 +114,7 @@ class WindowOptimiser {
       score[i] = d.objective + Scalar(100) * d.violation;
     }
     p.set_coarse_samples(coarse);
+    ws.correct = true;
     // The finalists; then, while nothing feasible is known, the remaining starts in order of
     // promise (a feasible answer beats a short infeasible one), as far as the budget allows.
     for (int f = 0; f < count; ++f) {
@@ -116,12 +123,15 @@ class WindowOptimiser {
       // The pre-designed point always goes on (the point every reference solver starts from);
       // then the most promising probes.
       if (f == 0 && !finished[zero_start]) pick = zero_start;
-      for (int i = 0; i < count && pick < 0; ++i) {
-        int cand = -1;
-        for (int j = 0; j < count; ++j)
-          if (!finished[j] && (cand < 0 || score[j] < score[cand])) cand = j;
-        pick = cand;
+      // Once an answer is feasible, a probe that ended next to where a finished descent
+      // converged is in that descent's basin: descending it again finds the same minimum. The
+      // next finalist is the most promising probe outside every finished basin, and when there
+      // is none the search is over.
+      if (pick < 0 && best.feasible) {
+        pick = most_promising(rho, score, finished, count, s.rho_max * Scalar(kBasin));
+        if (pick < 0) break;
       }
+      if (pick < 0) pick = most_promising(rho, score, finished, count, Scalar(-1));
       if (pick < 0) break;
       finished[pick] = true;
       // Once an answer is feasible, more descents only shorten it: they may not eat into what
@@ -139,6 +149,30 @@ class WindowOptimiser {
     }
     budget.floor = 0;
     return best;
+  }
+
+  // How near (in rho, max norm, as a fraction of rho_max) a probe's end must be to a finished
+  // descent's answer to count as in its basin. Measured on the parity survey (seeds 7 and 11,
+  // 600 scenarios per N, N = 401 to 3001), against picking by score alone: plans above x1.005
+  // of NLopt 34 -> 28 and 31 -> 24, above x1.01 26 -> 21 and 18 -> 17, 2-3 more evaluations.
+  // Basins next to each other are closer than 0.1 rho_max only where the problem is nearly flat
+  // between them; 0.05 changed almost nothing, 0.2 skipped probes that led to better minima.
+  static constexpr double kBasin = 0.1;
+
+  // The unfinished start with the lowest probe score whose point is not within `basin` (max
+  // norm) of a finished start's point (a finished start's point is where its descent ended);
+  // basin < 0: any unfinished start. -1 when there is none.
+  static int most_promising(const Vector* rho, const Scalar* score, const bool* finished,
+                            int count, Scalar basin) {
+    int pick = -1;
+    for (int j = 0; j < count; ++j) {
+      if (finished[j] || (pick >= 0 && !(score[j] < score[pick]))) continue;
+      bool covered = false;
+      for (int k = 0; k < count && !covered && basin >= Scalar(0); ++k)
+        covered = finished[k] && (rho[j] - rho[k]).cwiseAbs().maxCoeff() < basin;
+      if (!covered) pick = j;
+    }
+    return pick;
   }
 
   // The first trust region of the probe from the pre-designed point: as small as refine()'s, so
@@ -339,7 +373,7 @@ class WindowOptimiser {
       ws.candidate = p.clamp(rho + alpha * ws.d);
       p.evaluate(ws.candidate, ws.trial);
       if (acceptable(p, ws.e, ws.trial, nu, m0, alpha, slope)) return Search::accepted;
-      if (ls == 0 && ws.e.constraints > 0) {
+      if (ls == 0 && ws.e.constraints > 0 && ws.correct) {
         const Search corrected = second_order_correction(p, budget, ws, rho, nu, m0, slope);
         if (corrected != Search::refused) return corrected;
       }
