@@ -571,11 +571,8 @@ TEST(Parity, FloatPlansMatchDoublePlans) {
   EXPECT_LE(ratio.max(), 1.05);
 }
 
-// Scenarios where float plans had gone wrong (found by bench/parity_survey with SURVEY_FLOAT=1;
-// the numbers are its SURVEY_DUMP): a QP tolerance absolute in float let clearance rows tens of
-// micrometres short pass as met, and descents stalled beside the shell. Each float plan must
-// now be ok and within 0.1 % of the double plan's length.
-struct HardFloatCase {
+// A scenario as bench/parity_survey's SURVEY_DUMP prints it (T = 15 s, spheres only).
+struct DumpedCase {
   const char* what;
   int robot;  // 0 melfa_rv1a, 1 panda, 2 ur5e
   int samples;
@@ -583,8 +580,25 @@ struct HardFloatCase {
   double start[7], goal[7];
   int spheres;
   double sphere[2][4];  // centre, radius
+
+  Vec start_vector() const { return vector(start); }
+  Vec goal_vector() const { return vector(goal); }
+  Vec vector(const double* v) const {
+    Vec q(joints);
+    for (int j = 0; j < joints; ++j) q[j] = v[j];
+    return q;
+  }
+  Obstacle<double> obstacle(int k) const {
+    return Obstacle<double>::sphere(Vec3<double>(sphere[k][0], sphere[k][1], sphere[k][2]),
+                                    sphere[k][3]);
+  }
 };
-const HardFloatCase kHardFloatCases[] = {
+
+// Scenarios where float plans had gone wrong (found by bench/parity_survey with SURVEY_FLOAT=1):
+// a QP tolerance absolute in float let clearance rows tens of micrometres short pass as met, and
+// descents stalled beside the shell. Each float plan must now be ok and within 0.1 % of the
+// double plan's length.
+const DumpedCase kHardFloatCases[] = {
     {"panda, N = 751, two spheres: float 19.5 % longer", 1, 751, 7,
      {1.1089487258951336, -0.92560112770569336, 0.43614711368028924, -0.35412074433921825, 2.0061323071132788, 0.53075252557930297, -2.6709077144189961},
      {-2.3895538309714515, 0.31185488777755732, 2.1174839065294035, -0.80116284910416402, -2.5856340619249769, 1.1319731279979921, -2.1670669647575624},
@@ -605,24 +619,17 @@ const HardFloatCase kHardFloatCases[] = {
 
 TEST(Parity, FloatPlansOfOnceHardScenariosMatchDouble) {
   const RobotD robots[3] = {melfa_rv1a<double, J>(), panda<double, J>(), ur5e<double, J>()};
-  for (const HardFloatCase& c : kHardFloatCases) {
+  for (const DumpedCase& c : kHardFloatCases) {
     const RobotD& robot = robots[c.robot];
     ASSERT_EQ(robot.joints(), c.joints) << c.what;
-    Vec start(c.joints), goal(c.joints);
-    for (int j = 0; j < c.joints; ++j) {
-      start[j] = c.start[j];
-      goal[j] = c.goal[j];
-    }
     PlannerSettings<double> settings;
     settings.samples = c.samples;
-    Obstacle<double> obstacles[2];
-    for (int k = 0; k < c.spheres; ++k)
-      obstacles[k] = Obstacle<double>::sphere(
-          Vec3<double>(c.sphere[k][0], c.sphere[k][1], c.sphere[k][2]), c.sphere[k][3]);
+    const Obstacle<double> obstacles[2] = {c.obstacle(0), c.obstacle(1)};
     auto planner = std::make_unique<PlannerD>();
     auto planner_float = std::make_unique<Planner<float>>();
-    const BothPlans plans = plan_double_and_float(robot, settings, obstacles, c.spheres, start,
-                                                  goal, *planner, *planner_float);
+    const BothPlans plans =
+        plan_double_and_float(robot, settings, obstacles, c.spheres, c.start_vector(),
+                              c.goal_vector(), *planner, *planner_float);
     ASSERT_TRUE(plans.ok) << c.what;
     ASSERT_TRUE(plans.ok_float) << c.what;
     EXPECT_TRUE(planner_float->feasible()) << c.what;
@@ -630,6 +637,37 @@ TEST(Parity, FloatPlansOfOnceHardScenariosMatchDouble) {
                          planner->statistics().optimised_length;
     std::printf("  %s: float / double length %.6f\n", c.what, ratio);
     EXPECT_NEAR(ratio, 1.0, 1e-3) << c.what;
+  }
+}
+
+// UR5e scenarios (parity_survey --seed 7 --samples 751) where the probe that ranked best after
+// the zero start ended next to that start's answer: its descent found the same minimum, and the
+// plan came out 5.1 % and 1.3 % longer than NLopt's from rho = 0, whose basin a probe with a
+// lower rank led to. The finalist now comes from outside the finished descents' basins.
+const DumpedCase kBasinCases[] = {
+    {"ur5e, N = 751, one sphere: 5.1 % longer when finalists were picked by score alone", 2, 751, 6,
+     {-4.483449905546312, 3.3657211827975502, -0.98168907280136075, 2.2642628261604099, -1.9911102733408272, -1.821003473639351},
+     {-3.3877015613074102, 1.1617207182262108, 1.9187707097366062, 0.75352818333665628, 0.96369144506615267, 0.5978796589487354},
+     1, {{-0.21295356771148991, 0.53317909315658107, -0.32355568544357821, 0.030699529438762446}, {0, 0, 0, 0}}},
+    {"ur5e, N = 751, one sphere: 1.3 % longer when finalists were picked by score alone", 2, 751, 6,
+     {5.8787333312226835, -5.5723478630211449, -0.48255773143573988, -2.9917876585333452, 2.5777343674770421, 5.9015928244515621},
+     {-3.9858121052455662, -1.0327065019752926, 0.2566911746551459, 6.1392475765171355, 0.75712449269423132, 3.1633484604834052},
+     1, {{-0.30160660074895679, 0.1135746097655861, -0.73507663987814753, 0.053100004307679596}, {0, 0, 0, 0}}},
+};
+
+TEST(Parity, FinalistsLeaveTheBasinsAlreadyFound) {
+  for (const DumpedCase& c : kBasinCases) {
+    PlannerSettings<double> settings;
+    settings.samples = c.samples;
+    auto planner = std::make_unique<PlannerD>();
+    ASSERT_EQ(planner->configure(ur5e<double, J>(), settings), Status::ok);
+    ASSERT_EQ(planner->obstacles().add(c.obstacle(0)), Status::ok);
+    ASSERT_EQ(planner->plan(c.start_vector(), c.goal_vector(), 15.0), Status::ok) << c.what;
+    const NloptPlanResult nlopt = reference::solve_plan_nlopt(*planner);
+    ASSERT_TRUE(nlopt.feasible) << c.what;
+    const double ratio = planner->statistics().optimised_length / nlopt.path_length;
+    std::printf("  %s: library / NLopt length %.5f\n", c.what, ratio);
+    EXPECT_LE(ratio, 1.005) << c.what;
   }
 }
 

@@ -161,8 +161,10 @@ class WindowOptimiser {
 
   // The unfinished start with the lowest probe score whose point is not within `basin` (max
   // norm) of a finished start's point (a finished start's point is where its descent ended);
-  // basin < 0: any unfinished start. -1 when there is none.
-  static int most_promising(const Vector* rho, const Scalar* score, const bool* finished,
+  // basin < 0: any unfinished start. -1 when there is none. Out of line: inlined, its loops'
+  // registers spill into run()'s frame, which lies under every evaluation's (Cortex-M4F plan()
+  // stack 2,052 bytes inlined, against the 2 KB target).
+  SIDESTEP_NOINLINE static int most_promising(const Vector* rho, const Scalar* score, const bool* finished,
                             int count, Scalar basin) {
     int pick = -1;
     for (int j = 0; j < count; ++j) {
