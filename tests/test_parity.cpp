@@ -671,6 +671,40 @@ TEST(Parity, FinalistsLeaveTheBasinsAlreadyFound) {
   }
 }
 
+// Panda scenarios (parity_survey --seed 7 --samples 401) whose first answer kept a at every
+// sample but not certified between them. Each certificate retry starts from that answer with a
+// small trust region, and there the raised clearance targets of two dips could not both be met:
+// the QP was infeasible, its step refused, the region shrunk until the descent stopped where it
+// stood, and the plan failed with both retries spent (no_feasible_solution, though NLopt finds
+// an answer). A refused step from an infeasible QP now widens the region instead.
+const DumpedCase kRetryCases[] = {
+    {"panda, N = 401, two spheres: retries stalled, certified 0.0999536 m", 1, 401, 7,
+     {0.73345839442074823, 0.52182558300708148, -1.4139158480490794, -1.8735184546758579, -2.7261771958385075, 1.2770617723922959, -0.42887725187390169},
+     {1.0791407174155432, 0.815748000434525, 1.0584585728652725, -0.81960273934146821, 0.95557691945268175, 1.021579279690807, 0.9650688769678748},
+     2, {{0.56235480158288598, 0.32703902481728342, 0.38282563573121364, 0.024471932235099428}, {0.63180621317470576, -0.093155263536653779, 0.57780445520667345, 0.058424220948846556}}},
+    {"panda, N = 401, one sphere: retries stalled, certified 0.0999840 m", 1, 401, 7,
+     {1.0299907828269577, -0.77119386442142379, -1.228308499800578, -2.4944029585813228, -0.67518602304734721, 1.9514503390978923, -1.3013114846443579},
+     {-1.2566618261643012, -0.41054166939474945, -1.4830587356725489, -2.9299078450278775, 2.1110218176155779, 2.5037309341418497, 2.2891068686154989},
+     1, {{-0.14791672540803513, -0.3109513076543628, 0.19555123680299055, 0.023631842286534924}, {0, 0, 0, 0}}},
+};
+
+TEST(Parity, CertificateRetriesLeaveAnInfeasibleSmallRegion) {
+  for (const DumpedCase& c : kRetryCases) {
+    PlannerSettings<double> settings;
+    settings.samples = c.samples;
+    auto planner = std::make_unique<PlannerD>();
+    ASSERT_EQ(planner->configure(panda<double, J>(), settings), Status::ok);
+    for (int k = 0; k < c.spheres; ++k) ASSERT_EQ(planner->obstacles().add(c.obstacle(k)), Status::ok);
+    const Status st = planner->plan(c.start_vector(), c.goal_vector(), 15.0);
+    std::printf("  %s: %s, %d certificate retries, certified %.7f m\n", c.what, to_string(st),
+                planner->statistics().certificate_retries,
+                planner->statistics().certified_clearance);
+    EXPECT_EQ(st, Status::ok) << c.what;
+    EXPECT_TRUE(planner->feasible()) << c.what;
+    EXPECT_GE(planner->statistics().certified_clearance, settings.clearance) << c.what;
+  }
+}
+
 TEST(Parity, RandomScenariosMatchNlopt) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "sanitizer build: the NLopt comparison runs in the normal build; "

@@ -83,10 +83,10 @@ inline constexpr double kPredesignedMinClearance = -0.07738842323982272;  // m
 inline constexpr double kOptimisedLength = 1.7173266495080741;  // m
 inline constexpr double kMinClearance = 0.10000221679395405;  // m
 inline constexpr int kWindowCount = 1;
-inline constexpr int kEvaluations = 192;
-inline constexpr int kIterations = 78;
+inline constexpr int kEvaluations = 137;
+inline constexpr int kIterations = 74;
 inline constexpr int kStarts = 11;
-inline constexpr int kVerifications = 4;
+inline constexpr int kVerifications = 3;
 inline constexpr int kWorstCaseEvaluations = 600;
 struct WindowRow {
   double start, duration;  // s

@@ -28,6 +28,7 @@ class WindowOptimiser {
   using Evaluation = typename Problem::Evaluation;
   using Qp = BoxQp<Scalar, MaxJoints, kMaxActiveConstraints>;
   static constexpr int kLineSearch = 6;  // evaluations per iteration at most
+  static constexpr int kWidenings = 2;   // trust-region widenings per descent (see descend())
 
   struct Result {
     bool feasible = false;
@@ -59,6 +60,8 @@ class WindowOptimiser {
     Scalar mu_correction[kMaxActiveConstraints] = {};
     // Second-order corrections on (off while probing, see run()).
     bool correct = true;
+    // The last step's QP could not meet every linearised constraint inside the trust region.
+    bool infeasible_qp = false;
   };
 
   // Budget shared by every window of one plan.
@@ -295,6 +298,7 @@ class WindowOptimiser {
     // that starts next to an answer asks for less, so the first step cannot leave its basin.
     Scalar radius = initial_radius > Scalar(0) ? initial_radius : s.rho_max / Scalar(4);
     int flat = 0;
+    int widened = 0;
     // A violation of the internal target below a tenth of its margin above a is still safe.
     const Scalar slack = Scalar(0.1) * (p.target() - s.clearance);
     const Scalar noise = Scalar(16) * std::numeric_limits<Scalar>::epsilon() * p.coarse_base_length();
@@ -321,6 +325,17 @@ class WindowOptimiser {
         return done(e, false);
       }
       if (searched == Search::refused) {
+        // A refused step from a QP whose linearised clearance could not be met inside the
+        // region says the region is too small, not that the model is untrusted: shrinking it
+        // only makes the next QP more infeasible, and the descent stalled where it stood
+        // (certificate retries, whose first region is small, then failed with their raised
+        // target unmet). Widen it instead, at most twice a descent, where it is narrower than
+        // the box (joint and rate limits can make the box itself the narrower one).
+        if (ws.infeasible_qp && widened < kWidenings && radius < box_reach(p, rho)) {
+          ++widened;
+          radius = std::min(Scalar(8) * radius, s.rho_max);
+          continue;
+        }
         radius = step * Scalar(0.25);
         if (radius <= s.step_tolerance) return done(e, true);
         continue;
@@ -355,12 +370,15 @@ class WindowOptimiser {
     ws.lo = (p.lower() - rho).cwiseMax(Vector::Constant(n, -radius));
     ws.hi = (p.upper() - rho).cwiseMin(Vector::Constant(n, radius));
     for (int i = 0; i < e.constraints; ++i) ws.b[i] = -e.value[i];
-    if (Qp::solve(ws.H, e.gradient, ws.lo, ws.hi, e.constraint_gradient, ws.b, e.constraints, ws.d,
-                  ws.mu, ws.qp) != Qp::Outcome::not_positive_definite)
-      return true;
-    ws.H = ws.H0;
-    return Qp::solve(ws.H, e.gradient, ws.lo, ws.hi, e.constraint_gradient, ws.b, e.constraints,
-                     ws.d, ws.mu, ws.qp) != Qp::Outcome::not_positive_definite;
+    typename Qp::Outcome outcome = Qp::solve(ws.H, e.gradient, ws.lo, ws.hi, e.constraint_gradient,
+                                            ws.b, e.constraints, ws.d, ws.mu, ws.qp);
+    if (outcome == Qp::Outcome::not_positive_definite) {
+      ws.H = ws.H0;
+      outcome = Qp::solve(ws.H, e.gradient, ws.lo, ws.hi, e.constraint_gradient, ws.b,
+                          e.constraints, ws.d, ws.mu, ws.qp);
+    }
+    ws.infeasible_qp = outcome == Qp::Outcome::infeasible;
+    return outcome != Qp::Outcome::not_positive_definite;
   }
 
   enum class Search : std::uint8_t { accepted, refused, out_of_budget };
@@ -418,6 +436,12 @@ class WindowOptimiser {
         ws.yk -= ws.mu[i] * (constraint_gradient_at(p, e, i, ws.trial, ws.candidate) -
                              e.constraint_gradient[i]);
     bfgs_update(ws.H, ws.sk, ws.yk);
+  }
+
+  // How far the box reaches from rho along its widest side: a trust region at least this wide
+  // does not narrow the step.
+  static Scalar box_reach(const Problem& p, const Vector& rho) {
+    return (p.upper() - rho).cwiseMax(rho - p.lower()).maxCoeff();
   }
 
   // A shortened step says the model is trusted only that far; a full step at the boundary says
