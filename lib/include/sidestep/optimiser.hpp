@@ -329,9 +329,13 @@ class WindowOptimiser {
         // region says the region is too small, not that the model is untrusted: shrinking it
         // only makes the next QP more infeasible, and the descent stalled where it stood
         // (certificate retries, whose first region is small, then failed with their raised
-        // target unmet). Widen it instead, at most twice a descent, where it is narrower than
-        // the box (joint and rate limits can make the box itself the narrower one).
-        if (ws.infeasible_qp && widened < kWidenings && radius < box_reach(p, rho)) {
+        // target unmet). Widen it instead, at most twice a descent, where it held the step
+        // back: the step reached it, and it is narrower than the box (joint and rate limits
+        // can make the box itself the narrower one). A QP infeasible with its step well inside
+        // the region is infeasible in any region (rate_limits_active: 70 -> 110 evaluations
+        // when those were widened too).
+        if (ws.infeasible_qp && widened < kWidenings && step >= Scalar(0.99) * radius &&
+            radius < box_reach(p, rho)) {
           ++widened;
           radius = std::min(Scalar(8) * radius, s.rho_max);
           continue;
