@@ -156,8 +156,9 @@ class WindowOptimiser {
 
   // How near (in rho, max norm, as a fraction of rho_max) a probe's end must be to a finished
   // descent's answer to count as in its basin. Measured on the parity survey (seeds 7 and 11,
-  // 600 scenarios per N, N = 401 to 3001), against picking by score alone: plans above x1.005
-  // of NLopt 34 -> 28 and 31 -> 24, above x1.01 26 -> 21 and 18 -> 17, 2-3 more evaluations.
+  // 600 scenarios per N, N = 401 to 3001) together with the probes' corrections off, against
+  // the code before both (finalists by score alone): plans above x1.005 of NLopt 34 -> 28 and
+  // 31 -> 24, above x1.01 26 -> 21 and 18 -> 17, median evaluations 129-135 -> 117-125.
   // Basins next to each other are closer than 0.1 rho_max only where the problem is nearly flat
   // between them; 0.05 changed almost nothing, 0.2 skipped probes that led to better minima.
   static constexpr double kBasin = 0.1;
@@ -167,8 +168,8 @@ class WindowOptimiser {
   // basin < 0: any unfinished start. -1 when there is none. Out of line: inlined, its loops'
   // registers spill into run()'s frame, which lies under every evaluation's (Cortex-M4F plan()
   // stack 2,052 bytes inlined, against the 2 KB target).
-  SIDESTEP_NOINLINE static int most_promising(const Vector* rho, const Scalar* score, const bool* finished,
-                            int count, Scalar basin) {
+  SIDESTEP_NOINLINE static int most_promising(const Vector* rho, const Scalar* score,
+                                              const bool* finished, int count, Scalar basin) {
     int pick = -1;
     for (int j = 0; j < count; ++j) {
       if (finished[j] || (pick >= 0 && !(score[j] < score[pick]))) continue;
@@ -332,7 +333,7 @@ class WindowOptimiser {
         // target unmet). Widen it instead, at most twice a descent, where it held the step
         // back: the step reached it, and it is narrower than the box (joint and rate limits
         // can make the box itself the narrower one). A QP infeasible with its step well inside
-        // the region is infeasible in any region (rate_limits_active: 70 -> 110 evaluations
+        // the region is infeasible in any region (rate_limits_active: 89 -> 110 evaluations
         // when those were widened too).
         if (ws.infeasible_qp && widened < kWidenings && step >= Scalar(0.99) * radius &&
             radius < box_reach(p, rho)) {
