@@ -158,7 +158,7 @@ class WindowOptimiser {
   // descent's answer to count as in its basin. Measured on the parity survey (seeds 7 and 11,
   // 600 scenarios per N, N = 401 to 3001) together with the probes' corrections off, against
   // the code before both (finalists by score alone): plans above x1.005 of NLopt 34 -> 28 and
-  // 31 -> 24, above x1.01 26 -> 21 and 18 -> 17, median evaluations 129-135 -> 117-125.
+  // 31 -> 24, above x1.01 26 -> 21 and 18 -> 17, median evaluations 129-135 -> 120-125.
   // Basins next to each other are closer than 0.1 rho_max only where the problem is nearly flat
   // between them; 0.05 changed almost nothing, 0.2 skipped probes that led to better minima.
   static constexpr double kBasin = 0.1;
