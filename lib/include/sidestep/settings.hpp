@@ -53,7 +53,8 @@ struct OptimiserBudget {
   int max_starts = 10;        // starting points per window (the problem has several minima)
   int probe_iterations = 4;   // iterations every start gets before the most promising go on
   int probe_samples = 24;     // coarse samples of the probes' grid (sparser than the descents')
-  int finalists = 1;          // probed starts run to convergence (besides the rho = 0 start)
+  int finalists = 1;          // probed starts run to convergence (besides the rho = 0 start),
+                              // each from a basin no finished descent found
   int max_iterations = 40;    // SQP iterations of one descent to convergence
   int max_evaluations = 600;  // cap on coarse evaluations, shared by the plan's windows
   int max_repairs = 2;        // re-optimisations after a full-grid check finds a violation
