@@ -594,6 +594,19 @@ struct DumpedCase {
   }
 };
 
+// Configures `planner` for the dumped scenario (its robot, N and spheres, default settings
+// otherwise) and plans it.
+Status plan_dumped(const DumpedCase& c, PlannerD& planner) {
+  const RobotD robots[3] = {melfa_rv1a<double, J>(), panda<double, J>(), ur5e<double, J>()};
+  PlannerSettings<double> settings;
+  settings.samples = c.samples;
+  EXPECT_EQ(robots[c.robot].joints(), c.joints) << c.what;
+  EXPECT_EQ(planner.configure(robots[c.robot], settings), Status::ok) << c.what;
+  for (int k = 0; k < c.spheres; ++k)
+    EXPECT_EQ(planner.obstacles().add(c.obstacle(k)), Status::ok) << c.what;
+  return planner.plan(c.start_vector(), c.goal_vector(), 15.0);
+}
+
 // Scenarios where float plans had gone wrong (found by bench/parity_survey with SURVEY_FLOAT=1):
 // a QP tolerance absolute in float let clearance rows tens of micrometres short pass as met, and
 // descents stalled beside the shell. Each float plan must now be ok and within 0.1 % of the
@@ -657,12 +670,8 @@ const DumpedCase kBasinCases[] = {
 
 TEST(Parity, FinalistsLeaveTheBasinsAlreadyFound) {
   for (const DumpedCase& c : kBasinCases) {
-    PlannerSettings<double> settings;
-    settings.samples = c.samples;
     auto planner = std::make_unique<PlannerD>();
-    ASSERT_EQ(planner->configure(ur5e<double, J>(), settings), Status::ok);
-    ASSERT_EQ(planner->obstacles().add(c.obstacle(0)), Status::ok);
-    ASSERT_EQ(planner->plan(c.start_vector(), c.goal_vector(), 15.0), Status::ok) << c.what;
+    ASSERT_EQ(plan_dumped(c, *planner), Status::ok) << c.what;
     const NloptPlanResult nlopt = reference::solve_plan_nlopt(*planner);
     ASSERT_TRUE(nlopt.feasible) << c.what;
     const double ratio = planner->statistics().optimised_length / nlopt.path_length;
@@ -690,18 +699,15 @@ const DumpedCase kRetryCases[] = {
 
 TEST(Parity, CertificateRetriesLeaveAnInfeasibleSmallRegion) {
   for (const DumpedCase& c : kRetryCases) {
-    PlannerSettings<double> settings;
-    settings.samples = c.samples;
     auto planner = std::make_unique<PlannerD>();
-    ASSERT_EQ(planner->configure(panda<double, J>(), settings), Status::ok);
-    for (int k = 0; k < c.spheres; ++k) ASSERT_EQ(planner->obstacles().add(c.obstacle(k)), Status::ok);
-    const Status st = planner->plan(c.start_vector(), c.goal_vector(), 15.0);
+    const Status st = plan_dumped(c, *planner);
     std::printf("  %s: %s, %d certificate retries, certified %.7f m\n", c.what, to_string(st),
                 planner->statistics().certificate_retries,
                 planner->statistics().certified_clearance);
     EXPECT_EQ(st, Status::ok) << c.what;
     EXPECT_TRUE(planner->feasible()) << c.what;
-    EXPECT_GE(planner->statistics().certified_clearance, settings.clearance) << c.what;
+    EXPECT_GE(planner->statistics().certified_clearance, PlannerSettings<double>().clearance)
+        << c.what;
   }
 }
 
