@@ -17,6 +17,7 @@
 //     d distance / d q_i = grad_a . (z_i x (A - p_i)) + grad_b . (z_i x (B - p_i)).
 #pragma once
 
+#include <cmath>
 #include <limits>
 
 #include "sidestep/kinematics.hpp"
@@ -180,6 +181,28 @@ Scalar body_distance_bound(const ObstacleSet<Scalar, MaxObstacles>& obstacles, i
   const Vec3<Scalar>& A = p.point[c.from];
   return segment_point(A, Vec3<Scalar>(p.point[c.to] - A), o.center).distance - o.bounding_radius() -
          c.radius;
+}
+
+// How far any point of any body can have moved from pose p0 to pose p1: the largest
+// displacement of the pose points the bodies are made of (the tool point alone without link
+// capsules). A capsule's axis points are convex combinations of its two ends, so none moves
+// further than the farther end, and the (signed) distance to a convex obstacle is 1-Lipschitz
+// in the point: every body's clearance at p1 is at least its clearance at p0 less this. The
+// scans use it to skip the distances where the arm is far from every obstacle.
+template <typename Scalar, int MaxJoints>
+Scalar body_displacement(const ArmBodies<Scalar, MaxJoints>& bodies,
+                         const ArmPose<Scalar, MaxJoints>& p0, const ArmPose<Scalar, MaxJoints>& p1) {
+  const int tip = p0.joints + 1;
+  Scalar d2 = (p1.point[tip] - p0.point[tip]).squaredNorm();
+  for (int i = 0; i < bodies.capsules(); ++i) {
+    const int from = bodies.capsule(i).from;
+    const Scalar e2 = (p1.point[from] - p0.point[from]).squaredNorm();
+    if (e2 > d2) d2 = e2;
+    const int to = bodies.capsule(i).to;
+    const Scalar f2 = (p1.point[to] - p0.point[to]).squaredNorm();
+    if (f2 > d2) d2 = f2;
+  }
+  return std::sqrt(d2);
 }
 
 // The least clearance over every body and obstacle at pose p, and which pair it is.

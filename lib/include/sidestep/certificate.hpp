@@ -327,13 +327,23 @@ class TrajectoryCertifier {
 
   Scalar target() const { return target_; }
 
+  // The speed bound of the first-order test on [t0, t1]: the pre-designed motion's and the
+  // bumps' of the windows the interval meets. A scan may put a lower bound in place of an end's
+  // clearance where it is at least target() + this times the interval's length (for both
+  // intervals the end belongs to): the test passes then with its drift term twice over, as it
+  // would with the exact figure (grid_scan.hpp).
+  Scalar speed(Scalar t0, Scalar t1) const {
+    Scalar v = predesigned_speed_;
+    for (int w = 0; w < traj_.window_count(); ++w)
+      if (t1 > traj_.window(w).start && t0 < traj_.window(w).end()) v += window_speed_[w];
+    return v;
+  }
+
   // [t0, t1] with the arm's poses p0, p1 at its ends and their clearances c0, c1 (over every
   // body; the tool point's alone without link collisions). observed: as certify_interval's.
   Scalar interval(Scalar t0, const ArmPose<Scalar, MaxJoints>& p0, Scalar c0, Scalar t1,
                   const ArmPose<Scalar, MaxJoints>& p1, Scalar c1, Scalar& observed) const {
-    Scalar speed = predesigned_speed_;
-    for (int w = 0; w < traj_.window_count(); ++w)
-      if (t1 > traj_.window(w).start && t0 < traj_.window(w).end()) speed += window_speed_[w];
+    const Scalar speed = this->speed(t0, t1);
     const Scalar ends = c0 < c1 ? c0 : c1;
     if (ends < observed) observed = ends;
     const Scalar first_order = ends - Scalar(0.5) * speed * (t1 - t0);

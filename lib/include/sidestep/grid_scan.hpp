@@ -20,13 +20,25 @@
 
 namespace sidestep {
 
+// Placement keeps its scan's figures in this many blocks of consecutive samples (windows.hpp),
+// and the planner's last check re-scans only the blocks a window changed. The scan below skips
+// distances from one sample to the next; it starts afresh at the last sample of every block,
+// the sample a re-scan of the next block starts from, so that a block scanned on its own sees
+// the figures a scan of the whole grid sees, to the bit.
+inline constexpr int kScanBlocks = 32;
+inline int scan_block_size(int samples) {
+  const int size = (samples + kScanBlocks - 1) / kScanBlocks;
+  return size < 1 ? 1 : size;
+}
+
 template <typename Scalar>
 struct GridPoint {
   int k = 0;                                // sample index
   Scalar t = Scalar(0);                     // t_k
   Vec3<Scalar> x = Vec3<Scalar>::Zero();    // tip point
-  Scalar clearance = Scalar(0);             // least over the bodies (ArmBodies) at t_k; with
-                                            // exact ellipsoids a lower bound where above 2 a
+  Scalar clearance = Scalar(0);             // least over the bodies (ArmBodies) at t_k: exact
+                                            // below twice the target, a lower bound of at least
+                                            // that above (arm_clearance, and the skip below)
   bool within_limits = true;                // q, q', q'' at t_k keep the joint's limits
   // The interval [t_{k-1}, t_k]; none at sample 0.
   bool has_interval = false;
@@ -34,7 +46,8 @@ struct GridPoint {
   Scalar previous_clearance = Scalar(0);    // at t_{k-1}
   Scalar certified = Scalar(0);             // <= the clearance at every instant of the interval
   Scalar observed = Scalar(0);              // >= its least clearance: the least the certificate
-                                            // evaluated (the ends, and halving points)
+                                            // evaluated (the ends, and halving points), where
+                                            // below twice the target
 };
 
 namespace detail {
@@ -53,6 +66,19 @@ SIDESTEP_NOINLINE JointVector<Scalar, MaxJoints> position_within_rate_limits(
 
 // Visits samples [k0, k1) of traj in order; the interval ending at k0 is included when k0 > 0
 // (sample k0 - 1 is evaluated again for it). visit(const GridPoint&) folds each one.
+//
+// The FK runs at every sample (the path length needs every tip), the distances need not. The
+// clearance at the previous sample less how far any body point moved since (body_displacement)
+// is a lower bound on the clearance here; where it is at least the least clearance evaluated
+// so far in the block and at least the certifier's skip floor, it stands in for the clearance
+// and the distances are not computed. So every figure that decides anything comes out as an
+// exact evaluation would give it: the least clearance of each block is evaluated, never
+// skipped (a skipped sample's bound is above it); a hazard or a check against a or the target
+// sees the same side (a bound above the floor is above both); and an interval with a skipped
+// end passes the certificate's first-order test as it would with the exact clearance (the
+// floor leaves room for its drift term), only its certified figure can be lower, and never
+// below the target. Where the arm passes far from the obstacles most distances are skipped:
+// with link capsules, one segment distance per capsule and obstacle and sample.
 template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles, typename Visit>
 void scan_grid(const Robot<Scalar, MaxJoints>& robot,
                const ObstacleSet<Scalar, MaxObstacles>& obstacles,
@@ -63,6 +89,10 @@ void scan_grid(const Robot<Scalar, MaxJoints>& robot,
   GridPoint<Scalar> p;
   // Exact ellipsoids: exact below twice the clearance, a lower bound above (arm_clearance).
   const Scalar exact_below = Scalar(2) * certifier.target();
+  // The skip starts afresh at every block's last sample (see kScanBlocks).
+  const int block = scan_block_size(grid.samples);
+  const Scalar dt = grid.step();
+  Scalar block_least = std::numeric_limits<Scalar>::infinity();  // evaluated, in this block
   // The poses of the interval's two ends (the certificate needs both).
   ArmPose<Scalar, MaxJoints> poses[2];
   int now = 0;
@@ -83,7 +113,21 @@ void scan_grid(const Robot<Scalar, MaxJoints>& robot,
     const int next = 1 - now;
     body_pose(robot, bodies, q, poses[next]);
     const Vec3<Scalar>& x = poses[next].tip();
-    const Scalar c = arm_clearance(obstacles, bodies, poses[next], exact_below).distance;
+    if (k % block == 0) block_least = std::numeric_limits<Scalar>::infinity();
+    Scalar c = -std::numeric_limits<Scalar>::infinity();
+    Scalar skip_above = block_least;
+    // A block's last sample is where a re-scan of the next block starts: always evaluated. Both
+    // intervals of any other sample lie in its block, so the floor depends on nothing outside it.
+    if (k > 0 && (k + 1) % block != 0 && p.clearance >= skip_above) {
+      const Scalar v0 = certifier.speed(p.t, t), v1 = certifier.speed(t, grid.time(k + 1));
+      const Scalar floor = certifier.target() + (v0 > v1 ? v0 : v1) * dt;
+      if (floor > skip_above) skip_above = floor;
+      if (p.clearance >= skip_above) c = p.clearance - body_displacement(bodies, poses[now], poses[next]);
+    }
+    if (!(c >= skip_above)) {
+      c = arm_clearance(obstacles, bodies, poses[next], exact_below).distance;
+      if (c < block_least) block_least = c;
+    }
     p.has_interval = k > 0;
     if (p.has_interval) {
       p.segment = (x - p.x).norm();

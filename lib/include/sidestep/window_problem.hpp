@@ -378,19 +378,35 @@ class WindowProblem {
 
   // Full-grid check of window w at rho: clearance >= a at every sample (joint limits hold by the
   // box). Also returns the full-grid path length over the window's segments.
+  // As the scans (grid_scan.hpp), it skips the distances where the clearance at the previous
+  // sample less how far the bodies moved since is at least a and at least the least clearance
+  // evaluated so far: the least clearance and the verdict are those of an exact check.
   WindowCheck<Scalar> verify(const Vector& rho) const {
     WindowCheck<Scalar> out;
     out.min_clearance = std::numeric_limits<Scalar>::infinity();
+    const Scalar exact_below = Scalar(2) * clearance_;
+    Scalar previous = -std::numeric_limits<Scalar>::infinity();  // the clearance at pose_
     out.length = polyline(rho, last_ - first_ + 1, [this](int i) { return first_ + i; },
-                          [this, &out](int k, const ArmPose<Scalar, MaxJoints>& pose) {
-                            const ArmClearance<Scalar> c =
-                                arm_clearance(*obstacles_, *bodies_, pose, Scalar(2) * clearance_);
-                            if (c.distance < out.min_clearance) {
-                              out.min_clearance = c.distance;
-                              out.worst_sample = k;
-                              out.worst_obstacle = c.obstacle;
-                              out.worst_body = c.body;
+                          [&](int k, const ArmPose<Scalar, MaxJoints>& pose) {
+                            // pose_ (scratch) holds the previous sample's pose.
+                            const Scalar skip_above =
+                                out.min_clearance > clearance_ ? out.min_clearance : clearance_;
+                            Scalar c = -std::numeric_limits<Scalar>::infinity();
+                            if (k > first_ && previous >= skip_above)
+                              c = previous - body_displacement(*bodies_, pose_, pose);
+                            if (!(c >= skip_above)) {
+                              const ArmClearance<Scalar> ac =
+                                  arm_clearance(*obstacles_, *bodies_, pose, exact_below);
+                              c = ac.distance;
+                              if (c < out.min_clearance) {
+                                out.min_clearance = c;
+                                out.worst_sample = k;
+                                out.worst_obstacle = ac.obstacle;
+                                out.worst_body = ac.body;
+                              }
                             }
+                            previous = c;
+                            pose_ = pose;
                           });
     out.feasible = !(out.min_clearance < clearance_) && within_box(rho);
     return out;

@@ -22,10 +22,10 @@ struct HazardInterval {
   int closest = 0; // sample index of t_c
 };
 
-// The scan's figures in a fixed number of blocks of consecutive samples (block b: samples
-// [b size, (b + 1) size); a segment or interval belongs to the block of its later sample), so
-// that the planner's last check re-scans only the blocks a new window changes.
-inline constexpr int kScanBlocks = 32;
+// The scan's figures in kScanBlocks blocks of consecutive samples (block b: samples
+// [b size, (b + 1) size), size = scan_block_size(N); a segment or interval belongs to the block
+// of its later sample), so that the planner's last check re-scans only the blocks a new window
+// changes.
 
 template <typename Scalar>
 struct ScanBlocks {
@@ -158,8 +158,7 @@ SIDESTEP_NOINLINE void place_windows(const Robot<Scalar, MaxJoints>& robot,
   bool in_hazard = false;
   Scalar hazard_min = Scalar(0);
   ScanBlocks<Scalar>& blocks = out.blocks;
-  blocks.size = (grid.samples + kScanBlocks - 1) / kScanBlocks;
-  if (blocks.size < 1) blocks.size = 1;
+  blocks.size = scan_block_size(grid.samples);
   blocks.count = (grid.samples + blocks.size - 1) / blocks.size;
   for (int b = 0; b < blocks.count; ++b) {
     blocks.length[b] = Scalar(0);
