@@ -88,6 +88,7 @@ TEST(EllipsoidDistance, MatchesASlowIndependentMethod) {
                           {{0.25, 0.0501, 0.05}, "nearly degenerate pair"},
                           {{0.3, 0.2, 0.002}, "flat"}};
   Rng rng(2718);
+  Rng nearby(2719);  // its own stream: the points of rng stay those the slow method was checked on
   double worst = 0;
   int cases = 0;
   for (const Shape& sh : shapes) {
@@ -131,6 +132,15 @@ TEST(EllipsoidDistance, MatchesASlowIndependentMethod) {
       EXPECT_NEAR(p.cwiseQuotient(sh.semi).squaredNorm(), 1.0, 1e-9) << sh.name << " " << k;
       EXPECT_NEAR((x - e.closest).norm(), std::abs(e.distance), 1e-12) << sh.name << " " << k;
       EXPECT_NEAR(e.gradient.norm(), 1.0, 1e-12);
+      // Started from another point's root (the searches along a capsule carry it from point to
+      // point), near and far: the same distance, and as accurate.
+      for (const double spread : {1e-6, 1e-2, 1.0}) {
+        double root = 0.0;
+        (void)ellipsoid_distance(c, sh.semi, R, Vec3<double>(x + nearby.vec3(-1, 1) * spread), &root);
+        const EllipsoidDistance<double> g = ellipsoid_distance(c, sh.semi, R, x, &root);
+        EXPECT_NEAR(g.distance, e.distance, 1e-12) << sh.name << " case " << k << " spread " << spread;
+        EXPECT_LE(std::abs(std::abs(g.distance) - slow), 1e-9) << sh.name << " case " << k;
+      }
       // Never nearer than the bounding sphere says (the ellipsoid lies inside it).
       EXPECT_GE(e.distance, y.norm() - sh.semi.maxCoeff() - 1e-12) << sh.name << " " << k;
     }

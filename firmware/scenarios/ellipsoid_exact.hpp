@@ -80,8 +80,8 @@ namespace host {
 inline constexpr sidestep::Status kStatus = sidestep::Status::ok;
 inline constexpr double kPredesignedLength = 0.7099153989557205;  // m
 inline constexpr double kPredesignedMinClearance = 0.05464023513770671;  // m
-inline constexpr double kOptimisedLength = 0.7203784650637175;  // m
-inline constexpr double kMinClearance = 0.10000010249594234;  // m
+inline constexpr double kOptimisedLength = 0.7203784650637182;  // m
+inline constexpr double kMinClearance = 0.10000010249594238;  // m
 inline constexpr int kWindowCount = 1;
 inline constexpr int kEvaluations = 241;
 inline constexpr int kIterations = 110;
@@ -93,16 +93,16 @@ struct WindowRow {
   double rho[kJoints];
 };
 inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
-    {5.87, 4.0, {-0.07456794578490733, 0.004003755382582995, -0.2023388263030777, -2.0, 0.9016231564973127, 0.0}},
+    {5.87, 4.0, {-0.07456794578490246, 0.004003755382586842, -0.20233882630306957, -2.0, 0.9016231564972874, 0.0}},
 };
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 0.7099164724349976;  // m
 inline constexpr double kPredesignedMinClearanceFloat = 0.05464022979140282;  // m
-inline constexpr double kOptimisedLengthFloat = 0.7203842997550964;  // m
+inline constexpr double kOptimisedLengthFloat = 0.7203847169876099;  // m
 inline constexpr double kMinClearanceFloat = 0.10000764578580856;  // m
 inline constexpr int kWindowCountFloat = 1;
-inline constexpr int kEvaluationsFloat = 207;
-inline constexpr int kIterationsFloat = 95;
+inline constexpr int kEvaluationsFloat = 214;
+inline constexpr int kIterationsFloat = 91;
 inline constexpr int kStartsFloat = 10;
 inline constexpr int kVerificationsFloat = 5;
 }  // namespace host

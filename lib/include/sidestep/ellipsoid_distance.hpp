@@ -37,14 +37,21 @@ namespace detail {
 // itself is hopeless (from the right, one step lands left of the root). Left of the root a
 // step that does not move right is rounding at the root and ends the iteration; a step out of
 // the bracket is replaced by bisection; at most 64 iterations.
+//
+// guess (> 0, inside the bracket): where to start instead of the bracket's left end, e.g. the
+// root of a nearby point (the searches along a capsule's axis evaluate a run of them). Right of
+// the root the first step lands left of it (h is concave, its tangent lies above it), and from
+// there the iteration goes on as from the left end, so the root is the same to rounding; a
+// guess next to it saves most of the iterations.
 template <typename Scalar>
-Scalar ellipsoid_root(const Scalar* e, const Scalar* z, int k) {
+Scalar ellipsoid_root(const Scalar* e, const Scalar* z, int k, Scalar guess = Scalar(0)) {
   const Scalar emin2 = e[k - 1] * e[k - 1];
   Scalar norm = Scalar(0);
   for (int i = 0; i < k; ++i) norm += (e[i] * z[i]) * (e[i] * z[i]);
   Scalar lo = e[k - 1] * z[k - 1];  // F >= 0 here: the last term alone is 1
   Scalar hi = std::sqrt(norm);      // F <= 0 here: every denominator >= |(e_i z_i)|
-  Scalar u = lo;
+  Scalar u = guess > lo && guess < hi ? guess : lo;
+  Scalar last_step = Scalar(0);  // the last Newton step (0: none yet)
   for (int it = 0; it < 64; ++it) {
     Scalar phi = Scalar(0), dphi = Scalar(0);  // F + 1 and its derivative
     for (int i = 0; i < k; ++i) {
@@ -66,19 +73,32 @@ Scalar ellipsoid_root(const Scalar* e, const Scalar* z, int k) {
     Scalar next = dh > Scalar(0) ? u - h / dh : Scalar(0.5) * (lo + hi);
     // Left of the root Newton only moves right: a step back (or none) is rounding at the root.
     if (phi > Scalar(1) && !(next > u)) return u;
-    if (!(next > lo && next < hi)) next = Scalar(0.5) * (lo + hi);  // rounding far away: bisect
+    const bool newton = next > lo && next < hi;
+    if (!newton) next = Scalar(0.5) * (lo + hi);  // rounding far away: bisect
     if (next == u) return u;
+    // Where Newton has turned quadratic, e_{n+1} ~ C e_n^2 with C ~ step_n / step_{n-1}^2 read
+    // off the last two steps: when the error that predicts after this step is below the
+    // rounding of u, the iteration that would only confirm it is saved. (A small step alone
+    // says nothing: where h bends sharply, next to the pole, Newton creeps.)
+    const Scalar step = std::abs(next - u);
+    if (newton && last_step > Scalar(0)) {
+      const Scalar q = step / last_step;
+      if (step * q * q <= std::numeric_limits<Scalar>::epsilon() * next) return next;
+    }
+    last_step = newton ? step : Scalar(0);
     u = next;
   }
   return u;
 }
 
 // Closest point x (first octant) of the ellipsoid with semi-axes e (descending, > 0) to z
-// (first octant), in k <= 3 dimensions.
+// (first octant), in k <= 3 dimensions. root (optional, k = 3 only): in, a guess for
+// ellipsoid_root (0: none); out, its root when it was solved for (else left as it was).
 template <typename Scalar>
-void ellipsoid_closest(const Scalar* e, const Scalar* z, int k, Scalar* x) {
+void ellipsoid_closest(const Scalar* e, const Scalar* z, int k, Scalar* x, Scalar* root = nullptr) {
   if (z[k - 1] > Scalar(0)) {
-    const Scalar u = ellipsoid_root(e, z, k);
+    const Scalar u = ellipsoid_root(e, z, k, root ? *root : Scalar(0));
+    if (root) *root = u;
     const Scalar emin2 = e[k - 1] * e[k - 1];
     for (int i = 0; i < k; ++i) x[i] = e[i] * e[i] * z[i] / (u + (e[i] * e[i] - emin2));
     return;
@@ -119,10 +139,13 @@ struct EllipsoidDistance {
 };
 
 // Signed distance from x to the ellipsoid with centre c, semi-axes `semi` (all > 0) and axes
-// the columns of `rotation`, in the base frame.
+// the columns of `rotation`, in the base frame. root (optional): the secular equation's root
+// carried from one call to the next along a run of nearby points (ellipsoid_closest); start it
+// at 0.
 template <typename Scalar>
 EllipsoidDistance<Scalar> ellipsoid_distance(const Vec3<Scalar>& c, const Vec3<Scalar>& semi,
-                                             const Mat3<Scalar>& rotation, const Vec3<Scalar>& x) {
+                                             const Mat3<Scalar>& rotation, const Vec3<Scalar>& x,
+                                             Scalar* root = nullptr) {
   const Vec3<Scalar> y = rotation.transpose() * (x - c);
   // Fold into the first octant and sort the axes by length, descending.
   int order[3] = {0, 1, 2};
@@ -138,7 +161,7 @@ EllipsoidDistance<Scalar> ellipsoid_distance(const Vec3<Scalar>& c, const Vec3<S
     e[i] = semi[order[i]];
     z[i] = std::abs(y[order[i]]);
   }
-  detail::ellipsoid_closest(e, z, 3, p);
+  detail::ellipsoid_closest(e, z, 3, p, root);
   Vec3<Scalar> closest, normal;
   Scalar level = Scalar(0);
   for (int i = 0; i < 3; ++i) {

@@ -69,7 +69,11 @@ SegmentDistance<Scalar> segment_distance(const ObstacleSet<Scalar, MaxObstacles>
     out.grad_b = sp.s * n;
     return out;
   }
-  const auto at = [&](Scalar s) { return ellipsoid_distance(o.center, o.semi_axes, o.rotation, Vec3<Scalar>(a + s * ab)); };
+  // Each point's root starts from the last one's: the search's points are near each other.
+  Scalar root = Scalar(0);
+  const auto at = [&](Scalar s) {
+    return ellipsoid_distance(o.center, o.semi_axes, o.rotation, Vec3<Scalar>(a + s * ab), &root);
+  };
   // The derivative at the ends decides whether the minimum is at one of them.
   EllipsoidDistance<Scalar> e = at(Scalar(0));
   Scalar s = Scalar(0);
