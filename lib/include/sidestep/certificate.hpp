@@ -343,10 +343,10 @@ class TrajectoryCertifier {
   // body; the tool point's alone without link collisions). observed: as certify_interval's.
   Scalar interval(Scalar t0, const ArmPose<Scalar, MaxJoints>& p0, Scalar c0, Scalar t1,
                   const ArmPose<Scalar, MaxJoints>& p1, Scalar c1, Scalar& observed) const {
-    const Scalar speed = this->speed(t0, t1);
+    const Scalar v = speed(t0, t1);
     const Scalar ends = c0 < c1 ? c0 : c1;
     if (ends < observed) observed = ends;
-    const Scalar first_order = ends - Scalar(0.5) * speed * (t1 - t0);
+    const Scalar first_order = ends - Scalar(0.5) * v * (t1 - t0);
     // An end below the target fails the interval whatever the bound: the first-order one is a
     // true lower bound too, and costs nothing more.
     if (first_order >= target_ || !(ends >= target_)) return first_order;

@@ -406,7 +406,10 @@ class WindowProblem {
                               }
                             }
                             previous = c;
-                            pose_ = pose;
+                            // What body_displacement reads: the tip, and with capsules every point.
+                            pose_.joints = pose.joints;
+                            const int from = bodies_->links() ? 0 : pose.joints + 1;
+                            for (int i = from; i <= pose.joints + 1; ++i) pose_.point[i] = pose.point[i];
                           });
     out.feasible = !(out.min_clearance < clearance_) && within_box(rho);
     return out;
