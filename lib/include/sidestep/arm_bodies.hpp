@@ -205,6 +205,15 @@ Scalar body_displacement(const ArmBodies<Scalar, MaxJoints>& bodies,
   return std::sqrt(d2);
 }
 
+// Whether skipping distances by body_displacement can pay: a body distance costs about what the bound does (one
+// square root) for the tool point alone and one sphere, but several times that with capsules,
+// several obstacles or exact ellipsoids.
+template <typename Scalar, int MaxJoints, int MaxObstacles>
+bool skip_pays(const ObstacleSet<Scalar, MaxObstacles>& obstacles, const ArmBodies<Scalar, MaxJoints>& bodies) {
+  if (bodies.links() || obstacles.size() > 1) return true;
+  return obstacles.size() == 1 && obstacles.exact_ellipsoid(0);
+}
+
 // The least clearance over every body and obstacle at pose p, and which pair it is.
 template <typename Scalar>
 struct ArmClearance {

@@ -92,7 +92,9 @@ void scan_grid(const Robot<Scalar, MaxJoints>& robot,
   // The skip starts afresh at every block's last sample (see kScanBlocks).
   const int block = scan_block_size(grid.samples);
   const Scalar dt = grid.step();
+  const bool skipping = skip_pays(obstacles, bodies);
   Scalar block_least = std::numeric_limits<Scalar>::infinity();  // evaluated, in this block
+  Scalar speed_next = Scalar(-1);  // the certifier's speed over [t_k, t_k+1] (< 0: not known)
   // The poses of the interval's two ends (the certificate needs both).
   ArmPose<Scalar, MaxJoints> poses[2];
   int now = 0;
@@ -118,11 +120,14 @@ void scan_grid(const Robot<Scalar, MaxJoints>& robot,
     Scalar skip_above = block_least;
     // A block's last sample is where a re-scan of the next block starts: always evaluated. Both
     // intervals of any other sample lie in its block, so the floor depends on nothing outside it.
-    if (k > 0 && (k + 1) % block != 0 && p.clearance >= skip_above) {
-      const Scalar v0 = certifier.speed(p.t, t), v1 = certifier.speed(t, grid.time(k + 1));
-      const Scalar floor = certifier.target() + (v0 > v1 ? v0 : v1) * dt;
+    if (skipping && k > 0 && (k + 1) % block != 0 && p.clearance >= skip_above) {
+      const Scalar v0 = speed_next >= Scalar(0) ? speed_next : certifier.speed(p.t, t);
+      speed_next = certifier.speed(t, grid.time(k + 1));
+      const Scalar floor = certifier.target() + (v0 > speed_next ? v0 : speed_next) * dt;
       if (floor > skip_above) skip_above = floor;
       if (p.clearance >= skip_above) c = p.clearance - body_displacement(bodies, poses[now], poses[next]);
+    } else {
+      speed_next = Scalar(-1);
     }
     if (!(c >= skip_above)) {
       c = arm_clearance(obstacles, bodies, poses[next], exact_below).distance;

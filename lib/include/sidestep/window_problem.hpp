@@ -386,13 +386,14 @@ class WindowProblem {
     out.min_clearance = std::numeric_limits<Scalar>::infinity();
     const Scalar exact_below = Scalar(2) * clearance_;
     Scalar previous = -std::numeric_limits<Scalar>::infinity();  // the clearance at pose_
+    const bool skipping = skip_pays(*obstacles_, *bodies_);
     out.length = polyline(rho, last_ - first_ + 1, [this](int i) { return first_ + i; },
                           [&](int k, const ArmPose<Scalar, MaxJoints>& pose) {
                             // pose_ (scratch) holds the previous sample's pose.
                             const Scalar skip_above =
                                 out.min_clearance > clearance_ ? out.min_clearance : clearance_;
                             Scalar c = -std::numeric_limits<Scalar>::infinity();
-                            if (k > first_ && previous >= skip_above)
+                            if (skipping && k > first_ && previous >= skip_above)
                               c = previous - body_displacement(*bodies_, pose_, pose);
                             if (!(c >= skip_above)) {
                               const ArmClearance<Scalar> ac =
@@ -605,7 +606,7 @@ class WindowProblem {
   // sees each sample's pose (the tip alone is filled without link collisions). (evaluate()
   // walks the coarse samples itself: it needs the Jacobians too.)
   template <typename Index, typename Visit>
-  Scalar polyline(const Vector& rho, int count, Index index, Visit visit) const {
+  Scalar polyline(const Vector& rho, int count, Index index, Visit&& visit) const {
     Scalar length = Scalar(0);
     Vec3<Scalar> prev = before_;
     ArmPose<Scalar, MaxJoints> pose;
