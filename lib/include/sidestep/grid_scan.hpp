@@ -115,23 +115,29 @@ void scan_grid(const Robot<Scalar, MaxJoints>& robot,
     const int next = 1 - now;
     body_pose(robot, bodies, q, poses[next]);
     const Vec3<Scalar>& x = poses[next].tip();
-    if (k % block == 0) block_least = std::numeric_limits<Scalar>::infinity();
-    Scalar c = -std::numeric_limits<Scalar>::infinity();
-    Scalar skip_above = block_least;
-    // A block's last sample is where a re-scan of the next block starts: always evaluated. Both
-    // intervals of any other sample lie in its block, so the floor depends on nothing outside it.
-    if (skipping && k > 0 && (k + 1) % block != 0 && p.clearance >= skip_above) {
-      const Scalar v0 = speed_next >= Scalar(0) ? speed_next : certifier.speed(p.t, t);
-      speed_next = certifier.speed(t, grid.time(k + 1));
-      const Scalar floor = certifier.target() + (v0 > speed_next ? v0 : speed_next) * dt;
-      if (floor > skip_above) skip_above = floor;
-      if (p.clearance >= skip_above) c = p.clearance - body_displacement(bodies, poses[now], poses[next]);
-    } else {
-      speed_next = Scalar(-1);
-    }
-    if (!(c >= skip_above)) {
+    Scalar c;
+    if (!skipping) {
       c = arm_clearance(obstacles, bodies, poses[next], exact_below).distance;
-      if (c < block_least) block_least = c;
+    } else {
+      if (k % block == 0) block_least = std::numeric_limits<Scalar>::infinity();
+      c = -std::numeric_limits<Scalar>::infinity();
+      Scalar skip_above = block_least;
+      // A block's last sample is where a re-scan of the next block starts: always evaluated.
+      // Both intervals of any other sample lie in its block, so the floor depends on nothing
+      // outside it.
+      if (k > 0 && (k + 1) % block != 0 && p.clearance >= skip_above) {
+        const Scalar v0 = speed_next >= Scalar(0) ? speed_next : certifier.speed(p.t, t);
+        speed_next = certifier.speed(t, grid.time(k + 1));
+        const Scalar floor = certifier.target() + (v0 > speed_next ? v0 : speed_next) * dt;
+        if (floor > skip_above) skip_above = floor;
+        if (p.clearance >= skip_above) c = p.clearance - body_displacement(bodies, poses[now], poses[next]);
+      } else {
+        speed_next = Scalar(-1);
+      }
+      if (!(c >= skip_above)) {
+        c = arm_clearance(obstacles, bodies, poses[next], exact_below).distance;
+        if (c < block_least) block_least = c;
+      }
     }
     p.has_interval = k > 0;
     if (p.has_interval) {

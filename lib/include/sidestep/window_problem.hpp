@@ -406,6 +406,7 @@ class WindowProblem {
                                 out.worst_body = ac.body;
                               }
                             }
+                            if (!skipping) return;
                             previous = c;
                             // What body_displacement reads: the tip, and with capsules every point.
                             pose_.joints = pose.joints;
