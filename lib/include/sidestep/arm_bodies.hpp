@@ -205,12 +205,14 @@ Scalar body_displacement(const ArmBodies<Scalar, MaxJoints>& bodies,
   return std::sqrt(d2);
 }
 
-// Whether skipping distances by body_displacement can pay: a body distance costs about what the bound does (one
-// square root) for the tool point alone and one sphere, but several times that with capsules,
-// several obstacles or exact ellipsoids.
+// Whether skipping distances by body_displacement can pay: with one sphere the bound costs
+// about what the distances do (a square root for the tool point; with capsules the arm rides
+// near the one obstacle, the bound falls by the fastest point's motion every sample, and runs
+// of skipped samples are short: link_only cost 1 % more on the Cortex-M7 with it). With several
+// obstacles some are far from the arm most of the time, and exact ellipsoids are dear.
 template <typename Scalar, int MaxJoints, int MaxObstacles>
-bool skip_pays(const ObstacleSet<Scalar, MaxObstacles>& obstacles, const ArmBodies<Scalar, MaxJoints>& bodies) {
-  if (bodies.links() || obstacles.size() > 1) return true;
+bool skip_pays(const ObstacleSet<Scalar, MaxObstacles>& obstacles, const ArmBodies<Scalar, MaxJoints>&) {
+  if (obstacles.size() > 1) return true;
   return obstacles.size() == 1 && obstacles.exact_ellipsoid(0);
 }
 
