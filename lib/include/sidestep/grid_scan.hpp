@@ -37,8 +37,9 @@ struct GridPoint {
   Scalar t = Scalar(0);                     // t_k
   Vec3<Scalar> x = Vec3<Scalar>::Zero();    // tip point
   Scalar clearance = Scalar(0);             // least over the bodies (ArmBodies) at t_k: exact
-                                            // below twice the target, a lower bound of at least
-                                            // that above (arm_clearance, and the skip below)
+                                            // where it decides anything (see scan_grid), else
+                                            // a lower bound (with exact ellipsoids above twice
+                                            // the target, arm_clearance; a skipped distance)
   bool within_limits = true;                // q, q', q'' at t_k keep the joint's limits
   // The interval [t_{k-1}, t_k]; none at sample 0.
   bool has_interval = false;
@@ -47,7 +48,7 @@ struct GridPoint {
   Scalar certified = Scalar(0);             // <= the clearance at every instant of the interval
   Scalar observed = Scalar(0);              // >= its least clearance: the least the certificate
                                             // evaluated (the ends, and halving points), where
-                                            // below twice the target
+                                            // the ends are exact (below the skip floor)
 };
 
 namespace detail {
@@ -77,8 +78,8 @@ SIDESTEP_NOINLINE JointVector<Scalar, MaxJoints> position_within_rate_limits(
 // sees the same side (a bound above the floor is above both); and an interval with a skipped
 // end passes the certificate's first-order test as it would with the exact clearance (the
 // floor leaves room for its drift term), only its certified figure can be lower, and never
-// below the target. Where the arm passes far from the obstacles most distances are skipped:
-// with link capsules, one segment distance per capsule and obstacle and sample.
+// below the target. It is on only where it can pay (skip_pays: several obstacles, or an exact
+// ellipsoid); then the distances to obstacles far from the arm are mostly skipped.
 template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles, typename Visit>
 void scan_grid(const Robot<Scalar, MaxJoints>& robot,
                const ObstacleSet<Scalar, MaxObstacles>& obstacles,
