@@ -22,14 +22,6 @@ using Pose = ArmPose<double, J>;
 using Set = ObstacleSet<double, O>;
 using PlannerD = Planner<double>;
 
-RobotD preset(int i) {
-  switch (i % 3) {
-    case 0: return melfa_rv1a<double, J>();
-    case 1: return panda<double, J>();
-    default: return ur5e<double, J>();
-  }
-}
-
 Set random_obstacle(Rng& rng, const Vec3<double>& near, bool ellipsoid) {
   Set set;
   const Vec3<double> c = near + rng.vec3(-1, 1).normalized() * rng.uniform(0.0, 0.15);

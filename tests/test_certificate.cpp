@@ -16,14 +16,6 @@
 namespace sidestep::test {
 namespace {
 
-RobotD preset(int i) {
-  switch (i % 3) {
-    case 0: return melfa_rv1a<double, J>();
-    case 1: return panda<double, J>();
-    default: return ur5e<double, J>();
-  }
-}
-
 // A random motion of a preset with one to three random windows and amplitudes.
 TrajD random_trajectory(Rng& rng, const RobotD& robot) {
   const int n = robot.joints();

@@ -22,14 +22,6 @@ using Pose = ArmPose<double, J>;
 using Set = ObstacleSet<double, O>;
 using Certifier = TrajectoryCertifier<double, J, W, O>;
 
-RobotD preset(int i) {
-  switch (i % 3) {
-    case 0: return melfa_rv1a<double, J>();
-    case 1: return panda<double, J>();
-    default: return ur5e<double, J>();
-  }
-}
-
 // The clearance bound the scan relies on: no body's clearance drops by more than the largest
 // displacement of the pose points the bodies are made of.
 TEST(GridScan, BodyDisplacementBoundsTheChangeOfClearance) {

@@ -39,6 +39,15 @@ class Rng {
   std::mt19937 gen_;
 };
 
+// The presets in turn: melfa_rv1a, panda, ur5e.
+inline RobotD preset(int i) {
+  switch (i % 3) {
+    case 0: return melfa_rv1a<double, J>();
+    case 1: return panda<double, J>();
+    default: return ur5e<double, J>();
+  }
+}
+
 // A random revolute arm: twists drawn from the values real arms use (0, +-pi/2, pi) and from
 // arbitrary angles, so both the exact-zero snapping and the general path are exercised.
 inline RobotD random_robot(Rng& rng, DhConvention convention, int joints) {
