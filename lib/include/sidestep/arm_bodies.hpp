@@ -205,6 +205,21 @@ Scalar body_displacement(const ArmBodies<Scalar, MaxJoints>& bodies,
   return std::sqrt(d2);
 }
 
+// The clearance at pose p1 bounded from below by the one at the previous pose p0 (`previous`,
+// evaluated or itself such a bound): previous less body_displacement, when that still clears
+// skip_above and may stand in for the distances; -infinity when they must be computed.
+template <typename Scalar, int MaxJoints>
+Scalar clearance_from_previous(const ArmBodies<Scalar, MaxJoints>& bodies,
+                               const ArmPose<Scalar, MaxJoints>& p0,
+                               const ArmPose<Scalar, MaxJoints>& p1, Scalar previous,
+                               Scalar skip_above) {
+  if (previous >= skip_above) {
+    const Scalar c = previous - body_displacement(bodies, p0, p1);
+    if (c >= skip_above) return c;
+  }
+  return -std::numeric_limits<Scalar>::infinity();
+}
+
 // Whether skipping distances by body_displacement can pay: with one sphere the bound costs
 // about what the distances do (a square root for the tool point; with capsules the arm rides
 // near the one obstacle, the bound falls by the fastest point's motion every sample, and runs

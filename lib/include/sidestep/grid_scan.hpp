@@ -131,7 +131,7 @@ void scan_grid(const Robot<Scalar, MaxJoints>& robot,
         speed_next = certifier.speed(t, grid.time(k + 1));
         const Scalar floor = certifier.target() + (v0 > speed_next ? v0 : speed_next) * dt;
         if (floor > skip_above) skip_above = floor;
-        if (p.clearance >= skip_above) c = p.clearance - body_displacement(bodies, poses[now], poses[next]);
+        c = clearance_from_previous(bodies, poses[now], poses[next], p.clearance, skip_above);
       } else {
         speed_next = Scalar(-1);
       }

@@ -392,9 +392,9 @@ class WindowProblem {
                             // pose_ (scratch) holds the previous sample's pose.
                             const Scalar skip_above =
                                 out.min_clearance > clearance_ ? out.min_clearance : clearance_;
-                            Scalar c = -std::numeric_limits<Scalar>::infinity();
-                            if (skipping && k > first_ && previous >= skip_above)
-                              c = previous - body_displacement(*bodies_, pose_, pose);
+                            Scalar c = skipping && k > first_
+                                           ? clearance_from_previous(*bodies_, pose_, pose, previous, skip_above)
+                                           : -std::numeric_limits<Scalar>::infinity();
                             if (!(c >= skip_above)) {
                               const ArmClearance<Scalar> ac =
                                   arm_clearance(*obstacles_, *bodies_, pose, exact_below);
