@@ -658,6 +658,17 @@ TEST(Parity, FloatPlansOfOnceHardScenariosMatchDouble) {
 // plan came out 5.1 % and 1.3 % longer than NLopt's from rho = 0, whose basin a probe with a
 // lower rank led to. The finalist now comes from outside the finished descents' basins.
 const DumpedCase kBasinCases[] = {
+    // parity_survey --seed 2026: a probe ended 0.19 rho from the zero start's answer, inside the
+    // basin radius, but already shorter than where that descent converged: not its basin. It
+    // was skipped and the plan came out 3.3 % (N = 401) and 3.2 % (N = 751) longer than NLopt.
+    {"melfa_rv1a, N = 401, two spheres: 3.3 % longer when a probe's nearness alone said 'same basin'", 0, 401, 6,
+     {2.1542149595174136, 1.5295143919589296, 1.3964782314915569, -2.2827447398573408, 0.44659936752725526, -3.3698113034501191},
+     {-0.97004373808290967, -0.74374797742178966, 1.3968727452445928, -2.6231912847508427, -0.91174982408631322, -2.8709277485540201},
+     2, {{0.20873270245545189, 0.3011667817767868, 0.50291509713053095, 0.039076219393608912}, {-0.001507970172747751, 0.45797892411922103, 0.25138029772919696, 0.022934304958911186}}},
+    {"melfa_rv1a, N = 751, two spheres: 3.2 % longer when a probe's nearness alone said 'same basin'", 0, 751, 6,
+     {2.1542149595174136, 1.5295143919589296, 1.3964782314915569, -2.2827447398573408, 0.44659936752725526, -3.3698113034501191},
+     {-0.97004373808290967, -0.74374797742178966, 1.3968727452445928, -2.6231912847508427, -0.91174982408631322, -2.8709277485540201},
+     2, {{0.20873270245545189, 0.3011667817767868, 0.50291509713053095, 0.039076219393608912}, {-0.001507970172747751, 0.45797892411922103, 0.25138029772919696, 0.022934304958911186}}},
     {"ur5e, N = 751, one sphere: 5.1 % longer when finalists were picked by score alone", 2, 751, 6,
      {-4.483449905546312, 3.3657211827975502, -0.98168907280136075, 2.2642628261604099, -1.9911102733408272, -1.821003473639351},
      {-3.3877015613074102, 1.1617207182262108, 1.9187707097366062, 0.75352818333665628, 0.96369144506615267, 0.5978796589487354},
@@ -696,6 +707,47 @@ const DumpedCase kRetryCases[] = {
      {-1.2566618261643012, -0.41054166939474945, -1.4830587356725489, -2.9299078450278775, 2.1110218176155779, 2.5037309341418497, 2.2891068686154989},
      1, {{-0.14791672540803513, -0.3109513076543628, 0.19555123680299055, 0.023631842286534924}, {0, 0, 0, 0}}},
 };
+
+// Panda, parity_survey --seed 2026 --samples 3001: the first answer missed the certificate by
+// 0.15 um; the retries raised the target by 0.3 um, less than the coarse problem resolves, and
+// the plan failed certified 0.03 um short of a. A raise is now at least a micrometre.
+const DumpedCase kSmallRaiseCase =
+    {"panda, N = 3001, one sphere: retries raised by 0.3 um, certified 0.03 um short", 1, 3001, 7,
+     {-2.5063137909868742, 0.15041859134701085, -1.0538414721287876, -0.88307001731351198, 2.4581708740027759, 0.91398707841013016, -1.0034365891136958},
+     {-0.3045725929862475, -1.151840502381352, 1.2018818129740327, -1.0873083779007666, -1.42699660819674, 0.18433275939848265, -0.19135085495011595},
+     1, {{0.10940894014081162, -0.078588516633458477, 0.937097993991721, 0.044945849641178148}, {0, 0, 0, 0}}};
+
+TEST(Parity, CertificateRetriesRaiseTheTargetByAtLeastAMicrometre) {
+  auto planner = std::make_unique<PlannerD>();
+  const Status st = plan_dumped(kSmallRaiseCase, *planner);
+  std::printf("  %s: %s, %d certificate retries, certified %.9f m\n", kSmallRaiseCase.what,
+              to_string(st), planner->statistics().certificate_retries,
+              planner->statistics().certified_clearance);
+  EXPECT_EQ(st, Status::ok);
+  EXPECT_TRUE(planner->feasible());
+}
+
+// Panda, parity_survey --seed 7 --samples 3001: both finalists' descents crawled along a curved
+// constraint with the step at the trust radius, ran out of iterations a few um short of their
+// clearance, failed the full-grid check, and their repairs crawled on from there; the plan spent
+// 525 evaluations and returned a feasible start 1.46 times as long as NLopt's answer. A descent
+// that ends short of its constraints now takes the nearest point that meets them first.
+const DumpedCase kShortEndCase =
+    {"panda, N = 3001, two spheres: 1.46x NLopt when descents ended short of their constraints", 1, 3001, 7,
+     {-1.0900947835039065, -0.8389916263064755, 0.94275002304083566, -2.3664594469117559, -2.5886764943865503, 2.1898206044357647, -0.19341040393788456},
+     {2.1993414557816457, 1.5672279932601936, -0.28659927349476977, -0.82795073677339426, 0.58808536195234762, 1.2235530061162536, -1.6197664856623064},
+     2, {{-0.016572502100106648, 0.65702877500547363, 0.031370878598754093, 0.034953732304186941}, {0.034337550824031018, 0.63954074660149762, 0.11936016498798803, 0.024144810584835259}}};
+
+TEST(Parity, ADescentEndingShortOfItsConstraintsIsRestoredBeforeItsCheck) {
+  auto planner = std::make_unique<PlannerD>();
+  ASSERT_EQ(plan_dumped(kShortEndCase, *planner), Status::ok);
+  const NloptPlanResult nlopt = reference::solve_plan_nlopt(*planner);
+  ASSERT_TRUE(nlopt.feasible);
+  const double ratio = planner->statistics().optimised_length / nlopt.path_length;
+  std::printf("  %s: library / NLopt length %.5f, %d evaluations\n", kShortEndCase.what, ratio,
+              planner->statistics().evaluations);
+  EXPECT_LE(ratio, 1.005);
+}
 
 TEST(Parity, CertificateRetriesLeaveAnInfeasibleSmallRegion) {
   for (const DumpedCase& c : kRetryCases) {

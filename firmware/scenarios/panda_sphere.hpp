@@ -78,8 +78,8 @@ namespace host {
 inline constexpr sidestep::Status kStatus = sidestep::Status::ok;
 inline constexpr double kPredesignedLength = 0.9159267944327737;  // m
 inline constexpr double kPredesignedMinClearance = 0.04000491899845534;  // m
-inline constexpr double kOptimisedLength = 0.9686209452606698;  // m
-inline constexpr double kMinClearance = 0.10000035806451676;  // m
+inline constexpr double kOptimisedLength = 0.9686221749314556;  // m
+inline constexpr double kMinClearance = 0.10000115201968901;  // m
 inline constexpr int kWindowCount = 1;
 inline constexpr int kEvaluations = 158;
 inline constexpr int kIterations = 71;
@@ -91,7 +91,7 @@ struct WindowRow {
   double rho[kJoints];
 };
 inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
-    {7.0, 4.0, {0.01138425871177573, 0.0478466773571728, -0.04924237227273326, -0.021788563872105964, -0.11240635534809636, 0.1983280174299378, -5.311424004823601e-15}},
+    {7.0, 4.0, {0.011468631082635197, 0.04784396587569497, -0.04925336319809878, -0.02178333076646377, -0.11240492497490245, 0.19834043498724602, -9.715700102137191e-15}},
 };
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 0.915927529335022;  // m

@@ -147,7 +147,11 @@ class WindowOptimiser {
         break;
       }
       p.clear_pins();
-      descend(p, s, budget, ws, rho[pick], best, s.max_iterations);
+      const Descent d = descend(p, s, budget, ws, rho[pick], best, s.max_iterations);
+      // A finished start's score becomes the objective its descent reached (the least of its
+      // basin, see most_promising); an infeasible end covers nothing by its value.
+      score[pick] = d.violation <= violation_slack(p, s) ? d.objective
+                                                          : -std::numeric_limits<Scalar>::infinity();
       finish(p, s, budget, ws, rho[pick], best);
     }
     budget.floor = 0;
@@ -175,7 +179,8 @@ class WindowOptimiser {
       if (finished[j] || (pick >= 0 && !(score[j] < score[pick]))) continue;
       bool covered = false;
       for (int k = 0; k < count && !covered && basin >= Scalar(0); ++k)
-        covered = finished[k] && (rho[j] - rho[k]).cwiseAbs().maxCoeff() < basin;
+        covered = finished[k] && !(score[j] < score[k]) &&
+                  (rho[j] - rho[k]).cwiseAbs().maxCoeff() < basin;
       if (!covered) pick = j;
     }
     return pick;
@@ -221,7 +226,7 @@ class WindowOptimiser {
   static long long worst_case_refine_evaluations(const PlannerSettings<Scalar>& s) {
     // Each descent: one evaluation, then per iteration the line search plus one correction.
     const long long descent = 1 + static_cast<long long>(s.max_iterations) * (kLineSearch + 1);
-    return (1 + s.max_repairs) * descent;
+    return (1 + s.max_repairs) * (descent + kRestorations);
   }
 
  private:
@@ -243,6 +248,7 @@ class WindowOptimiser {
                      Workspace& ws, Vector& rho, Result& best) {
     const bool feasible_before = best.feasible;
     for (int repair = 0;; ++repair) {
+      restore(p, s, budget, ws, rho);
       const WindowCheck<Scalar> check = p.verify(rho);
       ++budget.verifications;
       if (check.feasible) {
@@ -253,6 +259,40 @@ class WindowOptimiser {
       descend(p, s, budget, ws, rho, best, s.max_iterations);
     }
     if (best.feasible && !feasible_before) ++budget.feasible_starts;
+  }
+
+  // A descent can end short of its constraints (its iteration cap, or a line search that only
+  // crawled along a curved constraint): then the nearest point in the metric that meets them,
+  // linearised, is taken, at most kRestorations times while the violation falls. Without it the
+  // full-grid check refuses the end and the repairs descend again from there, 40 iterations each
+  // (a Panda scenario spent 450 evaluations so and returned a feasible start 1.46 times as long
+  // as NLopt's answer).
+  static constexpr int kRestorations = 2;
+  static void restore(const Problem& p, const PlannerSettings<Scalar>& s, Budget& budget,
+                      Workspace& ws, Vector& rho) {
+    Evaluation& e = ws.e;
+    for (int r = 0; r < kRestorations && e.violation() > violation_slack(p, s); ++r) {
+      const int n = p.joints();
+      ws.lo = p.lower() - rho;
+      ws.hi = p.upper() - rho;
+      ws.sk.setZero(n);  // no objective: the least step in the metric
+      for (int i = 0; i < e.constraints; ++i) ws.b[i] = -e.value[i];
+      // Spent first: when the budget is gone, e may not be rho's (the descent evaluated nothing).
+      if (!spend(budget)) return;
+      if (Qp::solve(ws.H, ws.sk, ws.lo, ws.hi, e.constraint_gradient, ws.b, e.constraints, ws.d,
+                    ws.mu_correction, ws.qp) == Qp::Outcome::not_positive_definite)
+        return;
+      ws.candidate = p.clamp(rho + ws.d);
+      p.evaluate(ws.candidate, ws.trial);
+      if (!(ws.trial.violation() < e.violation())) return;
+      rho = ws.candidate;
+      e = ws.trial;
+    }
+  }
+
+  // A violation of the internal target below a tenth of its margin above a is still safe.
+  static Scalar violation_slack(const Problem& p, const PlannerSettings<Scalar>& s) {
+    return Scalar(0.1) * (p.target() - s.clearance);
   }
 
   struct Descent {
@@ -300,8 +340,7 @@ class WindowOptimiser {
     Scalar radius = initial_radius > Scalar(0) ? initial_radius : s.rho_max / Scalar(4);
     int flat = 0;
     int widened = 0;
-    // A violation of the internal target below a tenth of its margin above a is still safe.
-    const Scalar slack = Scalar(0.1) * (p.target() - s.clearance);
+    const Scalar slack = violation_slack(p, s);
     const Scalar noise = Scalar(16) * std::numeric_limits<Scalar>::epsilon() * p.coarse_base_length();
     for (int it = 0; it < max_iterations; ++it) {
       ++budget.iterations;

@@ -343,6 +343,7 @@ class Planner {
   // Re-optimisations with a raised target when the samples keep a but the certificate between
   // them does not (each shares the plan's evaluation budget, so the worst case is unchanged).
   static constexpr int kCertificateRetries = 2;
+  static constexpr Scalar kMinimumRaise = Scalar(1e-6);  // m
 
   // What window optimisation may not spend on shortening an answer it already has (see
   // WindowOptimiser::Budget::reserve): with `left` evaluations and `windows` windows still to
@@ -423,10 +424,14 @@ class Planner {
       // grids the slack is many times the dip (N = 401: 0.17 mm against a dip of 7 um), and a
       // raise that large moves the answer to a longer basin (5 % longer there). Where it saw no
       // dip, the deficit is the bound's slack at its finest halving, small: aim by it.
+      // A raise is at least kMinimumRaise: below that the coarse problem cannot resolve it (its
+      // dips sit between coarse samples, and a descent stops within a tenth of the raise), and
+      // at N = 3001 a plan failed with both retries spent, certified 0.03 um short of a.
       const Scalar dip = settings_.clearance - m.observed_clearance;
-      raise += (dip > Scalar(0) ? Scalar(1.5) * dip + Scalar(0.125) * deficit
-                                : Scalar(1.5) * deficit) +
-               margin();
+      const Scalar step = (dip > Scalar(0) ? Scalar(1.5) * dip + Scalar(0.125) * deficit
+                                           : Scalar(1.5) * deficit) +
+                          margin();
+      raise += step > kMinimumRaise ? step : kMinimumRaise;
       ++stats.certificate_retries;
     }
     stats.iterations = budget.iterations;
