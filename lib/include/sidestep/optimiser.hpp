@@ -605,7 +605,9 @@ class WindowOptimiser {
   // asked to move in a direction e perpendicular to its path until it is clear of every
   // obstacle's clearance shell, and rho is the regularised least-squares answer to that
   // linearised request. Then the pre-designed point, then seeded random points.
-  static int starting_points(const Problem& p, const ObstacleSet<Scalar, MaxObstacles>& obstacles,
+  // Out of line: GCC inlined it into run() once run() grew, and its locals then sat under every
+  // evaluation (Cortex-M4F plan() stack 2,036 -> 2,268 bytes).
+  SIDESTEP_NOINLINE static int starting_points(const Problem& p, const ObstacleSet<Scalar, MaxObstacles>& obstacles,
                              int hazard_sample, const PlannerSettings<Scalar>& s,
                              Vector* starts, int& zero_start) {
     const int n = p.joints();
