@@ -727,6 +727,27 @@ TEST(Parity, CertificateRetriesRaiseTheTargetByAtLeastAMicrometre) {
   EXPECT_TRUE(planner->feasible());
 }
 
+// RV-1A, parity_survey --seed 11 --samples 401: the second certificate retry raised the target
+// 11.5 um above a, but the refined answer's least sample stayed 5.2 um above a, at a dip the
+// coarse grid did not see; the full-grid check only asks for a, so the dip was never pinned,
+// the retry returned the same point and the plan failed certified 0.05 um short. A retry's check
+// now pins a sample below its target and descends again.
+const DumpedCase kMissedDipCase =
+    {"melfa_rv1a, N = 401, one sphere: a retry's target missed at an unseen dip", 0, 401, 6,
+     {1.5193455353945122, 1.8070477138246379, 2.1753295562130934, -1.7632927493072925, 0.86206867638719409, 2.093753522400351},
+     {-1.9370622980282395, 0.37539376862800367, 1.6320192274296095, 2.2681899984248259, -0.93298340544583613, -0.25981001621973299},
+     1, {{-0.018866162050641462, -0.35243857924685679, 0.41277759470406228, 0.028784166240301126}, {0, 0, 0, 0}}};
+
+TEST(Parity, CertificateRetriesPinTheDipTheirTargetMissed) {
+  auto planner = std::make_unique<PlannerD>();
+  const Status st = plan_dumped(kMissedDipCase, *planner);
+  std::printf("  %s: %s, %d certificate retries, certified %.9f m\n", kMissedDipCase.what,
+              to_string(st), planner->statistics().certificate_retries,
+              planner->statistics().certified_clearance);
+  EXPECT_EQ(st, Status::ok);
+  EXPECT_TRUE(planner->feasible());
+}
+
 // Panda, parity_survey --seed 7 --samples 3001: both finalists' descents crawled along a curved
 // constraint with the step at the trust radius, ran out of iterations a few um short of their
 // clearance, failed the full-grid check, and their repairs crawled on from there; the plan spent

@@ -38,6 +38,7 @@ class WindowOptimiser {
     Scalar min_clearance = Scalar(0);
     bool hit_iteration_limit = false;
     bool hit_evaluation_limit = false;
+    bool at_target = true;  // its least sample meets the problem's target, not only a
   };
 
   static constexpr int kMaxStarts = 16;
@@ -210,7 +211,7 @@ class WindowOptimiser {
     p.clear_pins();
     Vector rho = from;
     descend(p, s, budget, ws, rho, best, s.max_iterations, true, s.rho_max / Scalar(64));
-    finish(p, s, budget, ws, rho, best);
+    finish(p, s, budget, ws, rho, best, /*to_target=*/true);
     return best;
   }
 
@@ -231,11 +232,13 @@ class WindowOptimiser {
 
  private:
   static void consider(const Problem& p, const PlannerSettings<Scalar>& s, const Vector& rho,
-                       const WindowCheck<Scalar>& check, Result& best) {
+                       const WindowCheck<Scalar>& check, Result& best, bool at_target = true) {
     const Scalar objective =
         check.length + s.joint_motion_weight * p.scale().cwiseProduct(rho).squaredNorm();
-    if (best.feasible && !(objective < best.objective)) return;
+    if (best.feasible && (best.at_target && !at_target)) return;
+    if (best.feasible && best.at_target == at_target && !(objective < best.objective)) return;
     best.feasible = true;
+    best.at_target = at_target;
     best.rho = rho;
     best.length = check.length;
     best.objective = objective;
@@ -245,15 +248,25 @@ class WindowOptimiser {
   // Full-grid check of a converged point; a violation the coarse grid missed is pinned as a
   // permanent constraint and the descent repeated, at most max_repairs times.
   static void finish(Problem& p, const PlannerSettings<Scalar>& s, Budget& budget,
-                     Workspace& ws, Vector& rho, Result& best) {
+                     Workspace& ws, Vector& rho, Result& best, bool to_target = false) {
     const bool feasible_before = best.feasible;
     for (int repair = 0;; ++repair) {
       restore(p, s, budget, ws, rho);
       const WindowCheck<Scalar> check = p.verify(rho);
       ++budget.verifications;
-      if (check.feasible) {
-        consider(p, s, rho, check, best);
-        break;
+      // A certificate retry's target sits above a: a feasible end whose least sample is below
+      // it is kept, but a point that meets the target beats it, and its least sample (a dip
+      // the coarse grid did not see) is pinned and the descent repeated.
+      const bool short_of_target =
+          to_target && check.feasible && check.min_clearance < p.target() - violation_slack(p, s);
+      if (check.feasible) consider(p, s, rho, check, best, !short_of_target);
+      if (check.feasible && !short_of_target) break;
+      if (short_of_target) {
+        if (repair >= s.max_repairs ||
+            !p.pin(check.worst_sample, check.worst_obstacle, check.worst_body))
+          break;
+        descend(p, s, budget, ws, rho, best, s.max_iterations);
+        continue;
       }
       if (repair >= s.max_repairs || !p.pin(check.worst_sample, check.worst_obstacle, check.worst_body)) break;
       descend(p, s, budget, ws, rho, best, s.max_iterations);
