@@ -246,7 +246,8 @@ class WindowOptimiser {
   }
 
   // Full-grid check of a converged point; a violation the coarse grid missed is pinned as a
-  // permanent constraint and the descent repeated, at most max_repairs times.
+  // permanent constraint and the descent repeated, at most max_repairs times. to_target: the
+  // check also asks for the problem's own target (the certificate retries' refine()).
   static void finish(Problem& p, const PlannerSettings<Scalar>& s, Budget& budget,
                      Workspace& ws, Vector& rho, Result& best, bool to_target = false) {
     const bool feasible_before = best.feasible;
@@ -261,13 +262,6 @@ class WindowOptimiser {
           to_target && check.feasible && check.min_clearance < p.target() - violation_slack(p, s);
       if (check.feasible) consider(p, s, rho, check, best, !short_of_target);
       if (check.feasible && !short_of_target) break;
-      if (short_of_target) {
-        if (repair >= s.max_repairs ||
-            !p.pin(check.worst_sample, check.worst_obstacle, check.worst_body))
-          break;
-        descend(p, s, budget, ws, rho, best, s.max_iterations);
-        continue;
-      }
       if (repair >= s.max_repairs || !p.pin(check.worst_sample, check.worst_obstacle, check.worst_body)) break;
       descend(p, s, budget, ws, rho, best, s.max_iterations);
     }
@@ -278,8 +272,8 @@ class WindowOptimiser {
   // crawled along a curved constraint): then the nearest point in the metric that meets them,
   // linearised, is taken, at most kRestorations times while the violation falls. Without it the
   // full-grid check refuses the end and the repairs descend again from there, 40 iterations each
-  // (a Panda scenario spent 450 evaluations so and returned a feasible start 1.46 times as long
-  // as NLopt's answer).
+  // (a Panda plan spent 525 evaluations so and returned a feasible start 1.46 times as long as
+  // NLopt's answer; docs/design.md, "Anytime feasibility").
   static constexpr int kRestorations = 2;
   static void restore(const Problem& p, const PlannerSettings<Scalar>& s, Budget& budget,
                       Workspace& ws, Vector& rho) {
