@@ -708,6 +708,19 @@ const DumpedCase kRetryCases[] = {
      1, {{-0.14791672540803513, -0.3109513076543628, 0.19555123680299055, 0.023631842286534924}, {0, 0, 0, 0}}},
 };
 
+// Plans the dumped scenario and expects ok, certified between the samples.
+void expect_planned_and_certified(const DumpedCase& c) {
+  auto planner = std::make_unique<PlannerD>();
+  const Status st = plan_dumped(c, *planner);
+  std::printf("  %s: %s, %d certificate retries, certified %.9f m\n", c.what, to_string(st),
+              planner->statistics().certificate_retries,
+              planner->statistics().certified_clearance);
+  EXPECT_EQ(st, Status::ok) << c.what;
+  EXPECT_TRUE(planner->feasible()) << c.what;
+  EXPECT_GE(planner->statistics().certified_clearance, PlannerSettings<double>().clearance)
+      << c.what;
+}
+
 // Panda, parity_survey --seed 2026 --samples 3001: the first answer missed the certificate by
 // 0.15 um; the retries raised the target by 0.3 um, less than the coarse problem resolves, and
 // the plan failed certified 0.03 um short of a. A raise is now at least a micrometre.
@@ -718,13 +731,7 @@ const DumpedCase kSmallRaiseCase =
      1, {{0.10940894014081162, -0.078588516633458477, 0.937097993991721, 0.044945849641178148}, {0, 0, 0, 0}}};
 
 TEST(Parity, CertificateRetriesRaiseTheTargetByAtLeastAMicrometre) {
-  auto planner = std::make_unique<PlannerD>();
-  const Status st = plan_dumped(kSmallRaiseCase, *planner);
-  std::printf("  %s: %s, %d certificate retries, certified %.9f m\n", kSmallRaiseCase.what,
-              to_string(st), planner->statistics().certificate_retries,
-              planner->statistics().certified_clearance);
-  EXPECT_EQ(st, Status::ok);
-  EXPECT_TRUE(planner->feasible());
+  expect_planned_and_certified(kSmallRaiseCase);
 }
 
 // RV-1A, parity_survey --seed 11 --samples 401: the second certificate retry raised the target
@@ -739,13 +746,7 @@ const DumpedCase kMissedDipCase =
      1, {{-0.018866162050641462, -0.35243857924685679, 0.41277759470406228, 0.028784166240301126}, {0, 0, 0, 0}}};
 
 TEST(Parity, CertificateRetriesPinTheDipTheirTargetMissed) {
-  auto planner = std::make_unique<PlannerD>();
-  const Status st = plan_dumped(kMissedDipCase, *planner);
-  std::printf("  %s: %s, %d certificate retries, certified %.9f m\n", kMissedDipCase.what,
-              to_string(st), planner->statistics().certificate_retries,
-              planner->statistics().certified_clearance);
-  EXPECT_EQ(st, Status::ok);
-  EXPECT_TRUE(planner->feasible());
+  expect_planned_and_certified(kMissedDipCase);
 }
 
 // Panda, parity_survey --seed 7 --samples 3001: both finalists' descents crawled along a curved
@@ -771,17 +772,7 @@ TEST(Parity, ADescentEndingShortOfItsConstraintsIsRestoredBeforeItsCheck) {
 }
 
 TEST(Parity, CertificateRetriesLeaveAnInfeasibleSmallRegion) {
-  for (const DumpedCase& c : kRetryCases) {
-    auto planner = std::make_unique<PlannerD>();
-    const Status st = plan_dumped(c, *planner);
-    std::printf("  %s: %s, %d certificate retries, certified %.7f m\n", c.what, to_string(st),
-                planner->statistics().certificate_retries,
-                planner->statistics().certified_clearance);
-    EXPECT_EQ(st, Status::ok) << c.what;
-    EXPECT_TRUE(planner->feasible()) << c.what;
-    EXPECT_GE(planner->statistics().certified_clearance, PlannerSettings<double>().clearance)
-        << c.what;
-  }
+  for (const DumpedCase& c : kRetryCases) expect_planned_and_certified(c);
 }
 
 TEST(Parity, RandomScenariosMatchNlopt) {
