@@ -207,7 +207,10 @@ Status run_case(PlannerD& planner, const Case& c, bool* planned = nullptr) {
 TEST(Stress, RandomScenariosKeepEveryInvariant) {
   int scenarios = 10000;
   if (const char* v = std::getenv("SIDESTEP_STRESS_SCENARIOS")) scenarios = std::atoi(v);
-  Rng rng(13013);
+  // Another seed explores other scenarios (the suite's own is fixed, so CI repeats exactly).
+  std::uint32_t seed = 13013;
+  if (const char* v = std::getenv("SIDESTEP_STRESS_SEED")) seed = static_cast<std::uint32_t>(std::strtoul(v, nullptr, 10));
+  Rng rng(seed);
   auto planner = std::make_unique<PlannerD>();
   auto twin = std::make_unique<PlannerD>();
   // The known plan, from a planner that has done nothing else.
