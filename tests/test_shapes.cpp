@@ -46,6 +46,19 @@ TEST(Bump, ShapeAndPeak) {
   }
 }
 
+// bump_value (what position() and the window problem read) is bump().value to the bit, on both
+// branches, at the ends and outside [0, 4].
+TEST(Bump, ValueAloneIsTheSameToTheBit) {
+  Rng rng(6);
+  for (int k = 0; k < 20000; ++k) {
+    const double u = rng.uniform(-0.5, 4.5);
+    ASSERT_EQ(bump_value(u), bump(u).value) << u;
+    const float uf = static_cast<float>(u);
+    ASSERT_EQ(bump_value(uf), bump(uf).value) << uf;
+  }
+  for (const double u : {0.0, 2.0, 4.0, -0.0, std::nan("")}) EXPECT_EQ(bump_value(u), bump(u).value) << u;
+}
+
 TEST(Bump, DerivativesMatchFiniteDifferences) {
   Rng rng(12);
   for (int k = 0; k < 400; ++k) {

@@ -41,5 +41,22 @@ TEST(Sincos, QuadrantsExactPointsAndFallback) {
   EXPECT_TRUE(std::isnan(s) && std::isnan(c));
 }
 
+// The sine alone is polynomial_sincos's sine to the bit (the bump's value reads it, and plans
+// must not depend on which of the two a caller used), in every quadrant and at the fallback.
+TEST(Sincos, SineAloneIsTheSameToTheBit) {
+  Rng rng(82);
+  for (int k = 0; k < 100000; ++k) {
+    const double x = k % 10 == 0 ? rng.uniform(-2e5, 2e5) : rng.uniform(-20.0, 20.0);
+    double s, c;
+    polynomial_sincos(x, s, c);
+    ASSERT_EQ(polynomial_sin(x), s) << x;
+    const float xf = static_cast<float>(x);
+    float sf, cf;
+    polynomial_sincos(xf, sf, cf);
+    ASSERT_EQ(polynomial_sin(xf), sf) << xf;
+  }
+  EXPECT_TRUE(std::isnan(polynomial_sin(std::nan(""))));
+}
+
 }  // namespace
 }  // namespace sidestep::test

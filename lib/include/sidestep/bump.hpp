@@ -29,4 +29,14 @@ ShapeValue<Scalar> bump(Scalar u) {
   return {Scalar(4) - u + s / pi, c - Scalar(1), -pi * s, -pi * pi * c};
 }
 
+// B(u) alone, the same to the bit as bump(u).value, for half the trigonometry: what the
+// trajectory's position and the window problem read at every sample.
+template <typename Scalar>
+Scalar bump_value(Scalar u) {
+  if (!(u >= Scalar(0)) || u >= Scalar(4)) return Scalar(0);
+  const Scalar pi = kPi<Scalar>;
+  const Scalar s = sine(pi * u);
+  return u < Scalar(2) ? u - s / pi : Scalar(4) - u + s / pi;
+}
+
 }  // namespace sidestep

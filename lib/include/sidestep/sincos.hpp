@@ -30,18 +30,35 @@ struct HalfPi<float> {
 };
 
 // Taylor series on |r| <= pi/4: truncation error below 5e-17 (double), 2e-9 (float).
-inline void sincos_reduced(double r, double& s, double& c) {
+inline double sin_reduced(double r) {
   const double z = r * r;
-  s = r + r * z * (-1.0 / 6 + z * (1.0 / 120 + z * (-1.0 / 5040 + z * (1.0 / 362880 +
-      z * (-1.0 / 39916800 + z * (1.0 / 6227020800 + z * (-1.0 / 1307674368000.0)))))));
-  c = 1.0 + z * (-0.5 + z * (1.0 / 24 + z * (-1.0 / 720 + z * (1.0 / 40320 +
-      z * (-1.0 / 3628800 + z * (1.0 / 479001600 + z * (-1.0 / 87178291200.0 +
-      z * (1.0 / 20922789888000.0))))))));
+  return r + r * z * (-1.0 / 6 + z * (1.0 / 120 + z * (-1.0 / 5040 + z * (1.0 / 362880 +
+         z * (-1.0 / 39916800 + z * (1.0 / 6227020800 + z * (-1.0 / 1307674368000.0)))))));
 }
-inline void sincos_reduced(float r, float& s, float& c) {
+inline double cos_reduced(double r) {
+  const double z = r * r;
+  return 1.0 + z * (-0.5 + z * (1.0 / 24 + z * (-1.0 / 720 + z * (1.0 / 40320 +
+         z * (-1.0 / 3628800 + z * (1.0 / 479001600 + z * (-1.0 / 87178291200.0 +
+         z * (1.0 / 20922789888000.0))))))));
+}
+inline float sin_reduced(float r) {
   const float z = r * r;
-  s = r + r * z * (-1.0f / 6 + z * (1.0f / 120 + z * (-1.0f / 5040 + z * (1.0f / 362880))));
-  c = 1.0f + z * (-0.5f + z * (1.0f / 24 + z * (-1.0f / 720 + z * (1.0f / 40320))));
+  return r + r * z * (-1.0f / 6 + z * (1.0f / 120 + z * (-1.0f / 5040 + z * (1.0f / 362880))));
+}
+inline float cos_reduced(float r) {
+  const float z = r * r;
+  return 1.0f + z * (-0.5f + z * (1.0f / 24 + z * (-1.0f / 720 + z * (1.0f / 40320))));
+}
+
+// x = n pi/2 + r with |r| <= pi/4 (|x| <= 1e5).
+template <typename Scalar>
+inline Scalar reduce_quadrant(Scalar x, int& n) {
+  // Nearest quadrant by an integer conversion (std::floor is a library call on baseline x86-64
+  // and on soft targets).
+  const Scalar q = x * Scalar(0.63661977236758134308);  // x / (pi/2)
+  n = static_cast<int>(q + (q >= Scalar(0) ? Scalar(0.5) : Scalar(-0.5)));
+  const Scalar k = static_cast<Scalar>(n);
+  return ((x - k * HalfPi<Scalar>::p1) - k * HalfPi<Scalar>::p2) - k * HalfPi<Scalar>::p3;
 }
 
 }  // namespace detail
@@ -53,20 +70,29 @@ inline void polynomial_sincos(Scalar x, Scalar& s, Scalar& c) {
     c = std::cos(x);
     return;
   }
-  // Nearest quadrant by an integer conversion (std::floor is a library call on baseline x86-64
-  // and on soft targets).
-  const Scalar q = x * Scalar(0.63661977236758134308);  // x / (pi/2)
-  const int n = static_cast<int>(q + (q >= Scalar(0) ? Scalar(0.5) : Scalar(-0.5)));
-  const Scalar k = static_cast<Scalar>(n);
-  const Scalar r = ((x - k * detail::HalfPi<Scalar>::p1) - k * detail::HalfPi<Scalar>::p2) -
-                   k * detail::HalfPi<Scalar>::p3;
-  Scalar sr, cr;
-  detail::sincos_reduced(r, sr, cr);
+  int n = 0;
+  const Scalar r = detail::reduce_quadrant(x, n);
+  const Scalar sr = detail::sin_reduced(r), cr = detail::cos_reduced(r);
   switch (static_cast<unsigned>(n) & 3u) {
     case 0: s = sr; c = cr; break;
     case 1: s = cr; c = -sr; break;
     case 2: s = -sr; c = -cr; break;
     default: s = -cr; c = sr; break;
+  }
+}
+
+// The sine alone, the same to the bit as polynomial_sincos's: one polynomial instead of two
+// (the bump's value needs no cosine).
+template <typename Scalar>
+inline Scalar polynomial_sin(Scalar x) {
+  if (!(std::abs(x) <= Scalar(1e5))) return std::sin(x);
+  int n = 0;
+  const Scalar r = detail::reduce_quadrant(x, n);
+  switch (static_cast<unsigned>(n) & 3u) {
+    case 0: return detail::sin_reduced(r);
+    case 1: return detail::cos_reduced(r);
+    case 2: return -detail::sin_reduced(r);
+    default: return -detail::cos_reduced(r);
   }
 }
 
@@ -78,6 +104,15 @@ inline void sincos(Scalar x, Scalar& s, Scalar& c) {
 #else
   s = std::sin(x);
   c = std::cos(x);
+#endif
+}
+
+template <typename Scalar>
+inline Scalar sine(Scalar x) {
+#if SIDESTEP_POLYNOMIAL_SINCOS
+  return polynomial_sin(x);
+#else
+  return std::sin(x);
 #endif
 }
 

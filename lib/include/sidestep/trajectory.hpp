@@ -163,7 +163,7 @@ class Trajectory {
     Vector q = predesigned(t);
     for (int w = 0; w < window_count_; ++w) {
       const Scalar u = windows_[w].phase(t);
-      if (u > Scalar(0) && u < Scalar(4)) q += windows_[w].amplitude * bump(u).value;
+      if (u > Scalar(0) && u < Scalar(4)) q += windows_[w].amplitude * bump_value(u);
     }
     return q;
   }
@@ -175,7 +175,7 @@ class Trajectory {
     return start_ + delta_ * profile345(t / duration_).value;
   }
   // B(u_w(t)): 0 outside window w.
-  Scalar window_shape(int w, Scalar t) const { return bump(windows_[w].phase(t)).value; }
+  Scalar window_shape(int w, Scalar t) const { return bump_value(windows_[w].phase(t)); }
 
   // The same terms with their time derivatives, as sample() forms them: S(t / T) and its
   // derivatives by t (q0^(i) = D times these), and B(u_w(t)) and its derivatives by t (window
