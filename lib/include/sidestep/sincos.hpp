@@ -82,9 +82,11 @@ inline void polynomial_sincos(Scalar x, Scalar& s, Scalar& c) {
 }
 
 // The sine alone, the same to the bit as polynomial_sincos's: one polynomial instead of two
-// (the bump's value needs no cosine).
+// (the bump's value needs no cosine). Out of line: inlined into every caller of the bump's value
+// it cost the Cortex-M7 image 7.3 KB of .text for no fewer instructions (16.16 M on paper_like,
+// against 16.08 M so).
 template <typename Scalar>
-inline Scalar polynomial_sin(Scalar x) {
+SIDESTEP_NOINLINE Scalar polynomial_sin(Scalar x) {
   if (!(std::abs(x) <= Scalar(1e5))) return std::sin(x);
   int n = 0;
   const Scalar r = detail::reduce_quadrant(x, n);
