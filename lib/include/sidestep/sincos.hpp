@@ -109,6 +109,7 @@ inline void sincos(Scalar x, Scalar& s, Scalar& c) {
 #endif
 }
 
+// What the bump's value calls: the sine of the same pair sincos() gives.
 template <typename Scalar>
 inline Scalar sine(Scalar x) {
 #if SIDESTEP_POLYNOMIAL_SINCOS
