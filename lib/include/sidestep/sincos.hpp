@@ -83,7 +83,7 @@ inline void polynomial_sincos(Scalar x, Scalar& s, Scalar& c) {
 
 // The sine alone, the same to the bit as polynomial_sincos's: one polynomial instead of two
 // (the bump's value needs no cosine). Out of line: inlined into every caller of the bump's value
-// it cost the Cortex-M7 image 7.3 KB of .text for no fewer instructions (16.16 M on paper_like,
+// it cost the Cortex-M7 image 3.1 KB of .text for no fewer instructions (16.16 M on paper_like,
 // against 16.08 M so).
 template <typename Scalar>
 SIDESTEP_NOINLINE Scalar polynomial_sin(Scalar x) {
