@@ -80,11 +80,11 @@ namespace host {
 inline constexpr sidestep::Status kStatus = sidestep::Status::ok;
 inline constexpr double kPredesignedLength = 0.7099153989557205;  // m
 inline constexpr double kPredesignedMinClearance = 0.05464023513770671;  // m
-inline constexpr double kOptimisedLength = 0.7203784650637182;  // m
-inline constexpr double kMinClearance = 0.10000010249594238;  // m
+inline constexpr double kOptimisedLength = 0.7203784668964042;  // m
+inline constexpr double kMinClearance = 0.10000010247434758;  // m
 inline constexpr int kWindowCount = 1;
-inline constexpr int kEvaluations = 242;
-inline constexpr int kIterations = 110;
+inline constexpr int kEvaluations = 232;
+inline constexpr int kIterations = 108;
 inline constexpr int kStarts = 10;
 inline constexpr int kVerifications = 5;
 inline constexpr int kWorstCaseEvaluations = 600;
@@ -93,7 +93,7 @@ struct WindowRow {
   double rho[kJoints];
 };
 inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
-    {5.87, 4.0, {-0.07456794578490246, 0.004003755382586842, -0.20233882630306957, -2.0, 0.9016231564972874, 0.0}},
+    {5.87, 4.0, {-0.07456774915308675, 0.004003449981555887, -0.2023392978355007, -2.0, 0.9016149854276188, 0.0}},
 };
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 0.7099164724349976;  // m
@@ -101,7 +101,7 @@ inline constexpr double kPredesignedMinClearanceFloat = 0.05464022979140282;  //
 inline constexpr double kOptimisedLengthFloat = 0.7203847169876099;  // m
 inline constexpr double kMinClearanceFloat = 0.10000764578580856;  // m
 inline constexpr int kWindowCountFloat = 1;
-inline constexpr int kEvaluationsFloat = 214;
+inline constexpr int kEvaluationsFloat = 213;
 inline constexpr int kIterationsFloat = 91;
 inline constexpr int kStartsFloat = 10;
 inline constexpr int kVerificationsFloat = 5;

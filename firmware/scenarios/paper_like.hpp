@@ -78,11 +78,11 @@ namespace host {
 inline constexpr sidestep::Status kStatus = sidestep::Status::ok;
 inline constexpr double kPredesignedLength = 0.5326052583891253;  // m
 inline constexpr double kPredesignedMinClearance = 0.025395405126174705;  // m
-inline constexpr double kOptimisedLength = 0.5814793527156333;  // m
-inline constexpr double kMinClearance = 0.10000021099980382;  // m
+inline constexpr double kOptimisedLength = 0.5814793597188239;  // m
+inline constexpr double kMinClearance = 0.1000002256120439;  // m
 inline constexpr int kWindowCount = 1;
-inline constexpr int kEvaluations = 123;
-inline constexpr int kIterations = 69;
+inline constexpr int kEvaluations = 124;
+inline constexpr int kIterations = 73;
 inline constexpr int kStarts = 10;
 inline constexpr int kVerifications = 2;
 inline constexpr int kWorstCaseEvaluations = 600;
@@ -91,7 +91,7 @@ struct WindowRow {
   double rho[kJoints];
 };
 inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
-    {4.926, 5.148, {0.061262274950001964, 0.019434503565288613, -0.7624879885275674, -0.2880521190977475, 0.8612542304229699, -4.320144281567094e-06}},
+    {4.926, 5.148, {0.0612622536693308, 0.019434529969070573, -0.7624878739150012, -0.2880519311777623, 0.8612543826844166, -9.361036186086944e-07}},
 };
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 0.532606303691864;  // m
@@ -99,7 +99,7 @@ inline constexpr double kPredesignedMinClearanceFloat = 0.02539537474513054;  //
 inline constexpr double kOptimisedLengthFloat = 0.5820440649986267;  // m
 inline constexpr double kMinClearanceFloat = 0.1000077873468399;  // m
 inline constexpr int kWindowCountFloat = 1;
-inline constexpr int kEvaluationsFloat = 109;
+inline constexpr int kEvaluationsFloat = 104;
 inline constexpr int kIterationsFloat = 62;
 inline constexpr int kStartsFloat = 10;
 inline constexpr int kVerificationsFloat = 2;

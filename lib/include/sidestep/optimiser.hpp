@@ -444,7 +444,14 @@ class WindowOptimiser {
       ws.candidate = p.clamp(rho + alpha * ws.d);
       p.evaluate(ws.candidate, ws.trial);
       if (acceptable(p, ws.e, ws.trial, nu, m0, alpha, slope)) return Search::accepted;
-      if (ls == 0 && ws.e.constraints > 0 && ws.correct) {
+      // The correction only mends the constraints' curvature: a full step refused although the
+      // violation did not grow was refused for its objective, and the corrected step (the same
+      // QP against constraints met as well as before) fares no better. Measured on the parity
+      // survey (seeds 2026, 7, 11; 5,367 plans with both ok): the same plans above x1.005 and
+      // x1.01 of NLopt (111, 66), 6 -> 4 that NLopt solves and the plan not, 2.6 % fewer
+      // evaluations.
+      if (ls == 0 && ws.e.constraints > 0 && ws.correct &&
+          ws.trial.violation() > ws.e.violation()) {
         const Search corrected = second_order_correction(p, budget, ws, rho, nu, m0, slope);
         if (corrected != Search::refused) return corrected;
       }
