@@ -25,6 +25,12 @@ TEST(Cholesky, SolvesAndInvertsLikeEigen) {
     const Vec x = c.solve(b);
     EXPECT_LT((H * x - b).norm(), 1e-9 * (1 + b.norm()) * (1 + H.norm()) * 1e3);
     EXPECT_LT((c.inverse() - H.inverse()).norm(), 1e-8 * (1 + H.inverse().norm()));
+    Vec in_place = b;
+    c.solve_in_place(in_place);
+    EXPECT_EQ(in_place, x);  // the same arithmetic
+    Ch::Matrix inv;
+    c.inverse(inv);
+    EXPECT_EQ(inv, c.inverse());
   }
   Ch c;
   Ch::Matrix bad = -Ch::Matrix::Identity(3, 3);
@@ -172,6 +178,25 @@ TEST(BoxQp, ContradictoryRowsAreReportedInfeasible) {
   Vec d;
   EXPECT_EQ(Qp::solve(H, g, lo, hi, a, b, 2, d, mu), Qp::Outcome::infeasible);
   EXPECT_TRUE((d.array() >= lo.array()).all() && (d.array() <= hi.array()).all());
+}
+
+// More general rows than the QP holds are refused, not read past its arrays (the sanitizer
+// builds run this).
+TEST(BoxQp, MoreRowsThanItHoldsAreRefused) {
+  const int n = 2;
+  const Qp::Matrix H = Qp::Matrix::Identity(n, n);
+  const Vec g = Vec::Constant(n, 1.0), lo = Vec::Constant(n, -1.0), hi = Vec::Constant(n, 1.0);
+  Vec a[kMaxActiveConstraints + 1];
+  double b[kMaxActiveConstraints + 1], mu[kMaxActiveConstraints + 1];
+  for (int i = 0; i <= kMaxActiveConstraints; ++i) {
+    a[i] = Vec::Zero(n);
+    a[i][i % n] = 1.0;
+    b[i] = -1.0;
+  }
+  Vec d;
+  EXPECT_EQ(Qp::solve(H, g, lo, hi, a, b, kMaxActiveConstraints + 1, d, mu), Qp::Outcome::infeasible);
+  EXPECT_EQ(d, Vec::Zero(n));
+  EXPECT_EQ(Qp::solve(H, g, lo, hi, a, b, kMaxActiveConstraints, d, mu), Qp::Outcome::solved);
 }
 
 // A clearance row violated by tens of micrometres is a violation in float too. The rows' tolerance

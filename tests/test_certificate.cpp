@@ -78,6 +78,7 @@ TEST(Certificate, IntervalBoundNeverAboveTheDenseClearance) {
   Rng rng(1502);
   int certified_below_both_ends = 0, tried = 0, halvings = 0;
   double worst_observed_gap = 0.0;
+  const auto midpoints = std::make_unique<CertificateWorkspace<double, J>>();
   for (int trial = 0; trial < 400; ++trial) {
     const RobotD robot = preset(trial);
     const TrajD traj = random_trajectory(rng, robot);
@@ -116,8 +117,13 @@ TEST(Certificate, IntervalBoundNeverAboveTheDenseClearance) {
     const double c1 = arm_clearance(obstacles, tip_only, p1, 2 * target).distance;
     double observed = std::min(c0, c1);
     const double halved = certify_interval(robot, obstacles, tip_only, traj, reach, t0, p0, c0, t1,
-                                           p1, c1, target, kCertificateDepth, observed);
+                                           p1, c1, target, kCertificateDepth, observed, *midpoints);
     ++tried;
+    // The workspace has kCertificateDepth levels: a deeper request is held to them.
+    double deeper_observed = std::min(c0, c1);
+    EXPECT_EQ(certify_interval(robot, obstacles, tip_only, traj, reach, t0, p0, c0, t1, p1, c1, target,
+                               kCertificateDepth + 3, deeper_observed, *midpoints),
+              halved);
     EXPECT_LE(bound, dense + 1e-12) << "trial " << trial;
     EXPECT_LE(halved, dense + 1e-12) << "trial " << trial;
     EXPECT_GE(halved, bound - 1e-12);  // halving only tightens

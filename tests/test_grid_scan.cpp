@@ -114,10 +114,11 @@ TEST(GridScan, SkippedDistancesChangeNoFigureThatDecides) {
   for (int i = 0; i < 96; ++i) {
     const auto c = std::make_unique<Case>(random_case(rng, i));
     const double a = 0.1;
-    const Certifier certifier(c->robot, c->obstacles, c->bodies, c->traj, a);
+    const auto ws = std::make_unique<ScanWorkspace<double, J>>();
+    const Certifier certifier(c->robot, c->obstacles, c->bodies, c->traj, a, ws->certificate);
     const SampleGrid<double> grid{c->samples, c->traj.duration()};
     std::vector<GridPoint<double>> scanned;
-    scan_grid(c->robot, c->obstacles, c->bodies, c->traj, certifier, grid, 0, grid.samples,
+    scan_grid(c->robot, c->obstacles, c->bodies, c->traj, certifier, grid, 0, grid.samples, *ws,
               [&](const GridPoint<double>& p) { scanned.push_back(p); });
     ASSERT_EQ(static_cast<int>(scanned.size()), grid.samples);
     // Brute force: at every sample the exact clearance, and what an unskipped scan computes
@@ -169,7 +170,7 @@ TEST(GridScan, SkippedDistancesChangeNoFigureThatDecides) {
     const int b = rng.integer(1, (grid.samples - 1) / block);
     const int k0 = b * block, k1 = std::min(grid.samples, k0 + block);
     int k = k0;
-    scan_grid(c->robot, c->obstacles, c->bodies, c->traj, certifier, grid, k0, k1,
+    scan_grid(c->robot, c->obstacles, c->bodies, c->traj, certifier, grid, k0, k1, *ws,
               [&](const GridPoint<double>& p) {
                 const GridPoint<double>& whole = scanned[static_cast<std::size_t>(k)];
                 EXPECT_EQ(p.k, k);

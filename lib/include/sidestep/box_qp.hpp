@@ -41,7 +41,8 @@ struct BoxQp {
     Scalar gram[static_cast<std::size_t>(MaxN)][static_cast<std::size_t>(MaxN)] = {};
   };
 
-  // mu[i] receives the multiplier of general constraint i (0 when inactive).
+  // mu[i] receives the multiplier of general constraint i (0 when inactive). At most MaxM
+  // general rows: more are refused as infeasible (d = 0), never read past the arrays.
   [[nodiscard]] static Outcome solve(const Matrix& H, const Vector& g, const Vector& lo, const Vector& hi,
                        const Vector* a, const Scalar* b, int m, Vector& d, Scalar* mu) {
     Workspace w;
@@ -52,20 +53,26 @@ struct BoxQp {
                        const Vector* a, const Scalar* b, int m, Vector& d, Scalar* mu,
                        Workspace& w) {
     const int n = static_cast<int>(g.size());
+    if (m < 0 || m > MaxM) {
+      d = Vector::Zero(n);
+      return Outcome::infeasible;
+    }
     const int rows = m + 2 * n;
     for (int i = 0; i < m; ++i) mu[i] = Scalar(0);
     if (!w.chol.factor(H)) {
       d = Vector::Zero(n);
       return Outcome::not_positive_definite;
     }
-    w.Hinv = w.chol.inverse();
+    w.chol.inverse(w.Hinv);
     const Matrix& Hinv = w.Hinv;
-    d = -(Hinv * g);
+    d.noalias() = -(Hinv * g);
     int active[static_cast<std::size_t>(MaxN)];
     bool is_active[static_cast<std::size_t>(kMaxRows)] = {};
     Scalar u[static_cast<std::size_t>(MaxN) + 1];
-    Scalar scale[static_cast<std::size_t>(kMaxRows)];  // |n_r|: violations compare scaled
-    for (int r = 0; r < rows; ++r) scale[r] = r < m ? a[r].norm() : Scalar(1);
+    // |n_r| of the general rows (a bound's normal is a unit vector): violations compare scaled.
+    Scalar general_scale[static_cast<std::size_t>(MaxM) + 1];  // + 1: MaxM may be 0
+    for (int r = 0; r < m; ++r) general_scale[r] = a[r].norm();
+    const auto scale = [&general_scale, m](int r) { return r < m ? general_scale[r] : Scalar(1); };
     int k = 0;  // active count
     Outcome outcome = Outcome::step_limit;
     const Scalar eps = Scalar(1e3) * std::numeric_limits<Scalar>::epsilon();
@@ -81,9 +88,9 @@ struct BoxQp {
       for (int r = 0; r < rows; ++r) {
         if (is_active[r]) continue;
         const Scalar s = slack(r, d, a, b, lo, hi, m, n);
-        const Scalar tol = eps * (std::abs(rhs(r, b, lo, hi, m, n)) + scale[r] * d_norm);
-        if (s < -tol && s / scale[r] < worst) {
-          worst = s / scale[r];
+        const Scalar tol = eps * (std::abs(rhs(r, b, lo, hi, m, n)) + scale(r) * d_norm);
+        if (s < -tol && s / scale(r) < worst) {
+          worst = s / scale(r);
           p = r;
         }
       }
@@ -114,9 +121,8 @@ struct BoxQp {
             step = max_steps;
             break;
           }
-          Vector rhs_r(k);
-          for (int i = 0; i < k; ++i) rhs_r[i] = nt_hp[i];
-          r = w.mk.solve(rhs_r);
+          for (int i = 0; i < k; ++i) r[i] = nt_hp[i];
+          w.mk.solve_in_place(r);
           Vector back = Vector::Zero(n);  // N r, summed as a matrix-vector product sums
           for (int i = 0; i < k; ++i) back += r[i] * w.hn[i];
           z = hp - back;

@@ -227,6 +227,19 @@ Scalar certified_interval_clearance(const ObstacleSet<Scalar, MaxObstacles>& obs
 // motion truly dips below a, while a - certified also counts the bound's own slack, which
 // shrinks as the samples get denser but can be many times the dip (the planner's retry aims
 // by the first).
+
+// Levels of halving certify_interval may use (16 pieces: the curvature term / 256).
+inline constexpr int kCertificateDepth = 4;
+
+// The halving's midpoint poses, one per level (about 0.9 KB for double and 7 joints). The caller
+// keeps them, so that the recursion's frames hold none: on the Cortex-M7 each level's pose was
+// 224 of its 304 bytes, and the halving was plan()'s deepest stack (Planner keeps one inside
+// itself, sharing its memory with the optimiser's working arrays).
+template <typename Scalar, int MaxJoints>
+struct CertificateWorkspace {
+  ArmPose<Scalar, MaxJoints> midpoint[static_cast<std::size_t>(kCertificateDepth)];
+};
+
 namespace detail {
 // What every level of certify_interval()'s halving shares, passed as one pointer: the recursion
 // keeps a frame per level (kCertificateDepth + 1 of them at once on the stack), and a dozen
@@ -240,6 +253,7 @@ struct Halving {
   const JointVector<Scalar, MaxJoints>& reach;
   Scalar target;
   Scalar& observed;
+  ArmPose<Scalar, MaxJoints>* midpoint;  // CertificateWorkspace::midpoint
 };
 
 // The two steps of a level besides the halving, out of line, so that the bound's TipBounds
@@ -268,7 +282,9 @@ Scalar halve(const Halving<Scalar, MaxJoints, MaxWindows, MaxObstacles>& h, Scal
   const Scalar ends = c0 < c1 ? c0 : c1;
   if (!(ends > h.target)) return c;
   const Scalar tm = Scalar(0.5) * (t0 + t1);
-  ArmPose<Scalar, MaxJoints> pm;
+  // The level's own midpoint: the levels below this one use the lower entries, so it stays
+  // intact for both halves.
+  ArmPose<Scalar, MaxJoints>& pm = h.midpoint[depth - 1];
   const Scalar cm = clearance_at_time(h, tm, pm);
   if (cm < h.observed) h.observed = cm;
   const Scalar left = halve(h, t0, p0, c0, tm, pm, cm, depth - 1);
@@ -286,15 +302,13 @@ Scalar certify_interval(const Robot<Scalar, MaxJoints>& robot,
                         const JointVector<Scalar, MaxJoints>& reach, Scalar t0,
                         const ArmPose<Scalar, MaxJoints>& p0, Scalar c0, Scalar t1,
                         const ArmPose<Scalar, MaxJoints>& p1, Scalar c1, Scalar target,
-                        int depth, Scalar& observed) {
-  const detail::Halving<Scalar, MaxJoints, MaxWindows, MaxObstacles> h{robot, obstacles, bodies,
-                                                                        traj,  reach,     target,
-                                                                        observed};
-  return detail::halve(h, t0, p0, c0, t1, p1, c1, depth);
+                        int depth, Scalar& observed, CertificateWorkspace<Scalar, MaxJoints>& ws) {
+  const detail::Halving<Scalar, MaxJoints, MaxWindows, MaxObstacles> h{
+      robot, obstacles, bodies, traj, reach, target, observed, ws.midpoint};
+  // The workspace holds kCertificateDepth levels: a deeper request is held to it.
+  return detail::halve(h, t0, p0, c0, t1, p1, c1,
+                       depth < kCertificateDepth ? depth : kCertificateDepth);
 }
-
-// Levels of halving certify_interval may use (16 pieces: the curvature term / 256).
-inline constexpr int kCertificateDepth = 4;
 
 // The scan of a whole trajectory, interval by interval. Most intervals pass far from every
 // obstacle: there the first-order bound c(t) >= min(c0, c1) - |x'|max dt / 2 already clears the
@@ -307,10 +321,12 @@ template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
 class TrajectoryCertifier {
  public:
   using Traj = Trajectory<Scalar, MaxJoints, MaxWindows>;
+  // ws: the halving's poses (certify_interval), written by interval().
   TrajectoryCertifier(const Robot<Scalar, MaxJoints>& robot,
                       const ObstacleSet<Scalar, MaxObstacles>& obstacles,
-                      const ArmBodies<Scalar, MaxJoints>& bodies, const Traj& traj, Scalar target)
-      : robot_(robot), obstacles_(obstacles), bodies_(bodies), traj_(traj),
+                      const ArmBodies<Scalar, MaxJoints>& bodies, const Traj& traj, Scalar target,
+                      CertificateWorkspace<Scalar, MaxJoints>& ws)
+      : robot_(robot), obstacles_(obstacles), bodies_(bodies), traj_(traj), ws_(&ws),
         reach_(joint_reach(robot)), target_(target) {
     // |q'_j| <= |D_j| max S' / T + sum_w |A_wj| (4 / T_w) max|B'| with max|B'| = 2.
     const int n = traj.joints();
@@ -341,6 +357,7 @@ class TrajectoryCertifier {
 
   // [t0, t1] with the arm's poses p0, p1 at its ends and their clearances c0, c1 (over every
   // body; the tool point's alone without link collisions). observed: as certify_interval's.
+  // Writes the workspace given at construction (p0 and p1 must not be in it).
   Scalar interval(Scalar t0, const ArmPose<Scalar, MaxJoints>& p0, Scalar c0, Scalar t1,
                   const ArmPose<Scalar, MaxJoints>& p1, Scalar c1, Scalar& observed) const {
     const Scalar v = speed(t0, t1);
@@ -351,7 +368,7 @@ class TrajectoryCertifier {
     // true lower bound too, and costs nothing more.
     if (first_order >= target_ || !(ends >= target_)) return first_order;
     return certify_interval(robot_, obstacles_, bodies_, traj_, reach_, t0, p0, c0, t1, p1, c1,
-                            target_, kCertificateDepth, observed);
+                            target_, kCertificateDepth, observed, *ws_);
   }
 
  private:
@@ -359,6 +376,7 @@ class TrajectoryCertifier {
   const ObstacleSet<Scalar, MaxObstacles>& obstacles_;
   const ArmBodies<Scalar, MaxJoints>& bodies_;
   const Traj& traj_;
+  CertificateWorkspace<Scalar, MaxJoints>* ws_;
   JointVector<Scalar, MaxJoints> reach_;
   Scalar target_;
   Scalar predesigned_speed_ = Scalar(0);  // >= the pre-designed motion's |x'|

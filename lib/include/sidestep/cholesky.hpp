@@ -39,8 +39,13 @@ class Cholesky {
 
   // x = A^-1 b.
   Vector solve(const Vector& b) const {
-    const int n = static_cast<int>(L_.rows());
     Vector x = b;
+    solve_in_place(x);
+    return x;
+  }
+  // x = A^-1 x.
+  void solve_in_place(Vector& x) const {
+    const int n = static_cast<int>(L_.rows());
     for (int i = 0; i < n; ++i) {  // L y = b
       Scalar s = x[i];
       for (int k = 0; k < i; ++k) s -= L_(i, k) * x[k];
@@ -51,15 +56,20 @@ class Cholesky {
       for (int k = i + 1; k < n; ++k) s -= L_(k, i) * x[k];
       x[i] = s / L_(i, i);
     }
-    return x;
   }
 
   // A^-1, column by column.
   Matrix inverse() const {
-    const int n = static_cast<int>(L_.rows());
-    Matrix inv(n, n);
-    for (int j = 0; j < n; ++j) inv.col(j) = solve(Vector::Unit(n, j));
+    Matrix inv;
+    inverse(inv);
     return inv;
+  }
+  // The same into inv, in place: the QP's caller keeps the matrix, so no copy of it sits in the
+  // QP's frame.
+  void inverse(Matrix& inv) const {
+    const int n = static_cast<int>(L_.rows());
+    inv.resize(n, n);
+    for (int j = 0; j < n; ++j) inv.col(j) = solve(Vector::Unit(n, j));
   }
 
  private:

@@ -31,6 +31,15 @@ inline int scan_block_size(int samples) {
   return size < 1 ? 1 : size;
 }
 
+// The poses a scan works in (about 1.3 KB for double and 7 joints): the two ends of its
+// interval, and the certificate's halving (the certifier of the scan is built on `certificate`).
+// The caller keeps them: plan()'s stack holds none (Planner keeps one inside itself).
+template <typename Scalar, int MaxJoints>
+struct ScanWorkspace {
+  ArmPose<Scalar, MaxJoints> ends[2];
+  CertificateWorkspace<Scalar, MaxJoints> certificate;
+};
+
 template <typename Scalar>
 struct GridPoint {
   int k = 0;                                // sample index
@@ -66,7 +75,8 @@ SIDESTEP_NOINLINE JointVector<Scalar, MaxJoints> position_within_rate_limits(
 }  // namespace detail
 
 // Visits samples [k0, k1) of traj in order; the interval ending at k0 is included when k0 > 0
-// (sample k0 - 1 is evaluated again for it). visit(const GridPoint&) folds each one.
+// (sample k0 - 1 is evaluated again for it). visit(const GridPoint&) folds each one. ws: the
+// scan's poses; certifier is built on ws.certificate (or on another workspace).
 //
 // The FK runs at every sample (the path length needs every tip), the distances need not. The
 // clearance at the previous sample less how far any body point moved since (body_displacement)
@@ -86,7 +96,8 @@ void scan_grid(const Robot<Scalar, MaxJoints>& robot,
                const ArmBodies<Scalar, MaxJoints>& bodies,
                const Trajectory<Scalar, MaxJoints, MaxWindows>& traj,
                const TrajectoryCertifier<Scalar, MaxJoints, MaxWindows, MaxObstacles>& certifier,
-               const SampleGrid<Scalar>& grid, int k0, int k1, Visit&& visit) {
+               const SampleGrid<Scalar>& grid, int k0, int k1,
+               ScanWorkspace<Scalar, MaxJoints>& ws, Visit&& visit) {
   GridPoint<Scalar> p;
   // Exact ellipsoids: exact below twice the clearance, a lower bound above (arm_clearance).
   const Scalar exact_below = Scalar(2) * certifier.target();
@@ -97,7 +108,7 @@ void scan_grid(const Robot<Scalar, MaxJoints>& robot,
   Scalar block_least = std::numeric_limits<Scalar>::infinity();  // evaluated, in this block
   Scalar speed_next = Scalar(-1);  // the certifier's speed over [t_k, t_k+1] (< 0: not known)
   // The poses of the interval's two ends (the certificate needs both).
-  ArmPose<Scalar, MaxJoints> poses[2];
+  ArmPose<Scalar, MaxJoints>* poses = ws.ends;
   int now = 0;
   if (k0 > 0) {
     p.k = k0 - 1;

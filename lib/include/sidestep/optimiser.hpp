@@ -98,7 +98,7 @@ class WindowOptimiser {
     bool* finished = ws.finished;
     for (int i = 0; i < kMaxStarts; ++i) finished[i] = false;
     int zero_start = 0;
-    const int count = starting_points(p, obstacles, hazard_sample, s, rho, zero_start);
+    const int count = starting_points(p, obstacles, hazard_sample, s, ws, rho, zero_start);
     // Probes rank basins, they need not find the minimum: a sparser grid does that for less.
     const int coarse = p.coarse_samples();
     p.set_coarse_samples(s.probe_samples);
@@ -574,25 +574,26 @@ class WindowOptimiser {
 
   // The aimed starts of starting_points(): for each direction, the rho that moves the body's
   // closest point x (d x / d rho = G) out of every obstacle's shell along it; at most `max`.
-  // Out of line: its normal matrix and factor would otherwise sit in the frame that calls
-  // body_at(), on plan()'s deepest chain.
+  // Its normal matrix and factor are the descent's metric and the QP's factor in ws, which no
+  // descent holds yet (in this frame they were 800 bytes on the Cortex-M7). Out of line: its
+  // directions would otherwise sit in the frame that calls body_at().
   SIDESTEP_NOINLINE static int aimed_starts(const Problem& p,
                                             const ObstacleSet<Scalar, MaxObstacles>& obstacles,
                                             int body, const Vec3<Scalar>& x,
                                             const PositionJacobian<Scalar, MaxJoints>& G,
                                             const Vec3<Scalar>& tangent, const Vec3<Scalar>& normal,
-                                            int max, Vector* starts) {
+                                            int max, Workspace& ws, Vector* starts) {
     const int n = p.joints();
     const Vec3<Scalar> binormal = tangent.cross(normal);
     const Scalar h = Scalar(0.7071067811865476);
     const Vec3<Scalar> dirs[6] = {normal, binormal, -binormal, h * (normal + binormal),
                                   h * (normal - binormal), -normal};
     // rho = argmin |G rho - delta|^2 + mu |rho|^2, mu small against G's scale.
-    Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, 0, MaxJoints, MaxJoints> N =
-        G.transpose() * G;
+    typename Workspace::Matrix& N = ws.H;
+    N.noalias() = G.transpose() * G;
     const Scalar mu = Scalar(1e-3) * (N.trace() / Scalar(n)) + Scalar(1e-12);
     N.diagonal().array() += mu;
-    Cholesky<Scalar, MaxJoints> llt;
+    Cholesky<Scalar, MaxJoints>& llt = ws.qp.chol;
     // N = G^T G + mu I is positive definite unless G is not finite; then no start is aimed.
     if (!llt.factor(N)) return 0;
     int count = 0;
@@ -623,7 +624,7 @@ class WindowOptimiser {
   // evaluation (Cortex-M4F plan() stack 2,036 -> 2,268 bytes).
   SIDESTEP_NOINLINE static int starting_points(const Problem& p, const ObstacleSet<Scalar, MaxObstacles>& obstacles,
                              int hazard_sample, const PlannerSettings<Scalar>& s,
-                             Vector* starts, int& zero_start) {
+                             Workspace& ws, Vector* starts, int& zero_start) {
     const int n = p.joints();
     // configure() refuses max_starts outside [1, kMaxStarts]; the clamp only keeps the arrays safe.
     const int max = s.max_starts < 1 ? 1 : (s.max_starts < kMaxStarts ? s.max_starts : kMaxStarts);
@@ -661,7 +662,7 @@ class WindowOptimiser {
     Vec3<Scalar> normal = c.gradient - tangent * tangent.dot(c.gradient);
     if (!(normal.norm() > Scalar(1e-6))) normal = tangent.unitOrthogonal();
     normal.normalize();
-    int count = aimed_starts(p, obstacles, body, x, G, tangent, normal, max - 1, starts);
+    int count = aimed_starts(p, obstacles, body, x, G, tangent, normal, max - 1, ws, starts);
     zero_start = count;
     starts[count++] = zero;  // the pre-designed path itself: the SQP pushes it out
     // The rest: seeded pseudo-random points in the inner half of the box. Aimed starts cover the

@@ -13,6 +13,9 @@
 // constraint: it checks the returned trajectory on every sample of the N-sample grid.
 #pragma once
 
+#include <new>
+#include <type_traits>
+
 #include "sidestep/optimiser.hpp"
 #include "sidestep/rate_limits.hpp"
 #include "sidestep/windows.hpp"
@@ -201,10 +204,14 @@ class Planner {
     bool within_limits = true;
   };
   Measurement measure() const { return measure(trajectory_); }
+  // (Its scan's poses, about 1.3 KB for double and 7 joints, are on the caller's stack; plan()
+  // keeps its own inside the planner.)
   Measurement measure(const TrajectoryType& traj) const {
-    const Certifier certifier(robot_, obstacles_, bodies_, traj, settings_.clearance);
+    ScanWorkspace<Scalar, MaxJoints> ws;
+    const Certifier certifier(robot_, obstacles_, bodies_, traj, settings_.clearance,
+                              ws.certificate);
     Measurement m = empty_measurement();
-    scan(traj, certifier, 0, settings_.samples, m);
+    scan(traj, certifier, 0, settings_.samples, ws, m);
     return m;
   }
   void measure(Scalar& length, Scalar& min_clearance) const {
@@ -257,9 +264,10 @@ class Planner {
   // Samples [k0, k1) of traj folded into m: each sample's limits and clearance, and the segment
   // and certified interval that end at it.
   void scan(const TrajectoryType& traj, const Certifier& certifier, int k0, int k1,
-            Measurement& m) const {
+            ScanWorkspace<Scalar, MaxJoints>& ws, Measurement& m) const {
     const SampleGrid<Scalar> grid{settings_.samples, traj.duration()};
-    scan_grid(robot_, obstacles_, bodies_, traj, certifier, grid, k0, k1, [&m](const GridPoint<Scalar>& p) {
+    scan_grid(robot_, obstacles_, bodies_, traj, certifier, grid, k0, k1, ws,
+              [&m](const GridPoint<Scalar>& p) {
       m.within_limits = m.within_limits && p.within_limits;
       if (p.has_interval) {
         m.length += p.segment;
@@ -274,9 +282,10 @@ class Planner {
   // The measurement of traj, which is placement's scanned trajectory plus the windows from
   // `kept` on: the blocks those windows change (their samples, and the segments and intervals
   // that meet them) are scanned again, the others are placement's figures. The same figures as
-  // measure(traj) (lengths summed in another order), for a fraction of the FK.
-  Measurement measure_changed(const TrajectoryType& traj, const Placement& placement,
-                              int kept) const {
+  // measure(traj) (lengths summed in another order), for a fraction of the FK. ws: the scan's
+  // poses.
+  Measurement measure_changed(const TrajectoryType& traj, const Placement& placement, int kept,
+                              ScanWorkspace<Scalar, MaxJoints>& ws) const {
     const ScanBlocks<Scalar>& blocks = placement.blocks;
     const SampleGrid<Scalar> grid{settings_.samples, traj.duration()};
     bool changed[kScanBlocks] = {};
@@ -289,12 +298,13 @@ class Planner {
       for (int b = first / blocks.size; first <= last && b <= last / blocks.size; ++b)
         changed[b] = true;
     }
-    const Certifier certifier(robot_, obstacles_, bodies_, traj, settings_.clearance);
+    const Certifier certifier(robot_, obstacles_, bodies_, traj, settings_.clearance,
+                              ws.certificate);
     Measurement m = empty_measurement();
     for (int b = 0; b < blocks.count; ++b) {
       if (changed[b]) {
         const int k1 = (b + 1) * blocks.size;
-        scan(traj, certifier, b * blocks.size, k1 < grid.samples ? k1 : grid.samples, m);
+        scan(traj, certifier, b * blocks.size, k1 < grid.samples ? k1 : grid.samples, ws, m);
         continue;
       }
       m.length += blocks.length[b];
@@ -360,15 +370,15 @@ class Planner {
   }
 
   // Places windows for the hazards of traj (see place_windows) and optimises the new ones;
-  // windows already in traj stay as they are. Writes its three arguments and the scratch
-  // members (problem_, workspace_).
+  // windows already in traj stay as they are. Writes its three arguments and scratch_.
   Status place_and_optimise(TrajectoryType& traj, Placement& placement, Statistics& stats,
                             Scalar earliest, Scalar min_start) {
     const int n = robot_.joints();
     const int kept = traj.window_count();
     Status st = Status::ok;
     stats = Statistics{};
-    place_windows(robot_, obstacles_, bodies_, traj, settings_, earliest, min_start, placement);
+    place_windows(robot_, obstacles_, bodies_, traj, settings_, earliest, min_start,
+                  start_scanning(), placement);
     stats.predesigned_length = placement.path_length;
     stats.predesigned_min_clearance = placement.min_clearance;
     stats.optimised_length = placement.path_length;
@@ -391,17 +401,18 @@ class Planner {
     Scalar raise = Scalar(0);
     for (int retry = 0;; ++retry) {  // retry 0: the first optimisation
       all_feasible = true;
+      Optimising& o = start_optimising();
       for (int i = 0; i < placement.count; ++i) {
         const int w = kept + i;
-        Problem& p = problem_;
+        Problem& p = o.problem;
         window_problem(traj, w, p, settings_.coarse_samples, raise);
         budget.reserve = retry == 0 ? reserve_after(budget.evaluations_left, placement.count - i)
                                     : 0;
         // A retry starts from the answer it raises: the basin is already chosen.
         const typename Optimiser::Result r =
             retry == 0 ? Optimiser::run(p, obstacles_, placement.window[i].closest, settings_,
-                                        budget, workspace_)
-                       : Optimiser::refine(p, settings_, budget, traj.window(w).rho, workspace_);
+                                        budget, o.workspace)
+                       : Optimiser::refine(p, settings_, budget, traj.window(w).rho, o.workspace);
         iteration_limit = iteration_limit || r.hit_iteration_limit;
         evaluation_limit = evaluation_limit || r.hit_evaluation_limit;
         if (r.feasible) {
@@ -413,7 +424,7 @@ class Planner {
       // The last word: the whole trajectory, every sample and, certified, every instant
       // between them; the user's clearance and the limits (what the new windows changed is
       // scanned again, the rest placement has scanned on the same motion).
-      m = measure_changed(traj, placement, kept);
+      m = measure_changed(traj, placement, kept, start_scanning());
       const Scalar deficit = settings_.clearance - m.certified_clearance;
       if (!all_feasible || !at_samples(m) || !(deficit > Scalar(0)) ||
           retry >= kCertificateRetries || budget.evaluations_left <= 0)
@@ -460,9 +471,35 @@ class Planner {
   bool planned_ = false;      // the last plan() was ok: replan has a motion to change
   TrajectoryType candidate_;  // replan's work; becomes trajectory_ only when it is ok
   Attempt attempt_;
-  // Scratch of place_and_optimise: nothing in them outlives one call.
-  Problem problem_;
-  typename Optimiser::Workspace workspace_;
+
+  // Scratch of place_and_optimise, in two phases that are never live at once: the optimiser's
+  // (the window problem and the optimiser's arrays, about 10 KB for double and 7 joints) and the
+  // scans' (their poses, about 1.3 KB: placement before the optimiser, the last check after
+  // it). So they share their memory: the scans' poses cost the object nothing, where on the
+  // stack they were 1.6 KB of plan()'s deepest chain (the certificate's halving under the last
+  // check). A phase starts its member afresh, and that ends the other's lifetime (the storage is
+  // reused; every member is trivially destructible). Nothing in it outlives one call.
+  struct Optimising {
+    Problem problem;
+    typename Optimiser::Workspace workspace;
+  };
+  using Scan = ScanWorkspace<Scalar, MaxJoints>;
+  static_assert(std::is_trivially_destructible<Optimising>::value &&
+                    std::is_trivially_destructible<Scan>::value,
+                "the phases of Scratch end by reuse of their storage");
+  union Scratch {
+    Scratch() : scan() {}
+    // A copy of the planner starts with scratch of its own: nothing in it is state.
+    Scratch(const Scratch&) : scan() {}
+    Scratch& operator=(const Scratch&) { return *this; }
+    // No destructor declared: the members' are trivial, so the union's is (the C API keeps a
+    // planner in plain storage and never destroys it).
+    Optimising optimising;
+    Scan scan;
+  };
+  Optimising& start_optimising() { return *::new (static_cast<void*>(&scratch_.optimising)) Optimising; }
+  Scan& start_scanning() { return *::new (static_cast<void*>(&scratch_.scan)) Scan; }
+  Scratch scratch_;
 };
 
 }  // namespace sidestep

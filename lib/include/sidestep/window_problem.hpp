@@ -450,8 +450,10 @@ class WindowProblem {
     }
   };
 
-  // The segment d = x_k - x_{k-1} with d x / d rho at its two ends (g, prev): the change is
-  // formed here, in a leaf's frame, rather than as a temporary under evaluate()'s whole chain.
+  // The segment d = x_k - x_{k-1} with d x / d rho at its two ends (g, prev). Column by column,
+  // in a leaf's frame: as matrix expressions the change g - prev, its sideways part and the
+  // n x n product were temporaries, 896 bytes of this frame on the Cortex-M7 and plan()'s
+  // deepest stack (the same sums in the same order: the plans are the same to the bit).
   SIDESTEP_NOINLINE void accumulate_segment(const Vec3<Scalar>& d,
                                             const PositionJacobian<Scalar, MaxJoints>& g,
                                             const PositionJacobian<Scalar, MaxJoints>& prev,
@@ -460,13 +462,18 @@ class WindowProblem {
     const Scalar len = d.norm();
     length += len;
     if (!(len > Scalar(0))) return;
-    const PositionJacobian<Scalar, MaxJoints> dd = g - prev;
     const Vec3<Scalar> u = d / len;
-    e.gradient.noalias() += dd.transpose() * u;
-    if (!with_curvature) return;
+    const int n = joints();
     // Hessian of |d| is (I - u u^T) / |d|: the segment resists sideways change only.
-    const PositionJacobian<Scalar, MaxJoints> side = dd - u * (u.transpose() * dd);
-    e.curvature.noalias() += side.transpose() * side / len;
+    PositionJacobian<Scalar, MaxJoints> side(3, n);
+    for (int j = 0; j < n; ++j) {
+      const Vec3<Scalar> dd = g.col(j) - prev.col(j);
+      e.gradient[j] += dd.dot(u);
+      if (with_curvature) side.col(j) = dd - u * u.dot(dd);
+    }
+    if (!with_curvature) return;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) e.curvature(i, j) += side.col(i).dot(side.col(j)) / len;
   }
 
   // The coarse grid is every window sample (short windows, small N, or asked for).

@@ -135,15 +135,15 @@ void place_for_hazard(const SampleGrid<Scalar>& grid, const HazardInterval<Scala
 // Replanning passes earliest > 0: a hazard sample before it cannot be helped
 // (late_detection), and no new window starts before min_start (>= earliest, after every window
 // kept); a window that would is shifted later, never earlier. Writes `out` in place (it is
-// about 1 KB: a returned copy would sit on the caller's stack). Out of line: its scan's poses
-// and certifier would otherwise sit in the planner's frame, under the optimiser's whole chain.
+// about 1 KB: a returned copy would sit on the caller's stack); ws: the scan's poses. Out of
+// line: its certifier would otherwise sit in the planner's frame, under the optimiser's chain.
 template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
 SIDESTEP_NOINLINE void place_windows(const Robot<Scalar, MaxJoints>& robot,
                    const ObstacleSet<Scalar, MaxObstacles>& obstacles,
                    const ArmBodies<Scalar, MaxJoints>& bodies,
                    const Trajectory<Scalar, MaxJoints, MaxWindows>& traj,
                    const PlannerSettings<Scalar>& s, Scalar earliest, Scalar min_start,
-                   WindowPlacement<Scalar, MaxWindows>& out) {
+                   ScanWorkspace<Scalar, MaxJoints>& ws, WindowPlacement<Scalar, MaxWindows>& out) {
   out.status = Status::ok;  // field by field: assigning a fresh one would build it on the stack
   out.count = 0;
   out.hazards = 0;
@@ -153,7 +153,7 @@ SIDESTEP_NOINLINE void place_windows(const Robot<Scalar, MaxJoints>& robot,
   out.min_clearance = std::numeric_limits<Scalar>::infinity();
   out.certified_clearance = std::numeric_limits<Scalar>::infinity();
   const TrajectoryCertifier<Scalar, MaxJoints, MaxWindows, MaxObstacles> certifier(
-      robot, obstacles, bodies, traj, a);
+      robot, obstacles, bodies, traj, a, ws.certificate);
   HazardInterval<Scalar> h;
   bool in_hazard = false;
   Scalar hazard_min = Scalar(0);
@@ -165,7 +165,8 @@ SIDESTEP_NOINLINE void place_windows(const Robot<Scalar, MaxJoints>& robot,
     blocks.min_clearance[b] = blocks.certified_clearance[b] = std::numeric_limits<Scalar>::infinity();
     blocks.within_limits[b] = true;
   }
-  scan_grid(robot, obstacles, bodies, traj, certifier, grid, 0, grid.samples, [&](const GridPoint<Scalar>& p) {
+  scan_grid(robot, obstacles, bodies, traj, certifier, grid, 0, grid.samples, ws,
+            [&](const GridPoint<Scalar>& p) {
     const int k = p.k;
     const int b = k / blocks.size;
     blocks.within_limits[b] = blocks.within_limits[b] && p.within_limits;
