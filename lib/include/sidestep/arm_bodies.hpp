@@ -44,9 +44,8 @@ void arm_pose(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scalar, M
   const int n = robot.joints();
   out.joints = n;
   out.point[0].setZero();
-  Mat3<Scalar> R;
   out.point[n + 1] = detail::walk_chain<true>(
-      robot, q, R,
+      robot, q, nullptr,
       [&out](int i, const Vec3<Scalar>&, const Vec3<Scalar>&, const Vec3<Scalar>& origin) {
         out.point[i + 1] = origin;
       });
@@ -74,12 +73,11 @@ void arm_pose_jacobian(const Robot<Scalar, MaxJoints>& robot,
   out.joints = n;
   out.point[0].setZero();
   J.resize(3, n);
-  Mat3<Scalar> R;
   // The axes wait in J's columns until the tip is known. The point on joint i's axis is a frame
   // origin the pose keeps anyway: frame i's (modified DH: the axis is z_i) or frame i-1's
   // (standard DH: z_{i-1}), as walk_chain passes it.
   const Vec3<Scalar> tip = detail::walk_chain<true>(
-      robot, q, R,
+      robot, q, nullptr,
       [&](int i, const Vec3<Scalar>& z, const Vec3<Scalar>&, const Vec3<Scalar>& origin) {
         J.col(i) = z;
         out.point[i + 1] = origin;

@@ -44,17 +44,25 @@ SIDESTEP_ALWAYS_INLINE void rotate_x(const Robot<Scalar, MaxJoints>& robot, int 
   v_out = ca * v - sa * u;
 }
 
+// (R's type is not deduced, so that callers may pass nullptr; std::type_identity is C++20.)
+template <typename T>
+struct NonDeduced {
+  using type = T;
+};
+
 // Walks the chain. visit(i, axis, point_on_axis, frame_origin_after_joint) is called per joint;
-// returns the tip. R and p end as the last frame's rotation and origin. TipOnly: the caller needs
-// the tip, the axes and the origins but not R; where the tool point lies on the last joint's axis
-// (Robot::tip_ignores_last_angle, true of the presets) that joint's sin/cos and rotation are then
-// skipped, one joint in six or seven, and R is left unset. The tip is the same to the bit:
+// returns the tip. *R receives the last frame's rotation; R may be null when the caller does not
+// need it (then no matrix is formed). TipOnly: the
+// caller needs the tip, the axes and the origins but not R; where the tool point lies on the last
+// joint's axis (Robot::tip_ignores_last_angle, true of the presets) that joint's sin/cos and
+// rotation are then skipped, one joint in six or seven, and R is left unset. The tip is the same to the bit:
 // R tool = c0 0 + c1 0 + c2 t_z is c2 t_z whatever the skipped columns would hold.
 // walk < joints: only the first `walk` joints are visited (what a body near the base reads),
 // and the return value and R mean nothing.
 template <bool TipOnly = false, typename Scalar, int MaxJoints, typename Visit>
 SIDESTEP_ALWAYS_INLINE Vec3<Scalar> walk_chain(const Robot<Scalar, MaxJoints>& robot,
-                        const JointVector<Scalar, MaxJoints>& q, Mat3<Scalar>& R, Visit&& visit,
+                        const JointVector<Scalar, MaxJoints>& q,
+                        typename NonDeduced<Mat3<Scalar>>::type* R, Visit&& visit,
                         int walk = MaxJoints) {
   Vec3<Scalar> c0(Scalar(1), Scalar(0), Scalar(0));
   Vec3<Scalar> c1(Scalar(0), Scalar(1), Scalar(0));
@@ -109,10 +117,14 @@ SIDESTEP_ALWAYS_INLINE Vec3<Scalar> walk_chain(const Robot<Scalar, MaxJoints>& r
     }
   }
   if (n < joints) return p;
-  R.col(0) = c0;
-  R.col(1) = c1;
-  R.col(2) = c2;
-  return p + R * robot.tool();
+  if (R != nullptr) {
+    R->col(0) = c0;
+    R->col(1) = c1;
+    R->col(2) = c2;
+  }
+  // p + R tool, column by column, whether or not R is formed (so every walk gives the same tip).
+  const Vec3<Scalar>& tool = robot.tool();
+  return p + (c0 * tool.x() + c1 * tool.y() + c2 * tool.z());
 }
 
 }  // namespace detail
@@ -121,17 +133,17 @@ SIDESTEP_ALWAYS_INLINE Vec3<Scalar> walk_chain(const Robot<Scalar, MaxJoints>& r
 template <typename Scalar, int MaxJoints>
 Vec3<Scalar> tip_position(const Robot<Scalar, MaxJoints>& robot,
                           const JointVector<Scalar, MaxJoints>& q) {
-  Mat3<Scalar> R;
-  return detail::walk_chain<true>(robot, q, R, [](int, const Vec3<Scalar>&, const Vec3<Scalar>&,
+  return detail::walk_chain<true>(robot, q, nullptr, [](int, const Vec3<Scalar>&, const Vec3<Scalar>&,
                                                   const Vec3<Scalar>&) {});
 }
 
 namespace detail {
-// Every frame origin and joint axis of q into out, and the tip; R: the tip's rotation (unset
-// with TipOnly, see walk_chain).
+// Every frame origin and joint axis of q into out, and the tip; *R: the tip's rotation (null,
+// or unset with TipOnly: see walk_chain).
 template <bool TipOnly, typename Scalar, int MaxJoints>
 void fill_frames(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scalar, MaxJoints>& q,
-                 Frames<Scalar, MaxJoints>& out, Mat3<Scalar>& R, int walk = MaxJoints) {
+                 Frames<Scalar, MaxJoints>& out, typename NonDeduced<Mat3<Scalar>>::type* R,
+                 int walk = MaxJoints) {
   out.origin[0].setZero();
   out.tip = walk_chain<TipOnly>(robot, q, R,
                                 [&out](int i, const Vec3<Scalar>& axis, const Vec3<Scalar>& on_axis,
@@ -148,7 +160,7 @@ void fill_frames(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scalar
 template <typename Scalar, int MaxJoints>
 void forward_kinematics(const Robot<Scalar, MaxJoints>& robot,
                         const JointVector<Scalar, MaxJoints>& q, Frames<Scalar, MaxJoints>& out) {
-  detail::fill_frames<false>(robot, q, out, out.tip_rotation);
+  detail::fill_frames<false>(robot, q, out, &out.tip_rotation);
 }
 
 // The same without the tip's rotation (left unset): what a body's distance and its gradient
@@ -158,21 +170,20 @@ void forward_kinematics(const Robot<Scalar, MaxJoints>& robot,
 template <typename Scalar, int MaxJoints>
 void chain_points(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scalar, MaxJoints>& q,
                   Frames<Scalar, MaxJoints>& out, int through = MaxJoints + 1) {
-  Mat3<Scalar> R;
-  detail::fill_frames<true>(robot, q, out, R, through);
+  detail::fill_frames<true>(robot, q, out, nullptr, through);
 }
 
-// Tip position and its 3 x n position Jacobian d tip / d q.
+// Tip position and its 3 x n position Jacobian d tip / d q. on_axis: room for a point on each
+// joint's axis (robot.joints() of them), kept until the tip is known; the overload below keeps
+// it on the stack, the planner's window problem passes its own (the bottom of plan()'s deepest
+// call chain).
 template <typename Scalar, int MaxJoints>
 void tip_jacobian(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scalar, MaxJoints>& q,
-                  Vec3<Scalar>& tip, PositionJacobian<Scalar, MaxJoints>& J) {
-  // The axes wait in J's own columns until the tip is known (one array less on the stack:
-  // this is the bottom of the planner's tip-only call chain).
-  Vec3<Scalar> on_axis[static_cast<std::size_t>(MaxJoints)];
-  Mat3<Scalar> R;
+                  Vec3<Scalar>& tip, PositionJacobian<Scalar, MaxJoints>& J, Vec3<Scalar>* on_axis) {
+  // The axes wait in J's own columns until the tip is known.
   const int n = robot.joints();
   J.resize(3, n);
-  tip = detail::walk_chain<true>(robot, q, R,
+  tip = detail::walk_chain<true>(robot, q, nullptr,
                                  [&](int i, const Vec3<Scalar>& z, const Vec3<Scalar>& p,
                                      const Vec3<Scalar>&) {
                              J.col(i) = z;
@@ -182,6 +193,12 @@ void tip_jacobian(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scala
     const Vec3<Scalar> axis = J.col(i);
     J.col(i) = axis.cross(tip - on_axis[i]);
   }
+}
+template <typename Scalar, int MaxJoints>
+void tip_jacobian(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scalar, MaxJoints>& q,
+                  Vec3<Scalar>& tip, PositionJacobian<Scalar, MaxJoints>& J) {
+  Vec3<Scalar> on_axis[static_cast<std::size_t>(MaxJoints)];
+  tip_jacobian(robot, q, tip, J, on_axis);
 }
 
 }  // namespace sidestep

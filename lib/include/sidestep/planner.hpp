@@ -279,14 +279,14 @@ class Planner {
     });
   }
 
-  // The measurement of traj, which is placement's scanned trajectory plus the windows from
-  // `kept` on: the blocks those windows change (their samples, and the segments and intervals
+  // The measurement of traj, which is placement's scanned trajectory (its figures in blocks_)
+  // plus the windows from `kept` on: the blocks those windows change (their samples, and the segments and intervals
   // that meet them) are scanned again, the others are placement's figures. The same figures as
   // measure(traj) (lengths summed in another order), for a fraction of the FK. ws: the scan's
   // poses.
-  Measurement measure_changed(const TrajectoryType& traj, const Placement& placement, int kept,
+  Measurement measure_changed(const TrajectoryType& traj, int kept,
                               ScanWorkspace<Scalar, MaxJoints>& ws) const {
-    const ScanBlocks<Scalar>& blocks = placement.blocks;
+    const ScanBlocks<Scalar>& blocks = blocks_;
     const SampleGrid<Scalar> grid{settings_.samples, traj.duration()};
     bool changed[kScanBlocks] = {};
     for (int w = kept; w < traj.window_count(); ++w) {
@@ -370,7 +370,7 @@ class Planner {
   }
 
   // Places windows for the hazards of traj (see place_windows) and optimises the new ones;
-  // windows already in traj stay as they are. Writes its three arguments and scratch_.
+  // windows already in traj stay as they are. Writes its three arguments, blocks_ and scratch_.
   Status place_and_optimise(TrajectoryType& traj, Placement& placement, Statistics& stats,
                             Scalar earliest, Scalar min_start) {
     const int n = robot_.joints();
@@ -378,7 +378,7 @@ class Planner {
     Status st = Status::ok;
     stats = Statistics{};
     place_windows(robot_, obstacles_, bodies_, traj, settings_, earliest, min_start,
-                  start_scanning(), placement);
+                  start_scanning(), placement, blocks_);
     stats.predesigned_length = placement.path_length;
     stats.predesigned_min_clearance = placement.min_clearance;
     stats.optimised_length = placement.path_length;
@@ -424,7 +424,7 @@ class Planner {
       // The last word: the whole trajectory, every sample and, certified, every instant
       // between them; the user's clearance and the limits (what the new windows changed is
       // scanned again, the rest placement has scanned on the same motion).
-      m = measure_changed(traj, placement, kept, start_scanning());
+      m = measure_changed(traj, kept, start_scanning());
       const Scalar deficit = settings_.clearance - m.certified_clearance;
       if (!all_feasible || !at_samples(m) || !(deficit > Scalar(0)) ||
           retry >= kCertificateRetries || budget.evaluations_left <= 0)
@@ -471,6 +471,9 @@ class Planner {
   bool planned_ = false;      // the last plan() was ok: replan has a motion to change
   TrajectoryType candidate_;  // replan's work; becomes trajectory_ only when it is ok
   Attempt attempt_;
+  // Placement's scan block by block, for the last check of the same call (one copy: placement_
+  // and attempt_ each held one before, 808 bytes for double).
+  ScanBlocks<Scalar> blocks_;
 
   // Scratch of place_and_optimise, in two phases that are never live at once: the optimiser's
   // (the window problem and the optimiser's arrays, about 10 KB for double and 7 joints) and the

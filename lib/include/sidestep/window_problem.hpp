@@ -176,7 +176,7 @@ class WindowProblem {
       x = tip_position(*robot_, q);
       return;
     }
-    tip_jacobian(*robot_, q, x, *G);
+    tip_jacobian(*robot_, q, x, *G, on_axis_);
     for (int j = 0; j < q.size(); ++j) G->col(j) *= scale_[j] * b;
   }
 
@@ -230,7 +230,8 @@ class WindowProblem {
                                            Vec3<Scalar>* closest,
                                            PositionJacobian<Scalar, MaxJoints>* closest_jacobian) const {
     Vec3<Scalar> x;
-    PositionJacobian<Scalar, MaxJoints> G(3, joints());
+    PositionJacobian<Scalar, MaxJoints>& G = tip_jacobian_;
+    G.resize(3, joints());
     const bool jac = gradient != nullptr || closest_jacobian != nullptr;
     tip_at(k, rho, x, jac ? &G : nullptr);
     if (closest) *closest = x;
@@ -329,7 +330,8 @@ class WindowProblem {
     Scalar* c_prev = history_[1];
     for (int i = 0; i < pairs; ++i) c_prev2[i] = c_prev[i] = std::numeric_limits<Scalar>::infinity();
     int k_prev = -1;
-    Candidates cand;
+    Candidates& cand = candidates_;
+    cand.count = 0;
     ArmPose<Scalar, MaxJoints>& pose = pose_;
     for (int i = 0; i < coarse_; ++i) {
       const int k = coarse_index(i);
@@ -719,6 +721,12 @@ class WindowProblem {
   mutable Frames<Scalar, MaxJoints> body_frames_;
   // settle()'s samples, read again by add_constraint().
   mutable WalkSample walk_[kWalkSlots];
+  // evaluate()'s dips, tip_distance_at()'s Jacobian and the points on the joint axes
+  // tip_jacobian() keeps until the tip is known: the bottom of plan()'s deepest chain (evaluate,
+  // the walk to a dip, the tip's distance, its Jacobian), 584 bytes of it on the Cortex-M7.
+  mutable Candidates candidates_;
+  mutable PositionJacobian<Scalar, MaxJoints> tip_jacobian_;
+  mutable Vec3<Scalar> on_axis_[static_cast<std::size_t>(MaxJoints)];
 };
 
 }  // namespace sidestep

@@ -56,7 +56,6 @@ struct WindowPlacement {
   Scalar min_clearance = Scalar(0);   // of the pre-designed path
   Scalar certified_clearance = Scalar(0);  // its lower bound between the samples too
   Scalar path_length = Scalar(0);     // of the pre-designed path (it is scanned anyway)
-  ScanBlocks<Scalar> blocks;          // the same figures block by block
 };
 
 namespace detail {
@@ -134,16 +133,18 @@ void place_for_hazard(const SampleGrid<Scalar>& grid, const HazardInterval<Scala
 // clearance in between (certificate.hpp) does not is a hazard too, at its later sample.
 // Replanning passes earliest > 0: a hazard sample before it cannot be helped
 // (late_detection), and no new window starts before min_start (>= earliest, after every window
-// kept); a window that would is shifted later, never earlier. Writes `out` in place (it is
-// about 1 KB: a returned copy would sit on the caller's stack); ws: the scan's poses. Out of
-// line: its certifier would otherwise sit in the planner's frame, under the optimiser's chain.
+// kept); a window that would is shifted later, never earlier. Writes `out` and `blocks` (the
+// same figures block by block, which the planner's last check reads) in place: returned copies
+// would sit on the caller's stack. ws: the scan's poses. Out of line: its certifier would
+// otherwise sit in the planner's frame, under the optimiser's chain.
 template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
 SIDESTEP_NOINLINE void place_windows(const Robot<Scalar, MaxJoints>& robot,
                    const ObstacleSet<Scalar, MaxObstacles>& obstacles,
                    const ArmBodies<Scalar, MaxJoints>& bodies,
                    const Trajectory<Scalar, MaxJoints, MaxWindows>& traj,
                    const PlannerSettings<Scalar>& s, Scalar earliest, Scalar min_start,
-                   ScanWorkspace<Scalar, MaxJoints>& ws, WindowPlacement<Scalar, MaxWindows>& out) {
+                   ScanWorkspace<Scalar, MaxJoints>& ws, WindowPlacement<Scalar, MaxWindows>& out,
+                   ScanBlocks<Scalar>& blocks) {
   out.status = Status::ok;  // field by field: assigning a fresh one would build it on the stack
   out.count = 0;
   out.hazards = 0;
@@ -157,7 +158,6 @@ SIDESTEP_NOINLINE void place_windows(const Robot<Scalar, MaxJoints>& robot,
   HazardInterval<Scalar> h;
   bool in_hazard = false;
   Scalar hazard_min = Scalar(0);
-  ScanBlocks<Scalar>& blocks = out.blocks;
   blocks.size = scan_block_size(grid.samples);
   blocks.count = (grid.samples + blocks.size - 1) / blocks.size;
   for (int b = 0; b < blocks.count; ++b) {
