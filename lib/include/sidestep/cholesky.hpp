@@ -69,7 +69,13 @@ class Cholesky {
   void inverse(Matrix& inv) const {
     const int n = static_cast<int>(L_.rows());
     inv.resize(n, n);
-    for (int j = 0; j < n; ++j) inv.col(j) = solve(Vector::Unit(n, j));
+    Vector x(n);
+    for (int j = 0; j < n; ++j) {
+      x.setZero();
+      x[j] = Scalar(1);
+      solve_in_place(x);
+      inv.col(j) = x;
+    }
   }
 
  private:

@@ -199,8 +199,10 @@ class WindowOptimiser {
   // One descent to convergence from `from` (a previous answer, e.g. after the problem's target
   // was raised) with a small first trust region, then the full-grid check. Not feasible when no
   // point it reaches passes that check.
-  static Result refine(Problem& p, const PlannerSettings<Scalar>& s, Budget& budget,
-                       const Vector& from, Workspace& ws) {
+  // Out of line: inlined into the planner, its start point sat in the planner's frame, under
+  // every first descent too.
+  SIDESTEP_NOINLINE static Result refine(Problem& p, const PlannerSettings<Scalar>& s,
+                                         Budget& budget, const Vector& from, Workspace& ws) {
     Result best;
     best.rho = from;
     if (budget.evaluations_left <= 0) {

@@ -13,6 +13,7 @@
 // constraint: it checks the returned trajectory on every sample of the N-sample grid.
 #pragma once
 
+#include <cstdint>
 #include <new>
 #include <type_traits>
 
@@ -288,7 +289,9 @@ class Planner {
                               ScanWorkspace<Scalar, MaxJoints>& ws) const {
     const ScanBlocks<Scalar>& blocks = blocks_;
     const SampleGrid<Scalar> grid{settings_.samples, traj.duration()};
-    bool changed[kScanBlocks] = {};
+    // One bit a block (an array of bools here was 32 bytes of plan()'s deepest frame chain).
+    static_assert(kScanBlocks <= 32, "one bit a block");
+    std::uint32_t changed = 0;
     for (int w = kept; w < traj.window_count(); ++w) {
       // Samples inside the window move; the segments and intervals ending at first .. last + 1
       // meet it.
@@ -296,13 +299,13 @@ class Planner {
       int last = grid.last_before(traj.window(w).end()) + 1;
       if (last > grid.samples - 1) last = grid.samples - 1;
       for (int b = first / blocks.size; first <= last && b <= last / blocks.size; ++b)
-        changed[b] = true;
+        changed |= std::uint32_t{1} << b;
     }
     const Certifier certifier(robot_, obstacles_, bodies_, traj, settings_.clearance,
                               ws.certificate);
     Measurement m = empty_measurement();
     for (int b = 0; b < blocks.count; ++b) {
-      if (changed[b]) {
+      if ((changed >> b) & 1u) {
         const int k1 = (b + 1) * blocks.size;
         scan(traj, certifier, b * blocks.size, k1 < grid.samples ? k1 : grid.samples, ws, m);
         continue;

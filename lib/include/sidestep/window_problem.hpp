@@ -164,8 +164,10 @@ class WindowProblem {
   }
   void clear_pins() { pinned_ = 0; }
 
-  // Tip position and d tip / d rho (3 x n) at full-grid sample k for amplitudes rho.
-  void tip_at(int k, const Vector& rho, Vec3<Scalar>& x, PositionJacobian<Scalar, MaxJoints>* G,
+  // Tip position and d tip / d rho (3 x n) at full-grid sample k for amplitudes rho. Out of
+  // line: its q sat in the frames of evaluate() and tip_distance_at(), both on plan()'s deepest
+  // chain, one above the other.
+  SIDESTEP_NOINLINE void tip_at(int k, const Vector& rho, Vec3<Scalar>& x, PositionJacobian<Scalar, MaxJoints>* G,
               Scalar* bump_out = nullptr) const {
     // Only window w moves sample k (windows do not overlap); its amplitude A_w = scale rho.
     const Scalar t = grid_.time(k);
@@ -269,31 +271,31 @@ class WindowProblem {
       c[count] = body_at(kk, m, body, rho, gradient ? &g[count] : nullptr) - target_;
       ++count;
     }
-    return dip_vertex(c, g, count, gradient);
+    const Vector* gp[3] = {&g[0], &g[1], &g[2]};
+    return dip_vertex(c, gp, count, gradient);
   }
 
   // The dip model on the in-window samples of k - 1, k, k + 1 (count of them, in order, their
-  // distances less the target in c, their gradients in g when gradient is asked for).
-  static Scalar dip_vertex(const Scalar* c, const Vector* g, int count, Vector* gradient) {
+  // distances less the target in c, their gradients at g[i] when gradient is asked for: by
+  // pointer, so that add_constraint() reads them where the walk left them).
+  static Scalar dip_vertex(const Scalar* c, const Vector* const* g, int count, Vector* gradient) {
     if (count == 3) {
       const Scalar den = c[0] - Scalar(2) * c[1] + c[2];
       const Scalar num = c[2] - c[0];
       // Only a convex dip whose vertex lies between the outer samples is interpolated.
       if (den > Scalar(0) && std::abs(num) < Scalar(2) * den) {
         const Scalar v = c[1] - num * num / (Scalar(8) * den);
-        if (gradient) {
-          const Vector dnum = g[2] - g[0];
-          const Vector dden = g[0] - Scalar(2) * g[1] + g[2];
-          *gradient = g[1] - (Scalar(2) * num * den * dnum - num * num * dden) /
-                                 (Scalar(8) * den * den);
-        }
+        if (gradient)  // d num = g2 - g0, d den = g0 - 2 g1 + g2, as one expression
+          *gradient = *g[1] - (Scalar(2) * num * den * (*g[2] - *g[0]) -
+                               num * num * (*g[0] - Scalar(2) * *g[1] + *g[2])) /
+                                  (Scalar(8) * den * den);
         return v;
       }
     }
     int best = 0;  // otherwise the lowest sample itself
     for (int i = 1; i < count; ++i)
       if (c[i] < c[best]) best = i;
-    if (gradient) *gradient = g[best];
+    if (gradient) *gradient = *g[best];
     return c[best];
   }
 
@@ -365,11 +367,10 @@ class WindowProblem {
     jac[now].setZero();  // the sample after the window
     accumulate_segment(after_ - prev_x, jac[now], jac[1 - now], length, e, with_curvature);
     e.objective = length - base_length_;
-    const Vector amp = scale_.cwiseProduct(rho);
-    // Not amp.squaredNorm(): arm-none-eabi-g++ 12 -O2 flags that as maybe-uninitialized (a false
-    // positive on Eigen's fixed-capacity storage); the product is recomputed instead.
+    // The amplitudes A = scale rho as an expression, not a vector: a vector here sat in this
+    // frame, on plan()'s deepest chain.
     e.objective += lambda_ * scale_.cwiseProduct(rho).squaredNorm();
-    e.gradient += Scalar(2) * lambda_ * scale_.cwiseProduct(amp);
+    e.gradient += Scalar(2) * lambda_ * scale_.cwiseProduct(scale_.cwiseProduct(rho));
     e.curvature.diagonal() += Scalar(2) * lambda_ * scale_.cwiseProduct(scale_);
     // Refine every candidate minimum on the full grid, then add the pinned samples.
     for (int i = 0; i < cand.count; ++i)
@@ -541,6 +542,7 @@ class WindowProblem {
   // kept in a ring of the last kWalkSlots samples settle() saw, so that the dip model reads the
   // samples the walk evaluated instead of evaluating them again.
   static constexpr int kWalkSlots = 4;
+  static_assert(kWalkSlots > 3, "a dip's three samples and one slot more (walk_keeping)");
   struct WalkSample {
     int k = -1;
     Scalar c = Scalar(0);
@@ -596,19 +598,36 @@ class WindowProblem {
     if (e.constraints >= kMaxActiveConstraints) return;
     const int i = e.constraints++;
     e.site[i] = site;
-    // dip() at site.sample, from the walk's samples (the same figures: one body_at each).
+    // dip() at site.sample, from the walk's samples (the same figures: one body_at each), read
+    // where they lie: copies of their gradients sat in evaluate()'s frame, over the walk.
     Scalar c[3];
-    Vector g[3];
+    const Vector* g[3];
     int count = 0;
-    int slot = 0;
     for (int kk = site.sample - 1; kk <= site.sample + 1; ++kk) {
       if (kk < first_ || kk > last_) continue;
-      const WalkSample& w = walk_at(kk, m, b, rho, slot);
+      const WalkSample& w = walk_keeping(kk, m, b, rho, site.sample);
       c[count] = w.c;
-      g[count] = w.g;
+      g[count] = &w.g;
       ++count;
     }
     e.value[i] = dip_vertex(c, g, count, &e.constraint_gradient[i]);
+  }
+
+  // walk_at() for the dip around `centre`: a sample the walk did not see is evaluated into a
+  // slot that holds none of centre - 1 .. centre + 1 (of kWalkSlots = 4 slots one always does),
+  // so the samples of this dip already read stay where they are.
+  const WalkSample& walk_keeping(int k, int m, int b, const Vector& rho, int centre) const {
+    for (const WalkSample& w : walk_)
+      if (w.k == k) return w;
+    WalkSample* free = &walk_[0];
+    for (WalkSample& w : walk_)
+      if (w.k < centre - 1 || w.k > centre + 1) {
+        free = &w;
+        break;
+      }
+    free->k = k;
+    free->c = body_at(k, m, b, rho, &free->g) - target_;
+    return *free;
   }
 
   // The window's tip polyline at rho: from the fixed point before the window through samples
