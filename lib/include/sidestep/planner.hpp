@@ -505,6 +505,8 @@ class Planner {
   };
   Optimising& start_optimising() { return *::new (static_cast<void*>(&scratch_.optimising)) Optimising; }
   Scan& start_scanning() { return *::new (static_cast<void*>(&scratch_.scan)) Scan; }
+  // Scratch's constructors start its scan member; cppcheck does not follow them into a union.
+  // cppcheck-suppress uninitMemberVarPrivate
   Scratch scratch_;
 };
 

@@ -617,14 +617,13 @@ class WindowProblem {
   // slot that holds none of centre - 1 .. centre + 1 (of kWalkSlots = 4 slots one always does),
   // so the samples of this dip already read stay where they are.
   const WalkSample& walk_keeping(int k, int m, int b, const Vector& rho, int centre) const {
-    for (const WalkSample& w : walk_)
-      if (w.k == k) return w;
-    WalkSample* free = &walk_[0];
-    for (WalkSample& w : walk_)
-      if (w.k < centre - 1 || w.k > centre + 1) {
-        free = &w;
-        break;
-      }
+    const WalkSample* seen = std::find_if(std::begin(walk_), std::end(walk_),
+                                          [k](const WalkSample& w) { return w.k == k; });
+    if (seen != std::end(walk_)) return *seen;
+    WalkSample* free = std::find_if(std::begin(walk_), std::end(walk_), [centre](const WalkSample& w) {
+      return w.k < centre - 1 || w.k > centre + 1;
+    });
+    if (free == std::end(walk_)) free = &walk_[0];  // not reached: each k holds one slot at most
     free->k = k;
     free->c = body_at(k, m, b, rho, &free->g) - target_;
     return *free;
