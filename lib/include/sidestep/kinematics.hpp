@@ -52,11 +52,11 @@ struct NonDeduced {
 
 // Walks the chain. visit(i, axis, point_on_axis, frame_origin_after_joint) is called per joint;
 // returns the tip. *R receives the last frame's rotation; R may be null when the caller does not
-// need it (then no matrix is formed). TipOnly: the
-// caller needs the tip, the axes and the origins but not R; where the tool point lies on the last
-// joint's axis (Robot::tip_ignores_last_angle, true of the presets) that joint's sin/cos and
-// rotation are then skipped, one joint in six or seven, and R is left unset. The tip is the same to the bit:
-// R tool = c0 0 + c1 0 + c2 t_z is c2 t_z whatever the skipped columns would hold.
+// need it (then no matrix is formed). TipOnly: the caller needs the tip, the axes and the origins
+// but not R; where the tool point lies on the last joint's axis (Robot::tip_ignores_last_angle,
+// true of the presets) that joint's sin/cos and rotation are then skipped, one joint in six or
+// seven, and R is left unset. The tip is the same to the bit: R tool = c0 0 + c1 0 + c2 t_z is
+// c2 t_z whatever the skipped columns would hold.
 // walk < joints: only the first `walk` joints are visited (what a body near the base reads),
 // and the return value and R mean nothing.
 template <bool TipOnly = false, typename Scalar, int MaxJoints, typename Visit>
@@ -133,8 +133,9 @@ SIDESTEP_ALWAYS_INLINE Vec3<Scalar> walk_chain(const Robot<Scalar, MaxJoints>& r
 template <typename Scalar, int MaxJoints>
 Vec3<Scalar> tip_position(const Robot<Scalar, MaxJoints>& robot,
                           const JointVector<Scalar, MaxJoints>& q) {
-  return detail::walk_chain<true>(robot, q, nullptr, [](int, const Vec3<Scalar>&, const Vec3<Scalar>&,
-                                                  const Vec3<Scalar>&) {});
+  return detail::walk_chain<true>(robot, q, nullptr,
+                                  [](int, const Vec3<Scalar>&, const Vec3<Scalar>&,
+                                     const Vec3<Scalar>&) {});
 }
 
 namespace detail {
@@ -179,7 +180,8 @@ void chain_points(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scala
 // call chain).
 template <typename Scalar, int MaxJoints>
 void tip_jacobian(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scalar, MaxJoints>& q,
-                  Vec3<Scalar>& tip, PositionJacobian<Scalar, MaxJoints>& J, Vec3<Scalar>* on_axis) {
+                  Vec3<Scalar>& tip, PositionJacobian<Scalar, MaxJoints>& J,
+                  Vec3<Scalar>* on_axis) {
   // The axes wait in J's own columns until the tip is known.
   const int n = robot.joints();
   J.resize(3, n);

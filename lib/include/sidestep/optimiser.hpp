@@ -291,7 +291,8 @@ class WindowOptimiser {
       if (Qp::solve(ws.H, ws.sk, ws.lo, ws.hi, e.constraint_gradient, ws.b, e.constraints, ws.d,
                     ws.mu_correction, ws.qp) == Qp::Outcome::not_positive_definite)
         return;
-      ws.candidate = p.clamp(rho + ws.d);
+      ws.candidate = rho + ws.d;
+      p.clamp_in_place(ws.candidate);
       p.evaluate(ws.candidate, ws.trial);
       if (!(ws.trial.violation() < e.violation())) return;
       rho = ws.candidate;
@@ -324,7 +325,7 @@ class WindowOptimiser {
                          bool start_is_candidate = false, Scalar initial_radius = Scalar(-1)) {
     const int n = p.joints();
     Evaluation& e = ws.e;
-    rho = p.clamp(rho);
+    p.clamp_in_place(rho);
     Descent out;
     if (!spend(budget)) return out;
     p.evaluate(rho, e, true);
@@ -443,7 +444,8 @@ class WindowOptimiser {
                                                    Scalar m0, Scalar slope, Scalar& alpha) {
     for (int ls = 0; ls < kLineSearch; ++ls) {
       if (!spend(budget)) return Search::out_of_budget;
-      ws.candidate = p.clamp(rho + alpha * ws.d);
+      ws.candidate = rho + alpha * ws.d;
+      p.clamp_in_place(ws.candidate);
       p.evaluate(ws.candidate, ws.trial);
       if (acceptable(p, ws.e, ws.trial, nu, m0, alpha, slope)) return Search::accepted;
       // The correction only mends the constraints' curvature: a full step refused although the
@@ -477,7 +479,8 @@ class WindowOptimiser {
                   ws.correction, ws.mu_correction, ws.qp) == Qp::Outcome::not_positive_definite)
       return Search::refused;
     if (!spend(budget)) return Search::out_of_budget;
-    ws.corrected = p.clamp(rho + ws.correction);
+    ws.corrected = rho + ws.correction;
+    p.clamp_in_place(ws.corrected);
     p.evaluate(ws.corrected, ws.trial);
     if (!acceptable(p, e, ws.trial, nu, m0, Scalar(1), slope)) return Search::refused;
     ws.candidate = ws.corrected;

@@ -281,10 +281,10 @@ class Planner {
   }
 
   // The measurement of traj, which is placement's scanned trajectory (its figures in blocks_)
-  // plus the windows from `kept` on: the blocks those windows change (their samples, and the segments and intervals
-  // that meet them) are scanned again, the others are placement's figures. The same figures as
-  // measure(traj) (lengths summed in another order), for a fraction of the FK. ws: the scan's
-  // poses.
+  // plus the windows from `kept` on: the blocks those windows change (their samples, and the
+  // segments and intervals that meet them) are scanned again, the others are placement's
+  // figures. The same figures as measure(traj) (lengths summed in another order), for a
+  // fraction of the FK. ws: the scan's poses.
   Measurement measure_changed(const TrajectoryType& traj, int kept,
                               ScanWorkspace<Scalar, MaxJoints>& ws) const {
     const ScanBlocks<Scalar>& blocks = blocks_;
@@ -503,7 +503,9 @@ class Planner {
     Optimising optimising;
     Scan scan;
   };
-  Optimising& start_optimising() { return *::new (static_cast<void*>(&scratch_.optimising)) Optimising; }
+  Optimising& start_optimising() {
+    return *::new (static_cast<void*>(&scratch_.optimising)) Optimising;
+  }
   Scan& start_scanning() { return *::new (static_cast<void*>(&scratch_.scan)) Scan; }
   // Scratch's constructors start its scan member; cppcheck does not follow them into a union.
   // cppcheck-suppress uninitMemberVarPrivate

@@ -167,8 +167,9 @@ class WindowProblem {
   // Tip position and d tip / d rho (3 x n) at full-grid sample k for amplitudes rho. Out of
   // line: its q sat in the frames of evaluate() and tip_distance_at(), both on plan()'s deepest
   // chain, one above the other.
-  SIDESTEP_NOINLINE void tip_at(int k, const Vector& rho, Vec3<Scalar>& x, PositionJacobian<Scalar, MaxJoints>* G,
-              Scalar* bump_out = nullptr) const {
+  SIDESTEP_NOINLINE void tip_at(int k, const Vector& rho, Vec3<Scalar>& x,
+                                PositionJacobian<Scalar, MaxJoints>* G,
+                                Scalar* bump_out = nullptr) const {
     // Only window w moves sample k (windows do not overlap); its amplitude A_w = scale rho.
     const Scalar t = grid_.time(k);
     const Scalar b = traj_->window_shape(window_, t);
@@ -427,6 +428,9 @@ class WindowProblem {
   }
 
   Vector clamp(const Vector& rho) const { return rho.cwiseMax(lower_).cwiseMin(upper_); }
+  // The same in place: the optimiser's trial points are clamped where they lie, so that neither
+  // the unclamped point nor the clamped copy sits in a descent's frame.
+  void clamp_in_place(Vector& rho) const { rho = rho.cwiseMax(lower_).cwiseMin(upper_); }
 
  private:
   // A coarse local minimum of one obstacle's distance: its coarse sample, and the distance there
@@ -620,9 +624,10 @@ class WindowProblem {
     const WalkSample* seen = std::find_if(std::begin(walk_), std::end(walk_),
                                           [k](const WalkSample& w) { return w.k == k; });
     if (seen != std::end(walk_)) return *seen;
-    WalkSample* free = std::find_if(std::begin(walk_), std::end(walk_), [centre](const WalkSample& w) {
-      return w.k < centre - 1 || w.k > centre + 1;
-    });
+    WalkSample* free = std::find_if(std::begin(walk_), std::end(walk_),
+                                    [centre](const WalkSample& w) {
+                                      return w.k < centre - 1 || w.k > centre + 1;
+                                    });
     if (free == std::end(walk_)) free = &walk_[0];  // not reached: each k holds one slot at most
     free->k = k;
     free->c = body_at(k, m, b, rho, &free->g) - target_;
