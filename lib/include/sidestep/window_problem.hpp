@@ -427,10 +427,13 @@ class WindowProblem {
     return true;
   }
 
-  Vector clamp(const Vector& rho) const { return rho.cwiseMax(lower_).cwiseMin(upper_); }
-  // The same in place: the optimiser's trial points are clamped where they lie, so that neither
-  // the unclamped point nor the clamped copy sits in a descent's frame.
+  // rho held to the box. In place: the optimiser's trial points are clamped where they lie, so
+  // that neither the unclamped point nor the clamped copy sits in a descent's frame.
   void clamp_in_place(Vector& rho) const { rho = rho.cwiseMax(lower_).cwiseMin(upper_); }
+  Vector clamp(Vector rho) const {
+    clamp_in_place(rho);
+    return rho;
+  }
 
  private:
   // A coarse local minimum of one obstacle's distance: its coarse sample, and the distance there
@@ -553,11 +556,19 @@ class WindowProblem {
     Vector g;
   };
   const WalkSample& walk_at(int k, int m, int b, const Vector& rho, int& next_slot) const {
-    const WalkSample* seen = std::find_if(std::begin(walk_), std::end(walk_),
-                                          [k](const WalkSample& w) { return w.k == k; });
-    if (seen != std::end(walk_)) return *seen;
+    if (const WalkSample* seen = walked(k)) return *seen;
     WalkSample& w = walk_[next_slot];
     next_slot = (next_slot + 1) % kWalkSlots;
+    return walk_into(w, k, m, b, rho);
+  }
+  // The ring's sample k, or null.
+  const WalkSample* walked(int k) const {
+    const WalkSample* seen = std::find_if(std::begin(walk_), std::end(walk_),
+                                          [k](const WalkSample& w) { return w.k == k; });
+    return seen != std::end(walk_) ? seen : nullptr;
+  }
+  // Sample k evaluated into slot w.
+  const WalkSample& walk_into(WalkSample& w, int k, int m, int b, const Vector& rho) const {
     w.k = k;
     w.c = body_at(k, m, b, rho, &w.g) - target_;
     return w;
@@ -621,17 +632,13 @@ class WindowProblem {
   // slot that holds none of centre - 1 .. centre + 1 (of kWalkSlots = 4 slots one always does),
   // so the samples of this dip already read stay where they are.
   const WalkSample& walk_keeping(int k, int m, int b, const Vector& rho, int centre) const {
-    const WalkSample* seen = std::find_if(std::begin(walk_), std::end(walk_),
-                                          [k](const WalkSample& w) { return w.k == k; });
-    if (seen != std::end(walk_)) return *seen;
+    if (const WalkSample* seen = walked(k)) return *seen;
     WalkSample* free = std::find_if(std::begin(walk_), std::end(walk_),
                                     [centre](const WalkSample& w) {
                                       return w.k < centre - 1 || w.k > centre + 1;
                                     });
     if (free == std::end(walk_)) free = &walk_[0];  // not reached: each k holds one slot at most
-    free->k = k;
-    free->c = body_at(k, m, b, rho, &free->g) - target_;
-    return *free;
+    return walk_into(*free, k, m, b, rho);
   }
 
   // The window's tip polyline at rho: from the fixed point before the window through samples
