@@ -235,9 +235,12 @@ inline constexpr int kCertificateDepth = 4;
 // keeps them, so that the recursion's frames hold none: on the Cortex-M7 each level's pose was
 // 224 of its 304 bytes, and the halving was plan()'s deepest stack (Planner keeps one inside
 // itself, sharing its memory with the optimiser's working arrays).
+// The arm's lever arms (joint_reach) are kept here too, for the same reason: TrajectoryCertifier
+// lives in the frame of a scan's caller, under every halving.
 template <typename Scalar, int MaxJoints>
 struct CertificateWorkspace {
   ArmPose<Scalar, MaxJoints> midpoint[static_cast<std::size_t>(kCertificateDepth)];
+  JointVector<Scalar, MaxJoints> reach;
 };
 
 namespace detail {
@@ -327,7 +330,8 @@ class TrajectoryCertifier {
                       const ArmBodies<Scalar, MaxJoints>& bodies, const Traj& traj, Scalar target,
                       CertificateWorkspace<Scalar, MaxJoints>& ws)
       : robot_(robot), obstacles_(obstacles), bodies_(bodies), traj_(traj), ws_(&ws),
-        reach_(joint_reach(robot)), target_(target) {
+        reach_(ws.reach), target_(target) {
+    ws.reach = joint_reach(robot);  // the robot's alone: certifiers sharing ws agree on it
     // |q'_j| <= |D_j| max S' / T + sum_w |A_wj| (4 / T_w) max|B'| with max|B'| = 2.
     const int n = traj.joints();
     const Scalar s1 = detail::max_profile_d1(Scalar(0), Scalar(1)) / traj.duration();
@@ -377,7 +381,7 @@ class TrajectoryCertifier {
   const ArmBodies<Scalar, MaxJoints>& bodies_;
   const Traj& traj_;
   CertificateWorkspace<Scalar, MaxJoints>* ws_;
-  JointVector<Scalar, MaxJoints> reach_;
+  const JointVector<Scalar, MaxJoints>& reach_;  // ws_->reach
   Scalar target_;
   Scalar predesigned_speed_ = Scalar(0);  // >= the pre-designed motion's |x'|
   Scalar window_speed_[static_cast<std::size_t>(MaxWindows)] = {};  // >= each bump's share

@@ -162,7 +162,11 @@ EllipsoidDistance<Scalar> ellipsoid_distance(const Vec3<Scalar>& c, const Vec3<S
     z[i] = std::abs(y[order[i]]);
   }
   detail::ellipsoid_closest(e, z, 3, p, root);
-  Vec3<Scalar> closest, normal;
+  // The closest point and the normal in the ellipsoid's frame are formed where the result
+  // keeps them, then turned into the base frame: no copies of them in this frame.
+  EllipsoidDistance<Scalar> out;
+  Vec3<Scalar>& closest = out.closest;
+  Vec3<Scalar>& normal = out.gradient;
   Scalar level = Scalar(0);
   for (int i = 0; i < 3; ++i) {
     const int a = order[i];
@@ -171,11 +175,12 @@ EllipsoidDistance<Scalar> ellipsoid_distance(const Vec3<Scalar>& c, const Vec3<S
     normal[a] = closest[a] / (e[i] * e[i]);
     level += (y[a] / e[i]) * (y[a] / e[i]);
   }
-  EllipsoidDistance<Scalar> out;
   const Scalar d = (y - closest).norm();
   out.distance = level < Scalar(1) ? -d : d;
   const Scalar nn = normal.norm();
-  out.gradient = rotation * (nn > Scalar(0) ? Vec3<Scalar>(normal / nn) : Vec3<Scalar>::UnitZ());
+  if (nn > Scalar(0)) normal /= nn;
+  else normal = Vec3<Scalar>::UnitZ();
+  out.gradient = rotation * normal;  // a product: Eigen evaluates it before it assigns
   out.closest = rotation * closest + c;
   return out;
 }

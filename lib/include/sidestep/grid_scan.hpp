@@ -32,12 +32,14 @@ inline int scan_block_size(int samples) {
 }
 
 // The poses a scan works in (about 1.3 KB for double and 7 joints): the two ends of its
-// interval, and the certificate's halving (the certifier of the scan is built on `certificate`).
-// The caller keeps them: plan()'s stack holds none (Planner keeps one inside itself).
+// interval, and the certificate's halving (the certifier of the scan is built on `certificate`);
+// and the sample's configuration, which would otherwise sit in the scan's frame under every
+// halving. The caller keeps them: plan()'s stack holds none (Planner keeps one inside itself).
 template <typename Scalar, int MaxJoints>
 struct ScanWorkspace {
   ArmPose<Scalar, MaxJoints> ends[2];
   CertificateWorkspace<Scalar, MaxJoints> certificate;
+  JointVector<Scalar, MaxJoints> q;
 };
 
 template <typename Scalar>
@@ -61,16 +63,16 @@ struct GridPoint {
 };
 
 namespace detail {
-// q(t), and in within whether q' and q'' keep the robot's rate limits. Out of line: its
+// q(t) into q, and whether q' and q'' keep the robot's rate limits. Out of line: its
 // JointState would otherwise sit in the scan's frame, under the FK on plan()'s deepest chain.
 template <typename Scalar, int MaxJoints, int MaxWindows>
-SIDESTEP_NOINLINE JointVector<Scalar, MaxJoints> position_within_rate_limits(
+SIDESTEP_NOINLINE bool position_within_rate_limits(
     const Robot<Scalar, MaxJoints>& robot, const Trajectory<Scalar, MaxJoints, MaxWindows>& traj,
-    Scalar t, bool& within) {
+    Scalar t, JointVector<Scalar, MaxJoints>& q) {
   JointState<Scalar, MaxJoints> state;
   traj.sample(t, state);
-  within = robot.within_rate_limits(state.qd, state.qdd);
-  return state.q;
+  q = state.q;
+  return robot.within_rate_limits(state.qd, state.qdd);
 }
 }  // namespace detail
 
@@ -122,8 +124,12 @@ void scan_grid(const Robot<Scalar, MaxJoints>& robot,
     const Scalar t = grid.time(k);
     // With rate limits, sample() gives q with q' and q'' (the same q as position()).
     bool within = true;
-    const JointVector<Scalar, MaxJoints> q =
-        rates ? detail::position_within_rate_limits(robot, traj, t, within) : traj.position(t);
+    JointVector<Scalar, MaxJoints>& q = ws.q;
+    if (rates) {
+      within = detail::position_within_rate_limits(robot, traj, t, q);
+    } else {
+      traj.position(t, q);
+    }
     const int next = 1 - now;
     body_pose(robot, bodies, q, poses[next]);
     const Vec3<Scalar>& x = poses[next].tip();

@@ -53,9 +53,10 @@ class WindowOptimiser {
     Evaluation e, trial;
     Matrix H, H0;
     typename Qp::Workspace qp;
-    // The descent's step, its box, the trial point, the correction and the BFGS pair, and the
-    // multipliers: kept here rather than in descend()'s frame, the deepest on the stack.
-    Vector lo, hi, d, candidate, correction, corrected, sk, yk;
+    // The descent's step, its box, the trial point, the correction, the BFGS pair and a
+    // constraint's gradient at the trial point, and the multipliers: kept here rather than in
+    // descend()'s frame, the deepest on the stack.
+    Vector lo, hi, d, candidate, correction, corrected, sk, yk, gradient_at;
     Scalar mu[kMaxActiveConstraints] = {};
     Scalar b[kMaxActiveConstraints] = {};
     Scalar mu_correction[kMaxActiveConstraints] = {};
@@ -489,15 +490,16 @@ class WindowOptimiser {
 
   // Damped BFGS on the step from rho to ws.candidate, with the Lagrangian's gradient change
   // under the old constraints' multipliers.
-  SIDESTEP_ALWAYS_INLINE static void update_metric(const Problem& p, Workspace& ws,
+  SIDESTEP_NOINLINE static void update_metric(const Problem& p, Workspace& ws,
                                                    const Vector& rho) {
     const Evaluation& e = ws.e;
     ws.sk = ws.candidate - rho;
     ws.yk = ws.trial.gradient - e.gradient;
     for (int i = 0; i < e.constraints; ++i)
-      if (ws.mu[i] > Scalar(0))
-        ws.yk -= ws.mu[i] * (constraint_gradient_at(p, e, i, ws.trial, ws.candidate) -
-                             e.constraint_gradient[i]);
+      if (ws.mu[i] > Scalar(0)) {
+        constraint_at(p, e, i, ws.trial, ws.candidate, &ws.gradient_at);
+        ws.yk -= ws.mu[i] * (ws.gradient_at - e.constraint_gradient[i]);
+      }
     bfgs_update(ws.H, ws.sk, ws.yk);
   }
 
@@ -529,12 +531,6 @@ class WindowOptimiser {
       }
     return p.dip(e.site[i].sample, e.site[i].obstacle, e.site[i].body, at, gradient);
   }
-  static Vector constraint_gradient_at(const Problem& p, const Evaluation& e, int i,
-                                       const Evaluation& trial, const Vector& at) {
-    Vector g;
-    constraint_at(p, e, i, trial, at, &g);
-    return g;
-  }
 
   static Descent done(const Evaluation& e, bool converged) {
     Descent d;
@@ -554,9 +550,10 @@ class WindowOptimiser {
     return merit(trial, nu) <= m0 + Scalar(1e-4) * alpha * std::min(slope, Scalar(0));
   }
 
-  // Damped BFGS (Powell): y is blended towards H s so that s^T y >= 0.2 s^T H s.
+  // Damped BFGS (Powell): y is blended towards H s so that s^T y >= 0.2 s^T H s. Out of line:
+  // its vectors would otherwise sit in update_metric()'s frame, over the dips it evaluates.
   template <typename Matrix>
-  static void bfgs_update(Matrix& H, const Vector& sk, Vector yk) {
+  SIDESTEP_NOINLINE static void bfgs_update(Matrix& H, const Vector& sk, Vector yk) {
     const Vector Hs = H * sk;
     const Scalar sHs = sk.dot(Hs);
     if (!(sHs > Scalar(0))) return;

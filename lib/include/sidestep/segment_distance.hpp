@@ -52,23 +52,42 @@ SegmentPoint<Scalar> segment_point(const Vec3<Scalar>& a, const Vec3<Scalar>& ab
   return out;
 }
 
+namespace detail {
+template <typename Scalar>
+SegmentDistance<Scalar> segment_ellipsoid_distance(const Obstacle<Scalar>& o,
+                                                   const Vec3<Scalar>& a, const Vec3<Scalar>& b);
+}  // namespace detail
+
+// Inline: a frame of its own, between its caller's and the ellipsoid's search, sat on the
+// deepest chain of a whole-arm plan with exact ellipsoids.
 template <typename Scalar, int MaxObstacles>
-SegmentDistance<Scalar> segment_distance(const ObstacleSet<Scalar, MaxObstacles>& obstacles, int m,
-                                         const Vec3<Scalar>& a, const Vec3<Scalar>& b) {
+SIDESTEP_ALWAYS_INLINE SegmentDistance<Scalar> segment_distance(
+    const ObstacleSet<Scalar, MaxObstacles>& obstacles, int m, const Vec3<Scalar>& a,
+    const Vec3<Scalar>& b) {
   const Obstacle<Scalar>& o = obstacles[m];
+  if (obstacles.exact_ellipsoid(m)) return detail::segment_ellipsoid_distance(o, a, b);
+  const SegmentPoint<Scalar> sp = segment_point(a, Vec3<Scalar>(b - a), o.center);
+  const Scalar len = sp.distance;
+  const Vec3<Scalar> n = len > Scalar(0) ? Vec3<Scalar>(sp.offset / len) : Vec3<Scalar>::UnitZ();
+  SegmentDistance<Scalar> out;
+  out.distance = len - o.bounding_radius();
+  out.s = sp.s;
+  out.grad_a = (Scalar(1) - sp.s) * n;
+  out.grad_b = sp.s * n;
+  return out;
+}
+
+namespace detail {
+// segment_distance() for an exact ellipsoid. Out of line: the sphere's closed form then keeps a
+// small frame on the capsules' chain, the deepest of plan() (link_only's plan() stack on the
+// Cortex-M7, 2,212 bytes with both in one frame).
+template <typename Scalar>
+SIDESTEP_NOINLINE SegmentDistance<Scalar> segment_ellipsoid_distance(const Obstacle<Scalar>& o,
+                                                                     const Vec3<Scalar>& a,
+                                                                     const Vec3<Scalar>& b) {
   const Vec3<Scalar> ab = b - a;
   const Scalar len2 = ab.squaredNorm();
   SegmentDistance<Scalar> out;
-  if (!obstacles.exact_ellipsoid(m)) {
-    const SegmentPoint<Scalar> sp = segment_point(a, ab, o.center);
-    const Scalar len = sp.distance;
-    const Vec3<Scalar> n = len > Scalar(0) ? Vec3<Scalar>(sp.offset / len) : Vec3<Scalar>::UnitZ();
-    out.distance = len - o.bounding_radius();
-    out.s = sp.s;
-    out.grad_a = (Scalar(1) - sp.s) * n;
-    out.grad_b = sp.s * n;
-    return out;
-  }
   // Each point's root starts from the last one's: the search's points are near each other.
   Scalar root = Scalar(0);
   const auto at = [&](Scalar s) {
@@ -79,10 +98,11 @@ SegmentDistance<Scalar> segment_distance(const ObstacleSet<Scalar, MaxObstacles>
   Scalar s = Scalar(0);
   Scalar g_lo = e.gradient.dot(ab);
   if (g_lo < Scalar(0)) {
-    const EllipsoidDistance<Scalar> end = at(Scalar(1));
-    const Scalar g_hi0 = end.gradient.dot(ab);
+    // The end's evaluation takes the start's place: the search below evaluates anew before it
+    // reads e (one evaluation less in this frame, the deepest of an exact ellipsoid's chains).
+    e = at(Scalar(1));
+    const Scalar g_hi0 = e.gradient.dot(ab);
     if (g_hi0 <= Scalar(0)) {
-      e = end;
       s = Scalar(1);
     } else {
       // Regula falsi with the Illinois rule on the derivative g(s) = grad d . (B - A), which
@@ -132,5 +152,6 @@ SegmentDistance<Scalar> segment_distance(const ObstacleSet<Scalar, MaxObstacles>
   out.grad_b = s * e.gradient;
   return out;
 }
+}  // namespace detail
 
 }  // namespace sidestep

@@ -158,14 +158,25 @@ class Trajectory {
 
   // Position only: the cheapest query, used where the derivatives are not needed.
   Vector position(Scalar t) const {
-    if (!(t > Scalar(0))) return start_;
-    if (t >= duration_) return goal_;
-    Vector q = predesigned(t);
+    Vector q;
+    position(t, q);
+    return q;
+  }
+  // The same into q (no copy where q is kept elsewhere, e.g. in a scan's workspace).
+  void position(Scalar t, Vector& q) const {
+    if (!(t > Scalar(0))) {
+      q = start_;
+      return;
+    }
+    if (t >= duration_) {
+      q = goal_;
+      return;
+    }
+    q = start_ + delta_ * profile345(t / duration_).value;  // predesigned(t)
     for (int w = 0; w < window_count_; ++w) {
       const Scalar u = windows_[w].phase(t);
       if (u > Scalar(0) && u < Scalar(4)) q += windows_[w].amplitude * bump_value(u);
     }
-    return q;
   }
 
   // The two terms of q(t), for code that moves one window's amplitudes and keeps the rest (the

@@ -207,10 +207,12 @@ class WindowProblem {
                                                PositionJacobian<Scalar, MaxJoints>* closest_jacobian) const {
     const Scalar t = grid_.time(k);
     const Scalar b = traj_->window_shape(window_, t);
-    const Vector q = traj_->predesigned(t) + scale_.cwiseProduct(rho) * b;  // configuration(k, rho)
+    // The configuration, the pose, the frames and the gradient in q live in the problem
+    // (scratch), not on the stack: this is the deepest call chain of plan() (evaluate, dip,
+    // here, the segment distance).
+    Vector& q = capsule_q_;
+    q = traj_->predesigned(t) + scale_.cwiseProduct(rho) * b;  // configuration(k, rho)
     const int n = joints();
-    // The pose and frames live in the problem (scratch), not on the stack: this is the deepest
-    // call chain of plan() (evaluate, dip, here, the segment distance).
     if (gradient == nullptr && closest == nullptr && closest_jacobian == nullptr) {
       arm_pose(*robot_, q, pose_);
       return body_distance(*obstacles_, m, *bodies_, body, pose_).distance;
@@ -218,13 +220,16 @@ class WindowProblem {
     Frames<Scalar, MaxJoints>& f = body_frames_;
     // The axes and points body_distance_gradient reads: the joints up to the capsule's far end.
     chain_points(*robot_, q, f, bodies_->capsule(body - 1).to);
-    Vector gq;
+    Vector& gq = capsule_gradient_;
     const Scalar d = body_distance_gradient(*obstacles_, m, *bodies_, body, f, n, gq, closest,
                                             closest_jacobian);
-    const Vector chain = scale_ * b;  // d q / d rho, joint by joint
-    if (gradient) *gradient = gq.cwiseProduct(chain);
+    // d q_j / d rho_j = scale_j b, joint by joint.
+    if (gradient) {
+      gradient->resize(n);
+      for (int j = 0; j < n; ++j) (*gradient)[j] = gq[j] * (scale_[j] * b);
+    }
     if (closest_jacobian)
-      for (int j = 0; j < n; ++j) closest_jacobian->col(j) *= chain[j];
+      for (int j = 0; j < n; ++j) closest_jacobian->col(j) *= scale_[j] * b;
     return d;
   }
 
@@ -262,18 +267,27 @@ class WindowProblem {
   // rho changes, so constraining one sample is only piecewise smooth and stalls an SQP; the
   // vertex moves smoothly, and it is never above the lowest of the three samples, so keeping it
   // at the target keeps every sample there too.
+  // With the gradient, the three samples are evaluated into the walk's ring (settle() starts it
+  // afresh, and add_constraint() is done with it when it returns), so that their gradients sit
+  // in the problem: in this frame they were 192 bytes, under the optimiser's metric update and
+  // over a capsule's distance (Cortex-M7).
   Scalar dip(int k, int m, int body, const Vector& rho, Vector* gradient) const {
     Scalar c[3];
-    Vector g[3];
+    const Vector* g[3] = {nullptr, nullptr, nullptr};
     int count = 0;
     for (int o = -1; o <= 1; ++o) {
       const int kk = k + o;
       if (kk < first_ || kk > last_) continue;
-      c[count] = body_at(kk, m, body, rho, gradient ? &g[count] : nullptr) - target_;
+      if (gradient) {
+        const WalkSample& w = walk_into(walk_[count], kk, m, body, rho);
+        c[count] = w.c;
+        g[count] = &w.g;
+      } else {
+        c[count] = body_at(kk, m, body, rho, nullptr) - target_;
+      }
       ++count;
     }
-    const Vector* gp[3] = {&g[0], &g[1], &g[2]};
-    return dip_vertex(c, gp, count, gradient);
+    return dip_vertex(c, g, count, gradient);
   }
 
   // The dip model on the in-window samples of k - 1, k, k + 1 (count of them, in order, their
@@ -310,6 +324,20 @@ class WindowProblem {
   // with_curvature: also the Gauss-Newton curvature (as costly as the gradient; the optimiser
   // needs it once per descent, BFGS refines it from there).
   void evaluate(const Vector& rho, Evaluation& e, bool with_curvature = false) const {
+    coarse_pass(rho, e, with_curvature);
+    // Refine every candidate minimum on the full grid, then add the pinned samples.
+    const Candidates& cand = candidates_;
+    for (int i = 0; i < cand.count; ++i)
+      add_constraint(refine(cand.item[i]), cand.item[i].site.obstacle, cand.item[i].site.body, rho, e);
+    for (int i = 0; i < pinned_; ++i)
+      add_constraint(pinned_site_[i].sample, pinned_site_[i].obstacle, pinned_site_[i].body, rho, e);
+  }
+
+ private:
+  // evaluate()'s walk over the coarse samples: the objective, its gradient and curvature, and
+  // the candidate dips (in candidates_). Out of line: its locals and Eigen temporaries then sit
+  // above the coarse samples' FK alone, not above the dips' walks, plan()'s deepest chain.
+  SIDESTEP_NOINLINE void coarse_pass(const Vector& rho, Evaluation& e, bool with_curvature) const {
     const int n = joints();
     e.gradient.setZero(n);
     e.curvature.setZero(n, n);
@@ -373,12 +401,9 @@ class WindowProblem {
     e.objective += lambda_ * scale_.cwiseProduct(rho).squaredNorm();
     e.gradient += Scalar(2) * lambda_ * scale_.cwiseProduct(scale_.cwiseProduct(rho));
     e.curvature.diagonal() += Scalar(2) * lambda_ * scale_.cwiseProduct(scale_);
-    // Refine every candidate minimum on the full grid, then add the pinned samples.
-    for (int i = 0; i < cand.count; ++i)
-      add_constraint(refine(cand.item[i]), cand.item[i].site.obstacle, cand.item[i].site.body, rho, e);
-    for (int i = 0; i < pinned_; ++i)
-      add_constraint(pinned_site_[i].sample, pinned_site_[i].obstacle, pinned_site_[i].body, rho, e);
   }
+
+ public:
 
   // Full-grid check of window w at rho: clearance >= a at every sample (joint limits hold by the
   // box). Also returns the full-grid path length over the window's segments.
@@ -757,6 +782,8 @@ class WindowProblem {
   mutable Candidates candidates_;
   mutable PositionJacobian<Scalar, MaxJoints> tip_jacobian_;
   mutable Vec3<Scalar> on_axis_[static_cast<std::size_t>(MaxJoints)];
+  // capsule_distance_at()'s configuration and its distance's gradient in q.
+  mutable Vector capsule_q_, capsule_gradient_;
 };
 
 }  // namespace sidestep
