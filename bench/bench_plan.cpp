@@ -75,8 +75,9 @@ void BM_WindowEvaluation(benchmark::State& state) {
   planner.window_problem(0, p, static_cast<int>(state.range(0)));
   const Vec rho = planner.trajectory().window(0).rho;
   Planner<double>::Problem::Evaluation e;
+  Planner<double>::Problem::Matrix curvature;
   for (auto _ : state) {
-    p.evaluate(rho, e, state.range(1) != 0);
+    p.evaluate(rho, e, state.range(1) != 0 ? &curvature : nullptr);
     benchmark::DoNotOptimize(e.objective);
   }
   state.counters["samples"] = static_cast<double>((p.last_sample() - p.first_sample()) / state.range(0) + 1);

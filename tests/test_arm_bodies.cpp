@@ -320,7 +320,8 @@ TEST(ArmBodies, WindowProblemCapsuleGradientsMatchFiniteDifferences) {
     for (int trial = 0; trial < 4; ++trial) {
       const Vec rho = p.clamp(rng.vector(6, -0.2, 0.2));
       PlannerD::Problem::Evaluation e;
-      p.evaluate(rho, e, true);
+      PlannerD::Problem::Matrix curvature;
+      p.evaluate(rho, e, &curvature);
       for (int j = 0; j < 6; ++j) {
         const double h = 1e-6;
         Vec rp = rho, rm = rho;

@@ -36,7 +36,8 @@ TEST(WindowProblem, GradientsMatchFiniteDifferences) {
     for (int trial = 0; trial < 5; ++trial) {
       const Vec rho = rng.vector(6, -0.6, 0.6);
       ProblemD::Evaluation e;
-      p.evaluate(rho, e, true);
+      ProblemD::Evaluation::Matrix curvature;
+      p.evaluate(rho, e, &curvature);
       for (int j = 0; j < 6; ++j) {
         const double h = 1e-6;
         Vec rp = rho, rm = rho;
@@ -62,9 +63,9 @@ TEST(WindowProblem, GradientsMatchFiniteDifferences) {
         }
       }
       // The curvature estimate is symmetric positive semi-definite.
-      EXPECT_LT((e.curvature - e.curvature.transpose()).norm(), 1e-9 * (1 + e.curvature.norm()));
-      const Eigen::SelfAdjointEigenSolver<ProblemD::Evaluation::Matrix> eig(e.curvature);
-      EXPECT_GE(eig.eigenvalues().minCoeff(), -1e-9 * (1 + e.curvature.norm()));
+      EXPECT_LT((curvature - curvature.transpose()).norm(), 1e-9 * (1 + curvature.norm()));
+      const Eigen::SelfAdjointEigenSolver<ProblemD::Evaluation::Matrix> eig(curvature);
+      EXPECT_GE(eig.eigenvalues().minCoeff(), -1e-9 * (1 + curvature.norm()));
     }
   }
 }

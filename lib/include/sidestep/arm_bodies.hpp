@@ -161,11 +161,13 @@ BodyDistance<Scalar> body_distance(const ObstacleSet<Scalar, MaxObstacles>& obst
     const SegmentPoint<Scalar> sp = segment_point(A, Vec3<Scalar>(p.point[c.to] - A), obstacles[m].center);
     return {sp.distance - obstacles[m].bounding_radius() - c.radius, sp.s};
   }
-  // The ellipsoid's search directly: segment_distance()'s own frame would sit under it, on the
-  // deepest chain of a whole-arm plan with exact ellipsoids (the certificate's halving).
-  const SegmentDistance<Scalar> d =
-      detail::segment_ellipsoid_distance(obstacles[m], p.point[c.from], p.point[c.to]);
-  return {d.distance - c.radius, d.s};
+  // The ellipsoid's search directly, without gradients: segment_distance()'s frame and its
+  // result would sit under it, on the deepest chain of a whole-arm plan with exact ellipsoids
+  // (the certificate's halving).
+  Scalar s = Scalar(0);
+  const Scalar d = detail::segment_ellipsoid_search<Scalar>(obstacles[m], p.point[c.from],
+                                                           p.point[c.to], s, nullptr);
+  return {d - c.radius, s};
 }
 
 // A lower bound on body b's distance to obstacle m that costs no iteration: the distance itself

@@ -20,6 +20,7 @@
 #include <cmath>
 #include <limits>
 
+#include "sidestep/platform.hpp"
 #include "sidestep/types.hpp"
 
 namespace sidestep {
@@ -44,7 +45,7 @@ namespace detail {
 // there the iteration goes on as from the left end, so the root is the same to rounding; a
 // guess next to it saves most of the iterations.
 template <typename Scalar>
-Scalar ellipsoid_root(const Scalar* e, const Scalar* z, int k, Scalar guess = Scalar(0)) {
+SIDESTEP_ALWAYS_INLINE Scalar ellipsoid_root(const Scalar* e, const Scalar* z, int k, Scalar guess = Scalar(0)) {
   const Scalar emin2 = e[k - 1] * e[k - 1];
   Scalar norm = Scalar(0);
   for (int i = 0; i < k; ++i) norm += (e[i] * z[i]) * (e[i] * z[i]);
@@ -138,14 +139,14 @@ struct EllipsoidDistance {
   Vec3<Scalar> closest = Vec3<Scalar>::Zero();    // p, the closest surface point
 };
 
-// Signed distance from x to the ellipsoid with centre c, semi-axes `semi` (all > 0) and axes
-// the columns of `rotation`, in the base frame. root (optional): the secular equation's root
-// carried from one call to the next along a run of nearby points (ellipsoid_closest); start it
-// at 0.
+namespace detail {
+// ellipsoid_distance() into out (every field written). Inline: the search along a capsule's
+// axis (segment_distance.hpp) evaluates it at one call site in its own frame.
 template <typename Scalar>
-EllipsoidDistance<Scalar> ellipsoid_distance(const Vec3<Scalar>& c, const Vec3<Scalar>& semi,
-                                             const Mat3<Scalar>& rotation, const Vec3<Scalar>& x,
-                                             Scalar* root = nullptr) {
+SIDESTEP_ALWAYS_INLINE void ellipsoid_distance_at(const Vec3<Scalar>& c, const Vec3<Scalar>& semi,
+                                                  const Mat3<Scalar>& rotation,
+                                                  const Vec3<Scalar>& x, Scalar* root,
+                                                  EllipsoidDistance<Scalar>& out) {
   const Vec3<Scalar> y = rotation.transpose() * (x - c);
   // Fold into the first octant and sort the axes by length, descending.
   int order[3] = {0, 1, 2};
@@ -156,22 +157,25 @@ EllipsoidDistance<Scalar> ellipsoid_distance(const Vec3<Scalar>& c, const Vec3<S
         order[i] = order[j];
         order[j] = s;
       }
-  Scalar e[3], z[3], p[3];
+  Scalar e[3], z[3];
   for (int i = 0; i < 3; ++i) {
     e[i] = semi[order[i]];
     z[i] = std::abs(y[order[i]]);
   }
-  detail::ellipsoid_closest(e, z, 3, p, root);
-  // The closest point and the normal in the ellipsoid's frame are formed where the result
-  // keeps them, then turned into the base frame: no copies of them in this frame.
-  EllipsoidDistance<Scalar> out;
+  // The closest point p (sorted axes, first octant) and then the normal are formed where the
+  // result keeps them (p in the gradient's place until the closest point is unfolded), then
+  // turned into the base frame: no copies of them in this frame.
+  Scalar* const p = out.gradient.data();
+  ellipsoid_closest(e, z, 3, p, root);
   Vec3<Scalar>& closest = out.closest;
+  for (int i = 0; i < 3; ++i) {
+    const int a = order[i];
+    closest[a] = (y[a] < Scalar(0) ? Scalar(-1) : Scalar(1)) * p[i];
+  }
   Vec3<Scalar>& normal = out.gradient;
   Scalar level = Scalar(0);
   for (int i = 0; i < 3; ++i) {
     const int a = order[i];
-    const Scalar sign = y[a] < Scalar(0) ? Scalar(-1) : Scalar(1);
-    closest[a] = sign * p[i];
     normal[a] = closest[a] / (e[i] * e[i]);
     level += (y[a] / e[i]) * (y[a] / e[i]);
   }
@@ -182,6 +186,19 @@ EllipsoidDistance<Scalar> ellipsoid_distance(const Vec3<Scalar>& c, const Vec3<S
   else normal = Vec3<Scalar>::UnitZ();
   out.gradient = rotation * normal;  // a product: Eigen evaluates it before it assigns
   out.closest = rotation * closest + c;
+}
+}  // namespace detail
+
+// Signed distance from x to the ellipsoid with centre c, semi-axes `semi` (all > 0) and axes
+// the columns of `rotation`, in the base frame. root (optional): the secular equation's root
+// carried from one call to the next along a run of nearby points (ellipsoid_closest); start it
+// at 0.
+template <typename Scalar>
+EllipsoidDistance<Scalar> ellipsoid_distance(const Vec3<Scalar>& c, const Vec3<Scalar>& semi,
+                                             const Mat3<Scalar>& rotation, const Vec3<Scalar>& x,
+                                             Scalar* root = nullptr) {
+  EllipsoidDistance<Scalar> out;
+  detail::ellipsoid_distance_at(c, semi, rotation, x, root, out);
   return out;
 }
 

@@ -31,17 +31,6 @@ inline int scan_block_size(int samples) {
   return size < 1 ? 1 : size;
 }
 
-// The poses a scan works in (about 1.3 KB for double and 7 joints): the two ends of its
-// interval, and the certificate's halving (the certifier of the scan is built on `certificate`);
-// and the sample's configuration, which would otherwise sit in the scan's frame under every
-// halving. The caller keeps them: plan()'s stack holds none (Planner keeps one inside itself).
-template <typename Scalar, int MaxJoints>
-struct ScanWorkspace {
-  ArmPose<Scalar, MaxJoints> ends[2];
-  CertificateWorkspace<Scalar, MaxJoints> certificate;
-  JointVector<Scalar, MaxJoints> q;
-};
-
 template <typename Scalar>
 struct GridPoint {
   int k = 0;                                // sample index
@@ -60,6 +49,19 @@ struct GridPoint {
   Scalar observed = Scalar(0);              // >= its least clearance: the least the certificate
                                             // evaluated (the ends, and halving points), where
                                             // the ends are exact (below the skip floor)
+};
+
+// The poses a scan works in (about 1.3 KB for double and 7 joints): the two ends of its
+// interval and the certificate's halving (the certifier of the scan is built on `certificate`);
+// and the sample's configuration and figures, which would otherwise sit in the scan's frame
+// under every halving. The caller keeps them: plan()'s stack holds none (Planner keeps one
+// inside itself).
+template <typename Scalar, int MaxJoints>
+struct ScanWorkspace {
+  ArmPose<Scalar, MaxJoints> ends[2];
+  CertificateWorkspace<Scalar, MaxJoints> certificate;
+  JointVector<Scalar, MaxJoints> q;
+  GridPoint<Scalar> point;  // what the scan hands its visitor
 };
 
 namespace detail {
@@ -100,7 +102,8 @@ void scan_grid(const Robot<Scalar, MaxJoints>& robot,
                const TrajectoryCertifier<Scalar, MaxJoints, MaxWindows, MaxObstacles>& certifier,
                const SampleGrid<Scalar>& grid, int k0, int k1,
                ScanWorkspace<Scalar, MaxJoints>& ws, Visit&& visit) {
-  GridPoint<Scalar> p;
+  GridPoint<Scalar>& p = ws.point;
+  p = GridPoint<Scalar>();
   // Exact ellipsoids: exact below twice the clearance, a lower bound above (arm_clearance).
   const Scalar exact_below = Scalar(2) * certifier.target();
   // The skip starts afresh at every block's last sample (see kScanBlocks).

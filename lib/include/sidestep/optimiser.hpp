@@ -39,6 +39,14 @@ class WindowOptimiser {
     bool hit_iteration_limit = false;
     bool hit_evaluation_limit = false;
     bool at_target = true;  // its least sample meets the problem's target, not only a
+    // A fresh result at rho = 0 (field by field: a fresh Result would be built on the stack).
+    void reset(int n) {
+      feasible = false;
+      rho.setZero(n);
+      length = objective = min_clearance = Scalar(0);
+      hit_iteration_limit = hit_evaluation_limit = false;
+      at_target = true;
+    }
   };
 
   static constexpr int kMaxStarts = 16;
@@ -47,6 +55,9 @@ class WindowOptimiser {
   // its metric and step, and the QP's matrices (about 7.3 KB for double, 7 joints).
   struct Workspace {
     using Matrix = typename Qp::Matrix;
+    // What run() and refine() return a reference to: returned by value it sat in the planner's
+    // frame, under every chain of plan() (Cortex-M7).
+    Result result;
     Vector starts[kMaxStarts];
     Scalar score[kMaxStarts] = {};
     bool finished[kMaxStarts] = {};
@@ -88,12 +99,11 @@ class WindowOptimiser {
   // Budgeted multi-start: every start is first probed for a few iterations; only the most
   // promising ones (lowest objective plus violation) are then run to convergence. Local minima
   // differ by up to ~10 % here, and which basin a start is in shows after a handful of steps.
-  static Result run(Problem& p, const ObstacleSet<Scalar, MaxObstacles>& obstacles,
-                    int hazard_sample, const PlannerSettings<Scalar>& s, Budget& budget,
-                    Workspace& ws) {
-    Result best;
-    const int n = p.joints();
-    best.rho = Vector::Zero(n);
+  static const Result& run(Problem& p, const ObstacleSet<Scalar, MaxObstacles>& obstacles,
+                           int hazard_sample, const PlannerSettings<Scalar>& s, Budget& budget,
+                           Workspace& ws) {
+    Result& best = ws.result;
+    best.reset(p.joints());
     Vector* rho = ws.starts;
     Scalar* score = ws.score;
     bool* finished = ws.finished;
@@ -202,9 +212,11 @@ class WindowOptimiser {
   // point it reaches passes that check.
   // Out of line: inlined into the planner, its start point sat in the planner's frame, under
   // every first descent too.
-  SIDESTEP_NOINLINE static Result refine(Problem& p, const PlannerSettings<Scalar>& s,
-                                         Budget& budget, const Vector& from, Workspace& ws) {
-    Result best;
+  SIDESTEP_NOINLINE static const Result& refine(Problem& p, const PlannerSettings<Scalar>& s,
+                                                Budget& budget, const Vector& from,
+                                                Workspace& ws) {
+    Result& best = ws.result;  // (from is the trajectory's, never this)
+    best.reset(p.joints());
     best.rho = from;
     if (budget.evaluations_left <= 0) {
       best.hit_evaluation_limit = true;
@@ -329,14 +341,13 @@ class WindowOptimiser {
     p.clamp_in_place(rho);
     Descent out;
     if (!spend(budget)) return out;
-    p.evaluate(rho, e, true);
+    p.evaluate(rho, e, &ws.H);  // the first metric: the Gauss-Newton curvature
     if (start_is_candidate && e.violation() <= Scalar(0)) {
       // A start that is already feasible is an answer itself: the result is never longer.
       const WindowCheck<Scalar> check = p.verify(rho);
       ++budget.verifications;
       if (check.feasible) consider(p, s, rho, check, best);
     }
-    ws.H = e.curvature;
     // The regularisation bounds the metric's condition: at 1e-6 of the mean curvature in
     // double; in float at 1e3 epsilons (1.2e-4), because the QP inverts the metric and a float
     // inverse of a matrix conditioned 1e6 is wrong in its leading digit (a float plan then took

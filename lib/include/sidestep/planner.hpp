@@ -412,7 +412,7 @@ class Planner {
         budget.reserve = retry == 0 ? reserve_after(budget.evaluations_left, placement.count - i)
                                     : 0;
         // A retry starts from the answer it raises: the basin is already chosen.
-        const typename Optimiser::Result r =
+        const typename Optimiser::Result& r =
             retry == 0 ? Optimiser::run(p, obstacles_, placement.window[i].closest, settings_,
                                         budget, o.workspace)
                        : Optimiser::refine(p, settings_, budget, traj.window(w).rho, o.workspace);

@@ -59,7 +59,8 @@ struct WindowEvaluation {  // NOLINT(bugprone-reserved-identifier)
                                MaxJoints>;
   Scalar objective = Scalar(0);
   Vector gradient;
-  Matrix curvature;  // Gauss-Newton estimate of the objective's Hessian
+  // (The Gauss-Newton curvature goes where the caller asks, see evaluate(): kept here it was
+  // 400 bytes in each of the optimiser's two evaluations, copied at every accepted step.)
   // The linearised constraints: value[i] + constraint_gradient[i] . d >= 0 (the QP's rows, as
   // two arrays because that is the form it reads) and where each one sits.
   int constraints = 0;
@@ -90,6 +91,7 @@ class WindowProblem {
  public:
   using Vector = JointVector<Scalar, MaxJoints>;
   using Evaluation = WindowEvaluation<Scalar, MaxJoints>;
+  using Matrix = typename Evaluation::Matrix;  // n x n, at most MaxJoints square
   using Traj = Trajectory<Scalar, MaxJoints, MaxWindows>;
 
   // traj holds every window (w among them); points outside window w are read from it as they
@@ -321,10 +323,11 @@ class WindowProblem {
   }
 
   // Objective, gradient, curvature and linearised constraints on the coarse grid.
-  // with_curvature: also the Gauss-Newton curvature (as costly as the gradient; the optimiser
-  // needs it once per descent, BFGS refines it from there).
-  void evaluate(const Vector& rho, Evaluation& e, bool with_curvature = false) const {
-    coarse_pass(rho, e, with_curvature);
+  // curvature (optional): receives the Gauss-Newton estimate of the objective's Hessian (as
+  // costly as the gradient; the optimiser needs it once per descent, as its first metric, and
+  // BFGS refines it from there).
+  void evaluate(const Vector& rho, Evaluation& e, Matrix* curvature = nullptr) const {
+    coarse_pass(rho, e, curvature);
     // Refine every candidate minimum on the full grid, then add the pinned samples.
     const Candidates& cand = candidates_;
     for (int i = 0; i < cand.count; ++i)
@@ -337,10 +340,10 @@ class WindowProblem {
   // evaluate()'s walk over the coarse samples: the objective, its gradient and curvature, and
   // the candidate dips (in candidates_). Out of line: its locals and Eigen temporaries then sit
   // above the coarse samples' FK alone, not above the dips' walks, plan()'s deepest chain.
-  SIDESTEP_NOINLINE void coarse_pass(const Vector& rho, Evaluation& e, bool with_curvature) const {
+  SIDESTEP_NOINLINE void coarse_pass(const Vector& rho, Evaluation& e, Matrix* curvature) const {
     const int n = joints();
     e.gradient.setZero(n);
-    e.curvature.setZero(n, n);
+    if (curvature) curvature->setZero(n, n);
     e.constraints = 0;
     Scalar length = Scalar(0);
     Vec3<Scalar> prev_x = before_;
@@ -373,7 +376,7 @@ class WindowProblem {
       } else {
         tip_at(k, rho, x, &g);
       }
-      accumulate_segment(x - prev_x, g, jac[1 - now], length, e, with_curvature);
+      accumulate_segment(x - prev_x, g, jac[1 - now], length, e, curvature);
       prev_x = x;
       now = 1 - now;
       for (int b = 0; b < b_count; ++b) {
@@ -394,13 +397,13 @@ class WindowProblem {
         cand.add(k_prev, pr % m_count, pr / m_count, c_prev[pr], c_prev2[pr],
                  std::numeric_limits<Scalar>::infinity());
     jac[now].setZero();  // the sample after the window
-    accumulate_segment(after_ - prev_x, jac[now], jac[1 - now], length, e, with_curvature);
+    accumulate_segment(after_ - prev_x, jac[now], jac[1 - now], length, e, curvature);
     e.objective = length - base_length_;
     // The amplitudes A = scale rho as an expression, not a vector: a vector here sat in this
     // frame, on plan()'s deepest chain.
     e.objective += lambda_ * scale_.cwiseProduct(rho).squaredNorm();
     e.gradient += Scalar(2) * lambda_ * scale_.cwiseProduct(scale_.cwiseProduct(rho));
-    e.curvature.diagonal() += Scalar(2) * lambda_ * scale_.cwiseProduct(scale_);
+    if (curvature) curvature->diagonal() += Scalar(2) * lambda_ * scale_.cwiseProduct(scale_);
   }
 
  public:
@@ -493,7 +496,7 @@ class WindowProblem {
                                             const PositionJacobian<Scalar, MaxJoints>& g,
                                             const PositionJacobian<Scalar, MaxJoints>& prev,
                                             Scalar& length, Evaluation& e,
-                                            bool with_curvature) const {
+                                            Matrix* curvature) const {
     const Scalar len = d.norm();
     length += len;
     if (!(len > Scalar(0))) return;
@@ -504,11 +507,11 @@ class WindowProblem {
     for (int j = 0; j < n; ++j) {
       const Vec3<Scalar> dd = g.col(j) - prev.col(j);
       e.gradient[j] += dd.dot(u);
-      if (with_curvature) side.col(j) = dd - u * u.dot(dd);
+      if (curvature) side.col(j) = dd - u * u.dot(dd);
     }
-    if (!with_curvature) return;
+    if (!curvature) return;
     for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) e.curvature(i, j) += side.col(i).dot(side.col(j)) / len;
+      for (int i = 0; i < n; ++i) (*curvature)(i, j) += side.col(i).dot(side.col(j)) / len;
   }
 
   // The coarse grid is every window sample (short windows, small N, or asked for).
@@ -674,7 +677,9 @@ class WindowProblem {
   Scalar polyline(const Vector& rho, int count, Index index, Visit&& visit) const {
     Scalar length = Scalar(0);
     Vec3<Scalar> prev = before_;
-    ArmPose<Scalar, MaxJoints> pose;
+    // The pose lives in the problem: in verify()'s frame it sat under the distances of every
+    // sample, the deepest chain of a plan with capsules and an exact ellipsoid (Cortex-M7).
+    ArmPose<Scalar, MaxJoints>& pose = polyline_pose_;
     pose.joints = joints();
     for (int i = 0; i < count; ++i) {
       const int k = index(i);
@@ -782,8 +787,10 @@ class WindowProblem {
   mutable Candidates candidates_;
   mutable PositionJacobian<Scalar, MaxJoints> tip_jacobian_;
   mutable Vec3<Scalar> on_axis_[static_cast<std::size_t>(MaxJoints)];
-  // capsule_distance_at()'s configuration and its distance's gradient in q.
+  // capsule_distance_at()'s configuration and its distance's gradient in q; polyline()'s pose
+  // (verify() keeps the previous sample's in pose_).
   mutable Vector capsule_q_, capsule_gradient_;
+  mutable ArmPose<Scalar, MaxJoints> polyline_pose_;
 };
 
 }  // namespace sidestep
