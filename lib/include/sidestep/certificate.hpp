@@ -237,9 +237,21 @@ inline constexpr int kCertificateDepth = 4;
 // itself, sharing its memory with the optimiser's working arrays).
 // The arm's lever arms (joint_reach) are kept here too, for the same reason: TrajectoryCertifier
 // lives in the frame of a scan's caller, under every halving.
+// One end of an interval the halving works on: its time, its clearance and its pose.
+template <typename Scalar, int MaxJoints>
+struct IntervalEnd {
+  Scalar t = Scalar(0);
+  Scalar c = Scalar(0);
+  const ArmPose<Scalar, MaxJoints>* pose = nullptr;
+};
+
+// Each level's midpoint is kept with its pose (`middle[i]` names `midpoint[i]`): passed by
+// pointer, the two ends of a level's halves are not held in registers its frame saves across
+// the recursion (Cortex-M7: 80 bytes a level with the times and clearances as arguments).
 template <typename Scalar, int MaxJoints>
 struct CertificateWorkspace {
   ArmPose<Scalar, MaxJoints> midpoint[static_cast<std::size_t>(kCertificateDepth)];
+  IntervalEnd<Scalar, MaxJoints> middle[static_cast<std::size_t>(kCertificateDepth)];
   JointVector<Scalar, MaxJoints> reach;
 };
 
@@ -256,7 +268,8 @@ struct Halving {
   const JointVector<Scalar, MaxJoints>& reach;
   Scalar target;
   Scalar& observed;
-  ArmPose<Scalar, MaxJoints>* midpoint;  // CertificateWorkspace::midpoint
+  ArmPose<Scalar, MaxJoints>* midpoint;        // CertificateWorkspace::midpoint
+  IntervalEnd<Scalar, MaxJoints>* middle;      // CertificateWorkspace::middle
 };
 
 // The two steps of a level besides the halving, out of line, so that the bound's TipBounds
@@ -277,21 +290,23 @@ SIDESTEP_NOINLINE Scalar clearance_at_time(const Halving<Scalar, MaxJoints, MaxW
 }
 
 template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
-Scalar halve(const Halving<Scalar, MaxJoints, MaxWindows, MaxObstacles>& h, Scalar t0,
-             const ArmPose<Scalar, MaxJoints>& p0, Scalar c0, Scalar t1,
-             const ArmPose<Scalar, MaxJoints>& p1, Scalar c1, int depth) {
-  const Scalar c = interval_bound(h, t0, p0, t1, p1);
+Scalar halve(const Halving<Scalar, MaxJoints, MaxWindows, MaxObstacles>& h,
+             const IntervalEnd<Scalar, MaxJoints>& e0, const IntervalEnd<Scalar, MaxJoints>& e1,
+             int depth) {
+  const Scalar c = interval_bound(h, e0.t, *e0.pose, e1.t, *e1.pose);
   if (c >= h.target || depth <= 0) return c;
-  const Scalar ends = c0 < c1 ? c0 : c1;
+  const Scalar ends = e0.c < e1.c ? e0.c : e1.c;
   if (!(ends > h.target)) return c;
-  const Scalar tm = Scalar(0.5) * (t0 + t1);
   // The level's own midpoint: the levels below this one use the lower entries, so it stays
   // intact for both halves.
+  IntervalEnd<Scalar, MaxJoints>& m = h.middle[depth - 1];
   ArmPose<Scalar, MaxJoints>& pm = h.midpoint[depth - 1];
-  const Scalar cm = clearance_at_time(h, tm, pm);
-  if (cm < h.observed) h.observed = cm;
-  const Scalar left = halve(h, t0, p0, c0, tm, pm, cm, depth - 1);
-  const Scalar right = halve(h, tm, pm, cm, t1, p1, c1, depth - 1);
+  m.t = Scalar(0.5) * (e0.t + e1.t);
+  m.pose = &pm;
+  m.c = clearance_at_time(h, m.t, pm);
+  if (m.c < h.observed) h.observed = m.c;
+  const Scalar left = halve(h, e0, m, depth - 1);
+  const Scalar right = halve(h, m, e1, depth - 1);
   const Scalar split = left < right ? left : right;
   return split > c ? split : c;  // both are lower bounds: the larger is the better one
 }
@@ -307,10 +322,10 @@ Scalar certify_interval(const Robot<Scalar, MaxJoints>& robot,
                         const ArmPose<Scalar, MaxJoints>& p1, Scalar c1, Scalar target,
                         int depth, Scalar& observed, CertificateWorkspace<Scalar, MaxJoints>& ws) {
   const detail::Halving<Scalar, MaxJoints, MaxWindows, MaxObstacles> h{
-      robot, obstacles, bodies, traj, reach, target, observed, ws.midpoint};
+      robot, obstacles, bodies, traj, reach, target, observed, ws.midpoint, ws.middle};
+  const IntervalEnd<Scalar, MaxJoints> e0{t0, c0, &p0}, e1{t1, c1, &p1};
   // The workspace holds kCertificateDepth levels: a deeper request is held to it.
-  return detail::halve(h, t0, p0, c0, t1, p1, c1,
-                       depth < kCertificateDepth ? depth : kCertificateDepth);
+  return detail::halve(h, e0, e1, depth < kCertificateDepth ? depth : kCertificateDepth);
 }
 
 // The scan of a whole trajectory, interval by interval. Most intervals pass far from every

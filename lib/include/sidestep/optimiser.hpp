@@ -428,9 +428,10 @@ class WindowOptimiser {
   // constraints of ws.e linearised (multipliers in ws.mu). infeasible / step_limit still give a
   // box-feasible d that reduces the violation: the merit line search decides whether it helps.
   // An indefinite metric gives no step at all: restart from the initial one, and false if even
-  // that fails.
-  SIDESTEP_ALWAYS_INLINE static bool step_qp(const Problem& p, Workspace& ws, const Vector& rho,
-                                             Scalar radius) {
+  // that fails. Out of line: the QP's arguments sat in descend()'s frame, under every
+  // evaluation (Cortex-M7: 312 -> 288 bytes).
+  SIDESTEP_NOINLINE static bool step_qp(const Problem& p, Workspace& ws, const Vector& rho,
+                                        Scalar radius) {
     const int n = p.joints();
     const Evaluation& e = ws.e;
     ws.lo = (p.lower() - rho).cwiseMax(Vector::Constant(n, -radius));

@@ -345,6 +345,17 @@ class Planner {
     return at_samples(m) && m.certified_clearance >= settings_.clearance;
   }
 
+  // The placed windows, at rho = 0, into traj. Out of line: its zero vector sat in
+  // place_and_optimise()'s frame, under every chain of plan() (Cortex-M7).
+  SIDESTEP_NOINLINE Status add_windows(TrajectoryType& traj, const Placement& placement) const {
+    for (int w = 0; w < placement.count; ++w) {
+      const Status st = traj.add_window(placement.window[w].start, placement.window[w].duration,
+                                        Vector::Zero(robot_.joints()));
+      if (st != Status::ok) return st;
+    }
+    return Status::ok;
+  }
+
   // raise: how far the optimiser's clearance target sits above a besides margin(), when the
   // certificate between samples asked for more.
   void window_problem(const TrajectoryType& traj, int w, Problem& p, int coarse_samples,
@@ -376,7 +387,6 @@ class Planner {
   // windows already in traj stay as they are. Writes its three arguments, blocks_ and scratch_.
   Status place_and_optimise(TrajectoryType& traj, Placement& placement, Statistics& stats,
                             Scalar earliest, Scalar min_start) {
-    const int n = robot_.joints();
     const int kept = traj.window_count();
     Status st = Status::ok;
     stats = Statistics{};
@@ -392,10 +402,8 @@ class Planner {
     if (placement.count == 0) return Status::ok;  // nothing in the way
     if (kept + placement.count > MaxWindows) return Status::capacity_exceeded;
 
-    for (int w = 0; w < placement.count; ++w) {
-      st = traj.add_window(placement.window[w].start, placement.window[w].duration, Vector::Zero(n));
-      if (st != Status::ok) return st;
-    }
+    st = add_windows(traj, placement);
+    if (st != Status::ok) return st;
     typename Optimiser::Budget budget;
     budget.evaluations_left = settings_.max_evaluations;
     bool all_feasible = true;

@@ -96,7 +96,9 @@ class WindowProblem {
 
   // traj holds every window (w among them); points outside window w are read from it as they
   // are, so windows solved earlier are seen at their solution.
-  void setup(const Robot<Scalar, MaxJoints>& robot,
+  // Out of line: inlined into the planner, its vectors sat in the frame under every chain of
+  // plan() (Cortex-M7).
+  SIDESTEP_NOINLINE void setup(const Robot<Scalar, MaxJoints>& robot,
              const ObstacleSet<Scalar, MaxObstacles>& obstacles,
              const ArmBodies<Scalar, MaxJoints>& bodies, const Traj& traj, int w, int samples,
              int coarse_samples, Scalar clearance, Scalar margin, Scalar rho_max, Scalar lambda) {
