@@ -149,13 +149,13 @@ class ArmBodies {
   int capsules_ = 0;
 };
 
-// Body b's distance to obstacle m at pose p.
+// Capsule c's distance to obstacle m at pose p (body_distance() for a capsule). Inline: the
+// window problem calls it in the frame that also holds the capsule's gradients, so that no
+// frame of its own sits between that one and the ellipsoid's search (plan()'s deepest chain).
 template <typename Scalar, int MaxJoints, int MaxObstacles>
-BodyDistance<Scalar> body_distance(const ObstacleSet<Scalar, MaxObstacles>& obstacles, int m,
-                                   const ArmBodies<Scalar, MaxJoints>& bodies, int b,
-                                   const ArmPose<Scalar, MaxJoints>& p) {
-  if (b == 0) return {obstacles.distance_to(m, p.tip()), Scalar(0)};
-  const typename ArmBodies<Scalar, MaxJoints>::Capsule& c = bodies.capsule(b - 1);
+SIDESTEP_ALWAYS_INLINE BodyDistance<Scalar> capsule_distance(
+    const ObstacleSet<Scalar, MaxObstacles>& obstacles, int m,
+    const typename ArmBodies<Scalar, MaxJoints>::Capsule& c, const ArmPose<Scalar, MaxJoints>& p) {
   if (!obstacles.exact_ellipsoid(m)) {  // the same figures as segment_distance's, without its gradients
     const Vec3<Scalar>& A = p.point[c.from];
     const SegmentPoint<Scalar> sp = segment_point(A, Vec3<Scalar>(p.point[c.to] - A), obstacles[m].center);
@@ -168,6 +168,17 @@ BodyDistance<Scalar> body_distance(const ObstacleSet<Scalar, MaxObstacles>& obst
   const Scalar d = detail::segment_ellipsoid_search<Scalar>(obstacles[m], p.point[c.from],
                                                            p.point[c.to], s, nullptr);
   return {d - c.radius, s};
+}
+
+// Body b's distance to obstacle m at pose p. Inline, as capsule_distance(): a frame of its own
+// sat between its callers' (the scans', the certificate's, the full-grid check's) and the
+// ellipsoid's search, and took the Cortex-M7's static worst plan() stack to 2,080 bytes.
+template <typename Scalar, int MaxJoints, int MaxObstacles>
+SIDESTEP_ALWAYS_INLINE BodyDistance<Scalar> body_distance(const ObstacleSet<Scalar, MaxObstacles>& obstacles, int m,
+                                   const ArmBodies<Scalar, MaxJoints>& bodies, int b,
+                                   const ArmPose<Scalar, MaxJoints>& p) {
+  if (b == 0) return {obstacles.distance_to(m, p.tip()), Scalar(0)};
+  return capsule_distance<Scalar, MaxJoints>(obstacles, m, bodies.capsule(b - 1), p);
 }
 
 // A lower bound on body b's distance to obstacle m that costs no iteration: the distance itself
@@ -270,7 +281,7 @@ ArmClearance<Scalar> arm_clearance(const ObstacleSet<Scalar, MaxObstacles>& obst
 // Body b's distance to obstacle m at the configuration of frames f, with its gradient with
 // respect to q (n entries) and the body's closest point with d point / d q (3 x n).
 template <typename Scalar, int MaxJoints, int MaxObstacles>
-Scalar body_distance_gradient(const ObstacleSet<Scalar, MaxObstacles>& obstacles, int m,
+SIDESTEP_ALWAYS_INLINE Scalar body_distance_gradient(const ObstacleSet<Scalar, MaxObstacles>& obstacles, int m,
                               const ArmBodies<Scalar, MaxJoints>& bodies, int b,
                               const Frames<Scalar, MaxJoints>& f, int joints,
                               JointVector<Scalar, MaxJoints>& gradient,
