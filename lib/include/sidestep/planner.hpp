@@ -388,7 +388,6 @@ class Planner {
   Status place_and_optimise(TrajectoryType& traj, Placement& placement, Statistics& stats,
                             Scalar earliest, Scalar min_start) {
     const int kept = traj.window_count();
-    Status st = Status::ok;
     stats = Statistics{};
     place_windows(robot_, obstacles_, bodies_, traj, settings_, earliest, min_start,
                   start_scanning(), placement, blocks_);
@@ -402,7 +401,7 @@ class Planner {
     if (placement.count == 0) return Status::ok;  // nothing in the way
     if (kept + placement.count > MaxWindows) return Status::capacity_exceeded;
 
-    st = add_windows(traj, placement);
+    const Status st = add_windows(traj, placement);
     if (st != Status::ok) return st;
     typename Optimiser::Budget budget;
     budget.evaluations_left = settings_.max_evaluations;
