@@ -174,9 +174,9 @@ SIDESTEP_ALWAYS_INLINE BodyDistance<Scalar> capsule_distance(
 // sat between its callers' (the scans', the certificate's, the full-grid check's) and the
 // ellipsoid's search, and took the Cortex-M7's static worst plan() stack to 2,080 bytes.
 template <typename Scalar, int MaxJoints, int MaxObstacles>
-SIDESTEP_ALWAYS_INLINE BodyDistance<Scalar> body_distance(const ObstacleSet<Scalar, MaxObstacles>& obstacles, int m,
-                                   const ArmBodies<Scalar, MaxJoints>& bodies, int b,
-                                   const ArmPose<Scalar, MaxJoints>& p) {
+SIDESTEP_ALWAYS_INLINE BodyDistance<Scalar> body_distance(
+    const ObstacleSet<Scalar, MaxObstacles>& obstacles, int m,
+    const ArmBodies<Scalar, MaxJoints>& bodies, int b, const ArmPose<Scalar, MaxJoints>& p) {
   if (b == 0) return {obstacles.distance_to(m, p.tip()), Scalar(0)};
   return capsule_distance<Scalar, MaxJoints>(obstacles, m, bodies.capsule(b - 1), p);
 }
@@ -279,14 +279,15 @@ ArmClearance<Scalar> arm_clearance(const ObstacleSet<Scalar, MaxObstacles>& obst
 }
 
 // Body b's distance to obstacle m at the configuration of frames f, with its gradient with
-// respect to q (n entries) and the body's closest point with d point / d q (3 x n).
+// respect to q (n entries) and the body's closest point with d point / d q (3 x n). Inline: its
+// frame sat between the window problem's capsule distance and the ellipsoid's search, plan()'s
+// deepest chain (Cortex-M7: 240 bytes).
 template <typename Scalar, int MaxJoints, int MaxObstacles>
-SIDESTEP_ALWAYS_INLINE Scalar body_distance_gradient(const ObstacleSet<Scalar, MaxObstacles>& obstacles, int m,
-                              const ArmBodies<Scalar, MaxJoints>& bodies, int b,
-                              const Frames<Scalar, MaxJoints>& f, int joints,
-                              JointVector<Scalar, MaxJoints>& gradient,
-                              Vec3<Scalar>* closest = nullptr,
-                              PositionJacobian<Scalar, MaxJoints>* closest_jacobian = nullptr) {
+SIDESTEP_ALWAYS_INLINE Scalar body_distance_gradient(
+    const ObstacleSet<Scalar, MaxObstacles>& obstacles, int m,
+    const ArmBodies<Scalar, MaxJoints>& bodies, int b, const Frames<Scalar, MaxJoints>& f,
+    int joints, JointVector<Scalar, MaxJoints>& gradient, Vec3<Scalar>* closest = nullptr,
+    PositionJacobian<Scalar, MaxJoints>* closest_jacobian = nullptr) {
   const int n = joints;
   gradient.resize(n);
   if (closest_jacobian) closest_jacobian->resize(3, n);

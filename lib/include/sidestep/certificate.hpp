@@ -231,12 +231,6 @@ Scalar certified_interval_clearance(const ObstacleSet<Scalar, MaxObstacles>& obs
 // Levels of halving certify_interval may use (16 pieces: the curvature term / 256).
 inline constexpr int kCertificateDepth = 4;
 
-// The halving's midpoint poses, one per level (about 0.9 KB for double and 7 joints). The caller
-// keeps them, so that the recursion's frames hold none: on the Cortex-M7 each level's pose was
-// 224 of its 304 bytes, and the halving was plan()'s deepest stack (Planner keeps one inside
-// itself, sharing its memory with the optimiser's working arrays).
-// The arm's lever arms (joint_reach) are kept here too, for the same reason: TrajectoryCertifier
-// lives in the frame of a scan's caller, under every halving.
 // One end of an interval the halving works on: its time, its clearance and its pose.
 template <typename Scalar, int MaxJoints>
 struct IntervalEnd {
@@ -245,6 +239,12 @@ struct IntervalEnd {
   const ArmPose<Scalar, MaxJoints>* pose = nullptr;
 };
 
+// The halving's midpoint poses, one per level (about 0.9 KB for double and 7 joints). The caller
+// keeps them, so that the recursion's frames hold none: on the Cortex-M7 each level's pose was
+// 224 of its 304 bytes, and the halving was plan()'s deepest stack (Planner keeps one inside
+// itself, sharing its memory with the optimiser's working arrays).
+// The arm's lever arms (joint_reach) are kept here too, for the same reason: TrajectoryCertifier
+// lives in the frame of a scan's caller, under every halving.
 // Each level's midpoint is kept with its pose (`middle[i]` names `midpoint[i]`): passed by
 // pointer, the two ends of a level's halves are not held in registers its frame saves across
 // the recursion (Cortex-M7: 80 bytes a level with the times and clearances as arguments).
@@ -268,8 +268,8 @@ struct Halving {
   const JointVector<Scalar, MaxJoints>& reach;
   Scalar target;
   Scalar& observed;
-  ArmPose<Scalar, MaxJoints>* midpoint;        // CertificateWorkspace::midpoint
-  IntervalEnd<Scalar, MaxJoints>* middle;      // CertificateWorkspace::middle
+  ArmPose<Scalar, MaxJoints>* midpoint;    // CertificateWorkspace::midpoint
+  IntervalEnd<Scalar, MaxJoints>* middle;  // CertificateWorkspace::middle
 };
 
 // The two steps of a level besides the halving, out of line, so that the bound's TipBounds

@@ -44,8 +44,11 @@ namespace detail {
 // the root the first step lands left of it (h is concave, its tangent lies above it), and from
 // there the iteration goes on as from the left end, so the root is the same to rounding; a
 // guess next to it saves most of the iterations.
+// Inline (into ellipsoid_closest): a leaf frame of its own under it cost 104 bytes of plan()'s
+// deepest chain on the Cortex-M7.
 template <typename Scalar>
-SIDESTEP_ALWAYS_INLINE Scalar ellipsoid_root(const Scalar* e, const Scalar* z, int k, Scalar guess = Scalar(0)) {
+SIDESTEP_ALWAYS_INLINE Scalar ellipsoid_root(const Scalar* e, const Scalar* z, int k,
+                                             Scalar guess = Scalar(0)) {
   const Scalar emin2 = e[k - 1] * e[k - 1];
   Scalar norm = Scalar(0);
   for (int i = 0; i < k; ++i) norm += (e[i] * z[i]) * (e[i] * z[i]);
@@ -182,8 +185,11 @@ SIDESTEP_ALWAYS_INLINE void ellipsoid_distance_at(const Vec3<Scalar>& c, const V
   const Scalar d = (y - closest).norm();
   out.distance = level < Scalar(1) ? -d : d;
   const Scalar nn = normal.norm();
-  if (nn > Scalar(0)) normal /= nn;
-  else normal = Vec3<Scalar>::UnitZ();
+  if (nn > Scalar(0)) {
+    normal /= nn;
+  } else {
+    normal = Vec3<Scalar>::UnitZ();
+  }
   out.gradient = rotation * normal;  // a product: Eigen evaluates it before it assigns
   out.closest = rotation * closest + c;
 }

@@ -41,8 +41,8 @@ class WindowOptimiser {
     bool at_target = true;  // its least sample meets the problem's target, not only a
     // A fresh result at rho = 0 (field by field: a fresh Result would be built on the stack).
     void reset(int n) {
-      feasible = false;
       rho.setZero(n);
+      feasible = false;
       length = objective = min_clearance = Scalar(0);
       hit_iteration_limit = hit_evaluation_limit = false;
       at_target = true;
@@ -55,8 +55,9 @@ class WindowOptimiser {
   // its metric and step, and the QP's matrices (about 7.3 KB for double, 7 joints).
   struct Workspace {
     using Matrix = typename Qp::Matrix;
-    // What run() and refine() return a reference to: returned by value it sat in the planner's
-    // frame, under every chain of plan() (Cortex-M7).
+    // What run() and refine() return a reference to (valid until the next of them on this
+    // workspace): returned by value it sat in the planner's frame, under every chain of plan()
+    // (Cortex-M7).
     Result result;
     Vector starts[kMaxStarts];
     Scalar score[kMaxStarts] = {};
@@ -215,9 +216,9 @@ class WindowOptimiser {
   SIDESTEP_NOINLINE static const Result& refine(Problem& p, const PlannerSettings<Scalar>& s,
                                                 Budget& budget, const Vector& from,
                                                 Workspace& ws) {
-    Result& best = ws.result;  // (from is the trajectory's, never this)
+    Result& best = ws.result;
     best.reset(p.joints());
-    best.rho = from;
+    best.rho = from;  // (from is the trajectory's: never this result's own rho)
     if (budget.evaluations_left <= 0) {
       best.hit_evaluation_limit = true;
       return best;
@@ -501,9 +502,10 @@ class WindowOptimiser {
   }
 
   // Damped BFGS on the step from rho to ws.candidate, with the Lagrangian's gradient change
-  // under the old constraints' multipliers.
+  // under the old constraints' multipliers. Out of line: the dips it may evaluate then sit
+  // beside descend()'s evaluations, not under its frame.
   SIDESTEP_NOINLINE static void update_metric(const Problem& p, Workspace& ws,
-                                                   const Vector& rho) {
+                                              const Vector& rho) {
     const Evaluation& e = ws.e;
     ws.sk = ws.candidate - rho;
     ws.yk = ws.trial.gradient - e.gradient;

@@ -99,9 +99,10 @@ class WindowProblem {
   // Out of line: inlined into the planner, its vectors sat in the frame under every chain of
   // plan() (Cortex-M7).
   SIDESTEP_NOINLINE void setup(const Robot<Scalar, MaxJoints>& robot,
-             const ObstacleSet<Scalar, MaxObstacles>& obstacles,
-             const ArmBodies<Scalar, MaxJoints>& bodies, const Traj& traj, int w, int samples,
-             int coarse_samples, Scalar clearance, Scalar margin, Scalar rho_max, Scalar lambda) {
+                               const ObstacleSet<Scalar, MaxObstacles>& obstacles,
+                               const ArmBodies<Scalar, MaxJoints>& bodies, const Traj& traj,
+                               int w, int samples, int coarse_samples, Scalar clearance,
+                               Scalar margin, Scalar rho_max, Scalar lambda) {
     robot_ = &robot;
     obstacles_ = &obstacles;
     bodies_ = &bodies;
@@ -410,7 +411,6 @@ class WindowProblem {
   }
 
  public:
-
   // Full-grid check of window w at rho: clearance >= a at every sample (joint limits hold by the
   // box). Also returns the full-grid path length over the window's segments.
   // As the scans (grid_scan.hpp), it skips the distances where the clearance at the previous
