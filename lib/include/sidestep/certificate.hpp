@@ -247,7 +247,8 @@ struct IntervalEnd {
 // lives in the frame of a scan's caller, under every halving.
 // Each level's midpoint is kept with its pose (`middle[i]` names `midpoint[i]`): passed by
 // pointer, the two ends of a level's halves are not held in registers its frame saves across
-// the recursion (Cortex-M7: 80 bytes a level with the times and clearances as arguments).
+// the recursion (Cortex-M7: a level's frame 80 bytes with the times and clearances as
+// arguments, 40 so).
 template <typename Scalar, int MaxJoints>
 struct CertificateWorkspace {
   ArmPose<Scalar, MaxJoints> midpoint[static_cast<std::size_t>(kCertificateDepth)];
