@@ -149,36 +149,27 @@ class ArmBodies {
   int capsules_ = 0;
 };
 
-// Capsule c's distance to obstacle m at pose p (body_distance() for a capsule). Inline: the
-// window problem calls it in the frame that also holds the capsule's gradients, so that no
-// frame of its own sits between that one and the ellipsoid's search (plan()'s deepest chain).
+// Body b's distance to obstacle m at pose p. Inline: a frame of its own sat between its
+// callers' (the scans', the certificate's, the full-grid check's, the window problem's capsule
+// distance) and the ellipsoid's search, and took the Cortex-M7's static worst plan() stack to
+// 2,080 bytes.
 template <typename Scalar, int MaxJoints, int MaxObstacles>
-SIDESTEP_ALWAYS_INLINE BodyDistance<Scalar> capsule_distance(
+SIDESTEP_ALWAYS_INLINE BodyDistance<Scalar> body_distance(
     const ObstacleSet<Scalar, MaxObstacles>& obstacles, int m,
-    const typename ArmBodies<Scalar, MaxJoints>::Capsule& c, const ArmPose<Scalar, MaxJoints>& p) {
+    const ArmBodies<Scalar, MaxJoints>& bodies, int b, const ArmPose<Scalar, MaxJoints>& p) {
+  if (b == 0) return {obstacles.distance_to(m, p.tip()), Scalar(0)};
+  const typename ArmBodies<Scalar, MaxJoints>::Capsule& c = bodies.capsule(b - 1);
   if (!obstacles.exact_ellipsoid(m)) {  // the same figures as segment_distance's, without its gradients
     const Vec3<Scalar>& A = p.point[c.from];
     const SegmentPoint<Scalar> sp = segment_point(A, Vec3<Scalar>(p.point[c.to] - A), obstacles[m].center);
     return {sp.distance - obstacles[m].bounding_radius() - c.radius, sp.s};
   }
   // The ellipsoid's search directly, without gradients: segment_distance()'s frame and its
-  // result would sit under it, on the deepest chain of a whole-arm plan with exact ellipsoids
-  // (the certificate's halving).
+  // result would sit under it.
   Scalar s = Scalar(0);
   const Scalar d = detail::segment_ellipsoid_search<Scalar>(obstacles[m], p.point[c.from],
                                                            p.point[c.to], s, nullptr);
   return {d - c.radius, s};
-}
-
-// Body b's distance to obstacle m at pose p. Inline, as capsule_distance(): a frame of its own
-// sat between its callers' (the scans', the certificate's, the full-grid check's) and the
-// ellipsoid's search, and took the Cortex-M7's static worst plan() stack to 2,080 bytes.
-template <typename Scalar, int MaxJoints, int MaxObstacles>
-SIDESTEP_ALWAYS_INLINE BodyDistance<Scalar> body_distance(
-    const ObstacleSet<Scalar, MaxObstacles>& obstacles, int m,
-    const ArmBodies<Scalar, MaxJoints>& bodies, int b, const ArmPose<Scalar, MaxJoints>& p) {
-  if (b == 0) return {obstacles.distance_to(m, p.tip()), Scalar(0)};
-  return capsule_distance<Scalar, MaxJoints>(obstacles, m, bodies.capsule(b - 1), p);
 }
 
 // A lower bound on body b's distance to obstacle m that costs no iteration: the distance itself

@@ -220,8 +220,7 @@ class WindowProblem {
     const int n = joints();
     if (gradient == nullptr && closest == nullptr && closest_jacobian == nullptr) {
       arm_pose(*robot_, q, pose_);
-      return capsule_distance<Scalar, MaxJoints>(*obstacles_, m, bodies_->capsule(body - 1), pose_)
-          .distance;
+      return body_distance(*obstacles_, m, *bodies_, body, pose_).distance;
     }
     Frames<Scalar, MaxJoints>& f = body_frames_;
     // The axes and points body_distance_gradient reads: the joints up to the capsule's far end.
