@@ -646,11 +646,19 @@ void check_c_api(const PlannerType& planner, Verdict& v) {
               c.iterations == s.iterations && c.optimised_length == s.optimised_length &&
               c.min_clearance == s.min_clearance &&
               c.certified_clearance == s.certified_clearance;
+  // A refused plan leaves nothing to read: the C API says so (SIDESTEP_NOT_PLANNED) rather than
+  // hand out the trajectory the C++ planner still holds.
+  const bool planned = st == SIDESTEP_OK;
   int windows = 0;
-  same = same && sidestep_window_count(&g_c_planner, &windows) == SIDESTEP_OK &&
-         windows == planner.trajectory().window_count();
+  double q0[SIDESTEP_C_MAX_JOINTS];
+  if (planned)
+    same = same && sidestep_window_count(&g_c_planner, &windows) == SIDESTEP_OK &&
+           windows == planner.trajectory().window_count();
+  else
+    same = same && sidestep_window_count(&g_c_planner, &windows) == SIDESTEP_NOT_PLANNED &&
+           sidestep_sample(&g_c_planner, 0.0, q0, nullptr, nullptr) == SIDESTEP_NOT_PLANNED;
   // Samples every 1/16 of the motion: q, q', q'' as the servo loop would read them.
-  for (int k = 0; same && k <= 16; ++k) {
+  for (int k = 0; same && planned && k <= 16; ++k) {
     const double t = scenario::kDuration * k / 16.0;
     double q[SIDESTEP_C_MAX_JOINTS], qd[SIDESTEP_C_MAX_JOINTS], qdd[SIDESTEP_C_MAX_JOINTS];
     same = sidestep_sample(&g_c_planner, t, q, qd, qdd) == SIDESTEP_OK;
@@ -665,7 +673,9 @@ void check_c_api(const PlannerType& planner, Verdict& v) {
         c.windows, c.optimised_length,
         static_cast<double>(t1 - t0) * static_cast<double>(port::counter_info().units_per_tick),
         port::counter_info().unit, same ? "yes" : "NO");
-  if (st != SIDESTEP_OK) v.fail("the plan through the C API did not return ok");
+  // A refused C++ plan is reported on its own; here only an ok plan the C API refused counts.
+  if (st != SIDESTEP_OK && planner.status() == Status::ok)
+    v.fail("the plan through the C API did not return ok");
   if (!same) v.fail("the plan through the C API differs from the C++ plan");
   if (!no_heap) v.fail("heap calls in the plan through the C API");
 }
