@@ -48,15 +48,18 @@ TEST(Certificate, TipBoundsHoldAgainstDenseFiniteDifferences) {
     const double t0 = rng.uniform(0.0, 14.5), dt = rng.uniform(0.005, 0.15);
     const TipBounds<double> b = tip_bounds(traj, reach, t0, t0 + dt);
     const double h = 1e-4;
-    double max_speed = 0.0, max_acc = 0.0;
+    double max_speed = 0.0, max_acc = 0.0, max_jerk = 0.0;
+    const auto x = [&](double t) { return tip_position(robot, traj.position(t)); };
     for (int i = 0; i <= 40; ++i) {
       const double t = t0 + dt * i / 40.0;
-      const Vec3<double> xm = tip_position(robot, traj.position(t - h));
-      const Vec3<double> x0 = tip_position(robot, traj.position(t));
-      const Vec3<double> xp = tip_position(robot, traj.position(t + h));
+      const Vec3<double> xm = x(t - h), x0 = x(t), xp = x(t + h);
       max_speed = std::max(max_speed, ((xp - xm) / (2 * h)).norm());
       max_acc = std::max(max_acc, ((xp - 2 * x0 + xm) / (h * h)).norm());
+      const double H = 1e-3;  // the third difference needs a wider step for its rounding
+      max_jerk = std::max(max_jerk, ((x(t + 2 * H) - 2 * x(t + H) + 2 * x(t - H) - x(t - 2 * H)) /
+                                     (2 * H * H * H)).norm());
     }
+    EXPECT_LE(max_jerk, b.jerk * 1.01 + 1e-2) << "trial " << trial;
     // Bounds over [t0, t0 + dt]; the differences reach h beyond it, hence the small allowance.
     worst_speed_ratio = std::max(worst_speed_ratio, max_speed / (b.speed * 1.001 + 1e-6));
     worst_acc_ratio = std::max(worst_acc_ratio, max_acc / (b.acceleration * 1.001 + 1e-3));
@@ -74,11 +77,41 @@ TEST(Certificate, TipBoundsHoldAgainstDenseFiniteDifferences) {
   EXPECT_LT(median, 6.0);
 }
 
+// The tip's exact speed and acceleration at an instant (tip_motion), which tighten the bounds
+// where an interval is halved, against central differences of dense forward kinematics: every
+// preset (both DH conventions), inside and outside the windows.
+TEST(Certificate, TipMotionMatchesFiniteDifferences) {
+  Rng rng(1503);
+  JointState<double, J> state;
+  Frames<double, J> frames;
+  double worst_speed = 0.0, worst_acc = 0.0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const RobotD robot = preset(trial);
+    const TrajD traj = random_trajectory(rng, robot);
+    const double t = rng.uniform(0.05, 14.95), h = 1e-4;
+    const TipMotion<double> m = tip_motion(robot, traj, t, state, frames);
+    const Vec3<double> xm = tip_position(robot, traj.position(t - h));
+    const Vec3<double> x0 = tip_position(robot, traj.position(t));
+    const Vec3<double> xp = tip_position(robot, traj.position(t + h));
+    const double speed = ((xp - xm) / (2 * h)).norm();
+    const double acc = ((xp - 2 * x0 + xm) / (h * h)).norm();
+    EXPECT_NEAR(m.speed, speed, 1e-6 + 1e-6 * speed) << "trial " << trial;
+    EXPECT_NEAR(m.acceleration, acc, 2e-4 + 1e-4 * acc) << "trial " << trial;
+    worst_speed = std::max(worst_speed, std::abs(m.speed - speed));
+    worst_acc = std::max(worst_acc, std::abs(m.acceleration - acc));
+  }
+  std::printf("tip_motion against central differences: speed within %.2e m/s, acceleration "
+              "within %.2e m/s^2\n", worst_speed, worst_acc);
+}
+
 TEST(Certificate, IntervalBoundNeverAboveTheDenseClearance) {
   Rng rng(1502);
   int certified_below_both_ends = 0, tried = 0, halvings = 0;
   double worst_observed_gap = 0.0;
   const auto midpoints = std::make_unique<CertificateWorkspace<double, J>>();
+  JointState<double, J> state;
+  Frames<double, J> frames;
+  std::vector<double> slack_ratio;  // the tight bound's slack over the loose one's
   for (int trial = 0; trial < 400; ++trial) {
     const RobotD robot = preset(trial);
     const TrajD traj = random_trajectory(rng, robot);
@@ -108,8 +141,24 @@ TEST(Certificate, IntervalBoundNeverAboveTheDenseClearance) {
     ArmPose<double, J> p0, p1;
     arm_pose(robot, traj.position(t0), p0);
     arm_pose(robot, traj.position(t1), p1);
-    const double bound = certified_interval_clearance(obstacles, tip_only, p0, p1, dt,
-                                                      tip_bounds(traj, reach, t0, t1));
+    const TipBounds<double> loose = tip_bounds(traj, reach, t0, t1);
+    const double bound = certified_interval_clearance(obstacles, tip_only, p0, p1, dt, loose);
+    // The tip's bounds from its exact motion at the ends (what the halving uses): still below the
+    // dense minimum, never looser, and on most intervals much tighter.
+    TipBounds<double> bounds[2] = {loose, loose};  // the tip's, every point's
+    TipBounds<double>& tight = bounds[0];
+    const TipMotion<double> m0 = tip_motion(robot, traj, t0, state, frames);
+    const TipMotion<double> m1 = tip_motion(robot, traj, t1, state, frames);
+    tight.speed = std::min(loose.speed, 0.5 * (m0.speed + m1.speed + loose.acceleration * dt));
+    tight.acceleration =
+        std::min(loose.acceleration, 0.5 * (m0.acceleration + m1.acceleration + loose.jerk * dt));
+    const double tight_bound =
+        certified_interval_clearance(obstacles, tip_only, p0, p1, dt,
+                                     static_cast<const TipBounds<double>*>(bounds));
+    EXPECT_LE(tight_bound, dense + 1e-12) << "trial " << trial;
+    EXPECT_GE(tight_bound, bound - 1e-12) << "trial " << trial;
+    if (bound < dense - 1e-9 && std::isfinite(bound) && std::isfinite(tight_bound))
+      slack_ratio.push_back((dense - tight_bound) / (dense - bound));
     // A target just under the true minimum: the halving goes as deep as it may. observed starts
     // at the ends' clearance, as TrajectoryCertifier::interval starts it.
     const double target = dense - 1e-9;
@@ -139,6 +188,12 @@ TEST(Certificate, IntervalBoundNeverAboveTheDenseClearance) {
   // The halving's points find the dip: observed is within 1/16 of the bound's own slack of it.
   EXPECT_GT(halvings, 100);
   EXPECT_LT(worst_observed_gap, 1.0 / 16.0);
+  ASSERT_GT(slack_ratio.size(), 100u);
+  std::sort(slack_ratio.begin(), slack_ratio.end());
+  const double median_slack = slack_ratio[slack_ratio.size() / 2];
+  std::printf("interval bound's slack, exact end motion against the loose bounds: median %.3f, "
+              "max %.3f of %zu\n", median_slack, slack_ratio.back(), slack_ratio.size());
+  EXPECT_LT(median_slack, 0.5);
   EXPECT_EQ(tried, 400);
   EXPECT_GT(certified_below_both_ends, 0);  // the cases that matter were exercised
 }

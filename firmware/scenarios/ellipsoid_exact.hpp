@@ -80,11 +80,11 @@ namespace host {
 inline constexpr sidestep::Status kStatus = sidestep::Status::ok;
 inline constexpr double kPredesignedLength = 0.7099153989557205;  // m
 inline constexpr double kPredesignedMinClearance = 0.05464023513770671;  // m
-inline constexpr double kOptimisedLength = 0.7203784668964042;  // m
-inline constexpr double kMinClearance = 0.10000010247434758;  // m
+inline constexpr double kOptimisedLength = 0.720380497574465;  // m
+inline constexpr double kMinClearance = 0.10000291979151192;  // m
 inline constexpr int kWindowCount = 1;
-inline constexpr int kEvaluations = 232;
-inline constexpr int kIterations = 108;
+inline constexpr int kEvaluations = 231;
+inline constexpr int kIterations = 106;
 inline constexpr int kStarts = 10;
 inline constexpr int kVerifications = 5;
 inline constexpr int kWorstCaseEvaluations = 600;
@@ -93,7 +93,7 @@ struct WindowRow {
   double rho[kJoints];
 };
 inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
-    {5.87, 4.0, {-0.07456774915308675, 0.004003449981555887, -0.2023392978355007, -2.0, 0.9016149854276188, 0.0}},
+    {5.87, 4.0, {-0.07458163223862423, 0.004004499704358602, -0.20240720839024642, -2.0, 0.9019757928538197, 0.0}},
 };
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 0.7099164724349976;  // m

@@ -80,20 +80,20 @@ namespace host {
 inline constexpr sidestep::Status kStatus = sidestep::Status::ok;
 inline constexpr double kPredesignedLength = 1.7230026789974147;  // m
 inline constexpr double kPredesignedMinClearance = -0.07738842323982272;  // m
-inline constexpr double kOptimisedLength = 1.7173266495080741;  // m
-inline constexpr double kMinClearance = 0.10000221679395405;  // m
+inline constexpr double kOptimisedLength = 1.7173277040810015;  // m
+inline constexpr double kMinClearance = 0.1000030002985047;  // m
 inline constexpr int kWindowCount = 1;
-inline constexpr int kEvaluations = 107;
-inline constexpr int kIterations = 63;
-inline constexpr int kStarts = 11;
-inline constexpr int kVerifications = 3;
+inline constexpr int kEvaluations = 103;
+inline constexpr int kIterations = 60;
+inline constexpr int kStarts = 10;
+inline constexpr int kVerifications = 2;
 inline constexpr int kWorstCaseEvaluations = 600;
 struct WindowRow {
   double start, duration;  // s
   double rho[kJoints];
 };
 inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
-    {4.128, 4.0, {0.2566404796443861, -0.09982594753330043, 0.07750427859626721, -0.10589297227830075, 0.8490520013902907, 1.0109546316585425e-16}},
+    {4.128, 4.0, {0.2566422524274138, -0.09983303172769868, 0.07750981028330904, -0.1058904236665817, 0.8490573628566009, 4.021306618658782e-15}},
 };
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 1.7230100631713867;  // m

@@ -78,20 +78,20 @@ namespace host {
 inline constexpr sidestep::Status kStatus = sidestep::Status::ok;
 inline constexpr double kPredesignedLength = 0.9159267944327737;  // m
 inline constexpr double kPredesignedMinClearance = 0.04000491899845534;  // m
-inline constexpr double kOptimisedLength = 0.9686221749314556;  // m
-inline constexpr double kMinClearance = 0.10000115201968901;  // m
+inline constexpr double kOptimisedLength = 0.9686251175782099;  // m
+inline constexpr double kMinClearance = 0.10000305162407827;  // m
 inline constexpr int kWindowCount = 1;
-inline constexpr int kEvaluations = 158;
-inline constexpr int kIterations = 71;
-inline constexpr int kStarts = 11;
-inline constexpr int kVerifications = 4;
+inline constexpr int kEvaluations = 153;
+inline constexpr int kIterations = 68;
+inline constexpr int kStarts = 10;
+inline constexpr int kVerifications = 3;
 inline constexpr int kWorstCaseEvaluations = 600;
 struct WindowRow {
   double start, duration;  // s
   double rho[kJoints];
 };
 inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
-    {7.0, 4.0, {0.011468631082635197, 0.04784396587569497, -0.04925336319809878, -0.02178333076646377, -0.11240492497490245, 0.19834043498724602, -9.715700102137191e-15}},
+    {7.0, 4.0, {0.011657224905884084, 0.047837666409008786, -0.04927816951057694, -0.021770402306566843, -0.11239969116681375, 0.198370351227088, -1.6176867838852065e-15}},
 };
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 0.915927529335022;  // m

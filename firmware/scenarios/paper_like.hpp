@@ -78,11 +78,11 @@ namespace host {
 inline constexpr sidestep::Status kStatus = sidestep::Status::ok;
 inline constexpr double kPredesignedLength = 0.5326052583891253;  // m
 inline constexpr double kPredesignedMinClearance = 0.025395405126174705;  // m
-inline constexpr double kOptimisedLength = 0.5814793597188239;  // m
-inline constexpr double kMinClearance = 0.1000002256120439;  // m
+inline constexpr double kOptimisedLength = 0.5814981027953001;  // m
+inline constexpr double kMinClearance = 0.10000312009810801;  // m
 inline constexpr int kWindowCount = 1;
-inline constexpr int kEvaluations = 124;
-inline constexpr int kIterations = 73;
+inline constexpr int kEvaluations = 138;
+inline constexpr int kIterations = 82;
 inline constexpr int kStarts = 10;
 inline constexpr int kVerifications = 2;
 inline constexpr int kWorstCaseEvaluations = 600;
@@ -91,7 +91,7 @@ struct WindowRow {
   double rho[kJoints];
 };
 inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
-    {4.926, 5.148, {0.0612622536693308, 0.019434529969070573, -0.7624878739150012, -0.2880519311777623, 0.8612543826844166, -9.361036186086944e-07}},
+    {4.926, 5.148, {0.061272804318493315, 0.01933643424033994, -0.7624879591907591, -0.2880248121555728, 0.861510954749737, 2.0796805486680836e-06}},
 };
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 0.532606303691864;  // m

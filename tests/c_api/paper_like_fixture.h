@@ -13,7 +13,7 @@ static const double paper_like_duration = 15.0; /* s */
 static const double paper_like_centre[3] = {0.1957, 0.1401, 0.5738}; /* the sphere, m */
 static const double paper_like_radius = 0.0561;                      /* m */
 /* The optimised path length the C++ tests and docs/design.md report (m), and its tolerance. */
-static const double paper_like_optimised_length = 0.581479;
+static const double paper_like_optimised_length = 0.581498;
 static const double paper_like_length_tolerance = 1e-6;
 
 #endif

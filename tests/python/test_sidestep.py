@@ -30,7 +30,7 @@ class PaperLike(unittest.TestCase):
         planner = paper_like_planner()
         self.assertEqual(planner.plan(START, GOAL, DURATION), sidestep.Status.ok)
         stats = planner.statistics
-        self.assertAlmostEqual(stats.optimised_length, 0.581479, delta=1e-6)
+        self.assertAlmostEqual(stats.optimised_length, 0.581498, delta=1e-6)
         self.assertAlmostEqual(stats.predesigned_length, 0.532605, delta=1e-6)
         self.assertEqual(stats.windows, 1)
         self.assertGreaterEqual(stats.min_clearance, 0.1)

@@ -25,6 +25,19 @@
 // Over [t0, t1] the tip stays within |x'|max dt / 2 of one of the two ends, which bounds
 // |x - c| from below.
 //
+// Those bounds hold over every configuration, so they are loose: on paper_like at N = 401 the
+// curvature bound M was 10 to 60 times the true |d''| near the shell. Where an interval is halved,
+// the tip's exact speed and acceleration at its two ends (tip_motion) tighten them, because the
+// loose bounds of the next derivative limit how far either can move from its value at the nearer
+// end:
+//     |x'(t)|  <= (|x'(t0)|  + |x'(t1)|  + |x''|max dt) / 2,
+//     |x''(t)| <= (|x''(t0)| + |x''(t1)| + |x'''|max dt) / 2,
+// with |x'''| <= sum_j reach_j |q'''_j| + 3 sum_ij reach_max(i,j) |q''_i| |q'_j|
+//              + sum_ijk reach_max(i,j,k) |q'_i| |q'_j| |q'_k| (a third derivative of the tip in
+// the joints is at most the latest joint's lever arm, as the second is). The extra term shrinks
+// with dt, so the halving's finest pieces see nearly the true curvature. This holds for the tip
+// only: a link point's speed is not the tip's, and capsules keep the loose bounds.
+//
 // Bounded work: O(joints x (windows + 1) + obstacles) per interval, no allocation; where the
 // bound alone cannot certify an interval it is halved (certify_interval), a fixed number of
 // levels at most.
@@ -86,6 +99,15 @@ Scalar max_profile_d2(Scalar a, Scalar b) {
   return m;
 }
 
+// max of |S'''(tau)| = |60 - 360 tau + 360 tau^2| over [a, b]: at an end or at tau = 1/2 (-30).
+template <typename Scalar>
+Scalar max_profile_d3(Scalar a, Scalar b) {
+  const auto d3 = [](Scalar t) { return std::abs(Scalar(60) - Scalar(360) * t * (Scalar(1) - t)); };
+  Scalar m = d3(a) > d3(b) ? d3(a) : d3(b);
+  if (a < Scalar(0.5) && b > Scalar(0.5) && Scalar(30) > m) m = Scalar(30);
+  return m;
+}
+
 // max of |B'(u)| = 1 - cos(pi u) and of |B''(u)| = pi |sin(pi u)| over [u0, u1] within [0, 4]
 // (the same expressions on the rise and the fall): at an end, or 2 at an odd u, pi at a
 // half-integer u inside the interval.
@@ -111,6 +133,7 @@ template <typename Scalar>
 struct TipBounds {
   Scalar speed = Scalar(0);         // >= |x'(t)|
   Scalar acceleration = Scalar(0);  // >= |x''(t)|
+  Scalar jerk = Scalar(0);          // >= |x'''(t)|
 };
 
 template <typename Scalar, int MaxJoints, int MaxWindows>
@@ -123,6 +146,8 @@ TipBounds<Scalar> tip_bounds(const Trajectory<Scalar, MaxJoints, MaxWindows>& tr
   b = b < Scalar(0) ? Scalar(0) : (b > Scalar(1) ? Scalar(1) : b);
   const Scalar s1 = detail::max_profile_d1(a, b) / T;
   const Scalar s2 = detail::max_profile_d2(a, b) / (T * T);
+  const Scalar s3 = detail::max_profile_d3(a, b) / (T * T * T);
+  const Scalar pi2 = Scalar(9.8696044010893586);  // max |B'''| = pi^2 |cos(pi u)|
   TipBounds<Scalar> out;
   // Each window's bump: the largest |B'| and |B''| over the interval's phases.
   Scalar bump_d1[static_cast<std::size_t>(MaxWindows)], bump_d2[static_cast<std::size_t>(MaxWindows)];
@@ -132,10 +157,11 @@ TipBounds<Scalar> tip_bounds(const Trajectory<Scalar, MaxJoints, MaxWindows>& tr
     if (t1 <= win.start || t0 >= win.end()) continue;
     detail::max_bump_derivatives(win.phase(t0), win.phase(t1), bump_d1[w], bump_d2[w]);
   }
-  Scalar before = Scalar(0);  // sum of the speed bounds of the joints before j
+  Scalar before = Scalar(0);        // sum of the speed bounds of the joints before j
+  Scalar before_acc = Scalar(0);    // ... and of their acceleration bounds
   for (int j = 0; j < n; ++j) {
     const Scalar dj = std::abs(traj.delta()[j]);
-    Scalar v = dj * s1, acc = dj * s2;
+    Scalar v = dj * s1, acc = dj * s2, jk = dj * s3;
     for (int w = 0; w < traj.window_count(); ++w) {
       const Window<Scalar, MaxJoints>& win = traj.window(w);
       if (t1 <= win.start || t0 >= win.end()) continue;  // B and its derivatives vanish there
@@ -143,13 +169,53 @@ TipBounds<Scalar> tip_bounds(const Trajectory<Scalar, MaxJoints, MaxWindows>& tr
       const Scalar amp = std::abs(win.amplitude[j]);
       v += bump_d1[w] * amp * rate;
       acc += bump_d2[w] * amp * rate * rate;
+      jk += pi2 * amp * rate * rate * rate;
     }
     out.speed += reach[j] * v;
-    // Second-order term: reach_max(i,j) = reach_j for i <= j (reach decreases along the chain,
-    // but the bound takes the later joint's either way).
+    // The terms whose latest joint is j carry reach_j (reach decreases along the chain, but the
+    // bound takes the later joint's either way): pairs sum_{max(i,k) = j} |q'_i| |q'_k| =
+    // V_j^2 - V_{j-1}^2, triples V_j^3 - V_{j-1}^3 (V_j: the speed bounds summed up to j), mixed
+    // pairs |q''_j| V_j + |q'_j| (the acceleration bounds before j).
+    const Scalar upto = before + v;
     out.acceleration += reach[j] * (acc + v * (v + Scalar(2) * before));
-    before += v;
+    out.jerk += reach[j] * (jk + Scalar(3) * (acc * upto + before_acc * v) +
+                            (upto * upto * upto - before * before * before));
+    before = upto;
+    before_acc += acc;
   }
+  return out;
+}
+
+// The tip's exact speed |x'| and acceleration |x''| at one instant.
+template <typename Scalar>
+struct TipMotion {
+  Scalar speed = Scalar(0);
+  Scalar acceleration = Scalar(0);
+};
+
+// At time t, with the trajectory's state and the chain's frames written into the caller's (the
+// scans' workspace): x' = sum_j q'_j l_j with l_j = z_j x (x - p_j) (p_j a point on axis j), and
+// x'' = sum_j q''_j l_j + sum_ij q'_i q'_j d^2 x / dq_i dq_j, where d^2 x / dq_i dq_j =
+// z_i x l_j for i <= j: so x'' = sum_j (q''_j l_j + q'_j (2 w_j + q'_j z_j) x l_j), with
+// w_j = sum_{i<j} q'_i z_i.
+template <typename Scalar, int MaxJoints, int MaxWindows>
+TipMotion<Scalar> tip_motion(const Robot<Scalar, MaxJoints>& robot,
+                             const Trajectory<Scalar, MaxJoints, MaxWindows>& traj, Scalar t,
+                             JointState<Scalar, MaxJoints>& state, Frames<Scalar, MaxJoints>& frames) {
+  traj.sample(t, state);
+  chain_points(robot, state.q, frames);
+  Vec3<Scalar> v = Vec3<Scalar>::Zero(), a = Vec3<Scalar>::Zero(), w = Vec3<Scalar>::Zero();
+  for (int j = 0; j < robot.joints(); ++j) {
+    const Vec3<Scalar>& z = frames.axis[j];
+    const Vec3<Scalar> lever = z.cross(frames.tip - frames.axis_point[j]);
+    const Scalar qd = state.qd[j];
+    v += qd * lever;
+    a += state.qdd[j] * lever + qd * (Scalar(2) * w + qd * z).cross(lever);
+    w += qd * z;
+  }
+  TipMotion<Scalar> out;
+  out.speed = v.norm();
+  out.acceleration = a.norm();
   return out;
 }
 
@@ -164,15 +230,20 @@ TipBounds<Scalar> tip_bounds(const Trajectory<Scalar, MaxJoints, MaxWindows>& tr
 // after the joint), so each point's distance obeys the bound with M from those; taking the least
 // over s on both sides keeps it, with min over s at the two ends, which is the capsule's distance
 // there. The drift bound holds point by point too.
+// bounds[0] holds for the tip (body 0), bounds[1] for every point of the arm: the halving's
+// tip bounds come from the tip's exact motion at the ends and are tighter (see the top of this
+// file); a capsule's points keep the loose ones. One pointer for both, because this frame lies
+// at the bottom of plan()'s deepest chain (Cortex-M7).
 template <typename Scalar, int MaxJoints, int MaxObstacles>
 Scalar certified_interval_clearance(const ObstacleSet<Scalar, MaxObstacles>& obstacles,
                                     const ArmBodies<Scalar, MaxJoints>& bodies,
                                     const ArmPose<Scalar, MaxJoints>& p0,
                                     const ArmPose<Scalar, MaxJoints>& p1, Scalar dt,
-                                    const TipBounds<Scalar>& b) {
+                                    const TipBounds<Scalar>* bounds) {
   Scalar out = std::numeric_limits<Scalar>::infinity();
-  const Scalar drift = Scalar(0.5) * b.speed * dt;  // every point is this close to an end's
   for (int body = 0; body < bodies.count(); ++body) {
+    const TipBounds<Scalar>& bb = bounds[body == 0 ? 0 : 1];
+    const Scalar drift = Scalar(0.5) * bb.speed * dt;  // every point is this close to an end's
     for (int m = 0; m < obstacles.size(); ++m) {
       // Sphere (and bounding-sphere model): the axis point's distance to the centre,
       // ends + lift, stays above low, and d = |x - c| - R has |d''| <= |x''| + |x'|^2 / |x - c|.
@@ -180,7 +251,7 @@ Scalar certified_interval_clearance(const ObstacleSet<Scalar, MaxObstacles>& obs
         const Scalar ends = d0 < d1 ? d0 : d1;
         const Scalar low = ends + lift - drift;
         if (!(low > Scalar(0))) return -std::numeric_limits<Scalar>::infinity();
-        const Scalar M = b.acceleration + b.speed * b.speed / low;
+        const Scalar M = bb.acceleration + bb.speed * bb.speed / low;
         return ends - M * dt * dt / Scalar(8);
       };
       const Scalar sphere_lift = bodies.radius(body) + obstacles[m].bounding_radius();
@@ -212,6 +283,17 @@ Scalar certified_interval_clearance(const ObstacleSet<Scalar, MaxObstacles>& obs
   return out;
 }
 
+// The same with one set of bounds for every point (the tip's loose ones).
+template <typename Scalar, int MaxJoints, int MaxObstacles>
+Scalar certified_interval_clearance(const ObstacleSet<Scalar, MaxObstacles>& obstacles,
+                                    const ArmBodies<Scalar, MaxJoints>& bodies,
+                                    const ArmPose<Scalar, MaxJoints>& p0,
+                                    const ArmPose<Scalar, MaxJoints>& p1, Scalar dt,
+                                    const TipBounds<Scalar>& b) {
+  const TipBounds<Scalar> both[2] = {b, b};
+  return certified_interval_clearance(obstacles, bodies, p0, p1, dt, both);
+}
+
 // The certified clearance over [t0, t1] with the interval split in halves (one more FK per
 // split) wherever the bound alone is below `target`, at most `depth` levels deep: the curvature
 // term M dt^2 / 8 shrinks four-fold per level, so an interval whose true clearance clears the
@@ -231,12 +313,14 @@ Scalar certified_interval_clearance(const ObstacleSet<Scalar, MaxObstacles>& obs
 // Levels of halving certify_interval may use (16 pieces: the curvature term / 256).
 inline constexpr int kCertificateDepth = 4;
 
-// One end of an interval the halving works on: its time, its clearance and its pose.
+// One end of an interval the halving works on: its time, its clearance, its pose and the tip's
+// exact motion there.
 template <typename Scalar, int MaxJoints>
 struct IntervalEnd {
   Scalar t = Scalar(0);
   Scalar c = Scalar(0);
   const ArmPose<Scalar, MaxJoints>* pose = nullptr;
+  TipMotion<Scalar> motion;
 };
 
 // The halving's midpoint poses, one per level (about 0.9 KB for double and 7 joints). The caller
@@ -249,11 +333,17 @@ struct IntervalEnd {
 // pointer, the two ends of a level's halves are not held in registers its frame saves across
 // the recursion (Cortex-M7: a level's frame 80 bytes with the times and clearances as
 // arguments, 40 so).
+// tip_motion's state and frames live here too (about 0.9 KB more for double and 7 joints, in the
+// scans' half of the planner's scratch union, which the optimiser's half is larger than).
 template <typename Scalar, int MaxJoints>
 struct CertificateWorkspace {
   ArmPose<Scalar, MaxJoints> midpoint[static_cast<std::size_t>(kCertificateDepth)];
   IntervalEnd<Scalar, MaxJoints> middle[static_cast<std::size_t>(kCertificateDepth)];
+  IntervalEnd<Scalar, MaxJoints> ends[2];
   JointVector<Scalar, MaxJoints> reach;
+  JointState<Scalar, MaxJoints> state;
+  Frames<Scalar, MaxJoints> frames;
+  TipBounds<Scalar> bounds[2];  // interval_bound's: the tip's and every point's
 };
 
 namespace detail {
@@ -269,43 +359,83 @@ struct Halving {
   const JointVector<Scalar, MaxJoints>& reach;
   Scalar target;
   Scalar& observed;
-  ArmPose<Scalar, MaxJoints>* midpoint;    // CertificateWorkspace::midpoint
-  IntervalEnd<Scalar, MaxJoints>* middle;  // CertificateWorkspace::middle
+  CertificateWorkspace<Scalar, MaxJoints>& ws;
 };
 
 // The two steps of a level besides the halving, out of line, so that the bound's TipBounds
 // and the halving point's q do not sit in every level's frame.
 template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
 SIDESTEP_NOINLINE Scalar interval_bound(const Halving<Scalar, MaxJoints, MaxWindows, MaxObstacles>& h,
-                                        Scalar t0, const ArmPose<Scalar, MaxJoints>& p0,
-                                        Scalar t1, const ArmPose<Scalar, MaxJoints>& p1) {
-  return certified_interval_clearance(h.obstacles, h.bodies, p0, p1, t1 - t0,
-                                      tip_bounds(h.traj, h.reach, t0, t1));
+                                        const IntervalEnd<Scalar, MaxJoints>& e0,
+                                        const IntervalEnd<Scalar, MaxJoints>& e1) {
+  // In the workspace, not this frame: it lies under certified_interval_clearance's.
+  const Scalar dt = e1.t - e0.t;
+  TipBounds<Scalar>* b = h.ws.bounds;
+  b[1] = tip_bounds(h.traj, h.reach, e0.t, e1.t);
+  // The tip's: from its exact motion at the ends (see the top of this file).
+  b[0] = b[1];
+  const Scalar speed = Scalar(0.5) * (e0.motion.speed + e1.motion.speed + b[1].acceleration * dt);
+  const Scalar acceleration =
+      Scalar(0.5) * (e0.motion.acceleration + e1.motion.acceleration + b[1].jerk * dt);
+  if (speed < b[0].speed) b[0].speed = speed;
+  if (acceleration < b[0].acceleration) b[0].acceleration = acceleration;
+  return certified_interval_clearance(h.obstacles, h.bodies, *e0.pose, *e1.pose, dt,
+                                      static_cast<const TipBounds<Scalar>*>(b));
 }
-// The pose at time t into pose, and its clearance (arm_clearance, exact below 2 target).
+// The midpoint of [e0, e1] as level `level`'s end (CertificateWorkspace::middle and midpoint):
+// its pose, its clearance (arm_clearance, exact below 2 target) and the tip's motion. The
+// levels below use lower entries, so it stays intact for both halves.
 template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
-SIDESTEP_NOINLINE Scalar clearance_at_time(const Halving<Scalar, MaxJoints, MaxWindows, MaxObstacles>& h,
-                                           Scalar t, ArmPose<Scalar, MaxJoints>& pose) {
-  body_pose(h.robot, h.bodies, h.traj.position(t), pose);
-  return arm_clearance(h.obstacles, h.bodies, pose, Scalar(2) * h.target).distance;
+SIDESTEP_NOINLINE const IntervalEnd<Scalar, MaxJoints>& midpoint_at(
+    const Halving<Scalar, MaxJoints, MaxWindows, MaxObstacles>& h,
+    const IntervalEnd<Scalar, MaxJoints>& e0, const IntervalEnd<Scalar, MaxJoints>& e1, int level) {
+  IntervalEnd<Scalar, MaxJoints>& e = h.ws.middle[level];
+  ArmPose<Scalar, MaxJoints>& pose = h.ws.midpoint[level];
+  e.t = Scalar(0.5) * (e0.t + e1.t);
+  e.motion = tip_motion(h.robot, h.traj, e.t, h.ws.state, h.ws.frames);
+  // The pose from the same walk along the chain (arm_pose's points, to the bit): one FK.
+  const int n = h.robot.joints();
+  pose.joints = n;
+  for (int i = 0; i <= n; ++i) pose.point[i] = h.ws.frames.origin[i];
+  pose.point[n + 1] = h.ws.frames.tip;
+  e.pose = &pose;
+  e.c = arm_clearance(h.obstacles, h.bodies, pose, Scalar(2) * h.target).distance;
+  if (e.c < h.observed) h.observed = e.c;
+  return e;
+}
+
+// The interval's bound from the loose bounds alone; where that is below the target, the two ends
+// with the tip's exact motion into CertificateWorkspace::ends, for the halving (where the loose
+// bounds certify the interval already, the ends' motion is not needed). Out of line: inlined,
+// its locals sat in the scan's frame, under the whole halving (Cortex-M7: 144 -> 184 bytes).
+template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
+SIDESTEP_NOINLINE Scalar begin_halving(const Halving<Scalar, MaxJoints, MaxWindows, MaxObstacles>& h,
+                                       Scalar t0, const ArmPose<Scalar, MaxJoints>& p0, Scalar c0,
+                                       Scalar t1, const ArmPose<Scalar, MaxJoints>& p1, Scalar c1) {
+  const Scalar loose = certified_interval_clearance(h.obstacles, h.bodies, p0, p1, t1 - t0,
+                                                    tip_bounds(h.traj, h.reach, t0, t1));
+  if (loose >= h.target) return loose;
+  IntervalEnd<Scalar, MaxJoints>* e = h.ws.ends;
+  e[0].t = t0;
+  e[0].c = c0;
+  e[0].pose = &p0;
+  e[0].motion = tip_motion(h.robot, h.traj, t0, h.ws.state, h.ws.frames);
+  e[1].t = t1;
+  e[1].c = c1;
+  e[1].pose = &p1;
+  e[1].motion = tip_motion(h.robot, h.traj, t1, h.ws.state, h.ws.frames);
+  return loose;
 }
 
 template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
 Scalar halve(const Halving<Scalar, MaxJoints, MaxWindows, MaxObstacles>& h,
              const IntervalEnd<Scalar, MaxJoints>& e0, const IntervalEnd<Scalar, MaxJoints>& e1,
              int depth) {
-  const Scalar c = interval_bound(h, e0.t, *e0.pose, e1.t, *e1.pose);
+  const Scalar c = interval_bound(h, e0, e1);
   if (c >= h.target || depth <= 0) return c;
   const Scalar ends = e0.c < e1.c ? e0.c : e1.c;
   if (!(ends > h.target)) return c;
-  // The level's own midpoint: the levels below this one use the lower entries, so it stays
-  // intact for both halves.
-  IntervalEnd<Scalar, MaxJoints>& m = h.middle[depth - 1];
-  ArmPose<Scalar, MaxJoints>& pm = h.midpoint[depth - 1];
-  m.t = Scalar(0.5) * (e0.t + e1.t);
-  m.pose = &pm;
-  m.c = clearance_at_time(h, m.t, pm);
-  if (m.c < h.observed) h.observed = m.c;
+  const IntervalEnd<Scalar, MaxJoints>& m = midpoint_at(h, e0, e1, depth - 1);
   const Scalar left = halve(h, e0, m, depth - 1);
   const Scalar right = halve(h, m, e1, depth - 1);
   const Scalar split = left < right ? left : right;
@@ -323,10 +453,11 @@ Scalar certify_interval(const Robot<Scalar, MaxJoints>& robot,
                         const ArmPose<Scalar, MaxJoints>& p1, Scalar c1, Scalar target,
                         int depth, Scalar& observed, CertificateWorkspace<Scalar, MaxJoints>& ws) {
   const detail::Halving<Scalar, MaxJoints, MaxWindows, MaxObstacles> h{
-      robot, obstacles, bodies, traj, reach, target, observed, ws.midpoint, ws.middle};
-  const IntervalEnd<Scalar, MaxJoints> e0{t0, c0, &p0}, e1{t1, c1, &p1};
+      robot, obstacles, bodies, traj, reach, target, observed, ws};
+  const Scalar loose = detail::begin_halving(h, t0, p0, c0, t1, p1, c1);
+  if (loose >= target) return loose;
   // The workspace holds kCertificateDepth levels: a deeper request is held to it.
-  return detail::halve(h, e0, e1, depth < kCertificateDepth ? depth : kCertificateDepth);
+  return detail::halve(h, ws.ends[0], ws.ends[1], depth < kCertificateDepth ? depth : kCertificateDepth);
 }
 
 // The scan of a whole trajectory, interval by interval. Most intervals pass far from every

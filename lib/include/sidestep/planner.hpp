@@ -229,11 +229,17 @@ class Planner {
   // what an ok plan guarantees.
   bool feasible() const { return certified(measure()); }
 
-  // The internal clearance target sits this far above a, so rounding cannot fail the final
-  // check; it is far below any length the user can see.
+  // The internal clearance target sits this far above a, so that rounding cannot fail the final
+  // check and the certificate between the samples has room for its bound's slack at the
+  // halving's finest pieces; it is far below any length the user can see. 1e-7 m had left no
+  // room: the first answer of a plan at N = 401 or 751 often failed its certificate by less than
+  // 0.1 um and was re-optimised. Parity survey (seeds 2026 x100, 7 and 11 x300, N = 401 to 3001,
+  // with the certificate's exact end motion): plans above x1.005 of NLopt 104 -> 99, above x1.01
+  // 66 -> 65, failures where NLopt succeeds 5 -> 3, median time ratio 2-5 % lower; 1e-6 m gave
+  // 102 / 68 / 4, 1e-5 m 103 / 68 / 3. Float's 64 epsilons (7.6e-6 m) are above it.
   static Scalar margin() {
     const Scalar m = Scalar(64) * std::numeric_limits<Scalar>::epsilon();
-    return m > Scalar(1e-7) ? m : Scalar(1e-7);
+    return m > Scalar(3e-6) ? m : Scalar(3e-6);
   }
 
  private:
