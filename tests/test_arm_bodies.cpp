@@ -168,7 +168,8 @@ TEST(ArmBodies, DistancesAndGradientsAgainstDenseSamplingAndDifferences) {
 // The certificate for capsules: never above the dense least clearance over the interval.
 TEST(ArmBodies, CertificateHoldsForCapsules) {
   Rng rng(7103);
-  int below_ends = 0;
+  int below_ends = 0, tightened = 0;
+  const auto ws = std::make_unique<CertificateWorkspace<double, J>>();
   for (int trial = 0; trial < 300; ++trial) {
     const RobotD robot = with_link_radius(preset(trial), rng.uniform(0.0, 0.06));
     const int n = robot.joints();
@@ -197,8 +198,52 @@ TEST(ArmBodies, CertificateHoldsForCapsules) {
     EXPECT_LE(bound, dense + 1e-12) << "trial " << trial;
     if (bound < std::min(arm_clearance(set, bodies, p0).distance, arm_clearance(set, bodies, p1).distance))
       ++below_ends;
+    // Halved, with every body's bounds from its points' exact motion at the pieces' ends: still
+    // never above the dense minimum, and never below the loose bound.
+    const double target = dense - 1e-9;
+    const double c0 = arm_clearance(set, bodies, p0, 2 * target).distance;
+    const double c1 = arm_clearance(set, bodies, p1, 2 * target).distance;
+    double observed = std::min(c0, c1);
+    const double halved = certify_interval(robot, set, bodies, traj, joint_reach(robot), t0, p0, c0,
+                                           t1, p1, c1, target, kCertificateDepth, observed, *ws);
+    EXPECT_LE(halved, dense + 1e-12) << "trial " << trial;
+    EXPECT_GE(halved, bound - 1e-12) << "trial " << trial;
+    if (halved > bound + 1e-9) ++tightened;
   }
   EXPECT_GT(below_ends, 0);
+  std::printf("capsule certificate: %d of 300 intervals tightened by the halving and the exact "
+              "motion\n", tightened);
+  EXPECT_GT(tightened, 30);
+}
+
+// The exact motion of every pose point (arm_motion: the frame origins a capsule runs between, and
+// the tip) against central differences of arm_pose along random trajectories.
+TEST(ArmBodies, ArmMotionMatchesFiniteDifferences) {
+  Rng rng(7104);
+  JointState<double, J> state;
+  Frames<double, J> frames;
+  ArmMotion<double, J> motion;
+  for (int trial = 0; trial < 100; ++trial) {
+    const RobotD robot = with_link_radius(preset(trial), 0.04);
+    const int n = robot.joints();
+    Bodies bodies;
+    ASSERT_EQ(bodies.configure(robot, true, 0.1, 0.1), Status::ok);
+    TrajD traj;
+    ASSERT_EQ(traj.configure(rng.vector(n, -1.5, 1.5), rng.vector(n, -1.5, 1.5), 15.0), Status::ok);
+    ASSERT_EQ(traj.add_window(rng.uniform(2, 8), rng.uniform(2, 4), rng.vector(n, -0.5, 0.5)), Status::ok);
+    const double t = rng.uniform(0.5, 14.5), h = 1e-4;
+    arm_motion(robot, bodies, traj, t, state, frames, motion);
+    Pose pm, p0, pp;
+    arm_pose(robot, traj.position(t - h), pm);
+    arm_pose(robot, traj.position(t), p0);
+    arm_pose(robot, traj.position(t + h), pp);
+    for (int k = 0; k <= n + 1; ++k) {
+      const double speed = ((pp.point[k] - pm.point[k]) / (2 * h)).norm();
+      const double acc = ((pp.point[k] - 2 * p0.point[k] + pm.point[k]) / (h * h)).norm();
+      EXPECT_NEAR(motion.point[k].speed, speed, 1e-6 + 1e-6 * speed) << "trial " << trial << " point " << k;
+      EXPECT_NEAR(motion.point[k].acceleration, acc, 2e-4 + 1e-4 * acc) << "trial " << trial << " point " << k;
+    }
+  }
 }
 
 // A sweep where the tool point passes clear but a link capsule does not.

@@ -154,7 +154,7 @@ TEST(Certificate, IntervalBoundNeverAboveTheDenseClearance) {
         std::min(loose.acceleration, 0.5 * (m0.acceleration + m1.acceleration + loose.jerk * dt));
     const double tight_bound =
         certified_interval_clearance(obstacles, tip_only, p0, p1, dt,
-                                     static_cast<const TipBounds<double>*>(bounds));
+                                     static_cast<const TipBounds<double>*>(bounds), true);
     EXPECT_LE(tight_bound, dense + 1e-12) << "trial " << trial;
     EXPECT_GE(tight_bound, bound - 1e-12) << "trial " << trial;
     if (bound < dense - 1e-9 && std::isfinite(bound) && std::isfinite(tight_bound))

@@ -186,28 +186,27 @@ TipBounds<Scalar> tip_bounds(const Trajectory<Scalar, MaxJoints, MaxWindows>& tr
   return out;
 }
 
-// The tip's exact speed |x'| and acceleration |x''| at one instant.
+// A point's exact speed |x'| and acceleration |x''| at one instant.
 template <typename Scalar>
 struct TipMotion {
   Scalar speed = Scalar(0);
   Scalar acceleration = Scalar(0);
 };
 
-// At time t, with the trajectory's state and the chain's frames written into the caller's (the
-// scans' workspace): x' = sum_j q'_j l_j with l_j = z_j x (x - p_j) (p_j a point on axis j), and
-// x'' = sum_j q''_j l_j + sum_ij q'_i q'_j d^2 x / dq_i dq_j, where d^2 x / dq_i dq_j =
-// z_i x l_j for i <= j: so x'' = sum_j (q''_j l_j + q'_j (2 w_j + q'_j z_j) x l_j), with
+namespace detail {
+// Point P carried by the joints before `joints`, with the chain's frames and the trajectory's
+// state at one instant: P' = sum_j q'_j l_j with l_j = z_j x (P - p_j) (p_j a point on axis j),
+// and P'' = sum_j q''_j l_j + sum_ij q'_i q'_j d^2 P / dq_i dq_j, where d^2 P / dq_i dq_j =
+// z_i x l_j for i <= j: so P'' = sum_j (q''_j l_j + q'_j (2 w_j + q'_j z_j) x l_j), with
 // w_j = sum_{i<j} q'_i z_i.
-template <typename Scalar, int MaxJoints, int MaxWindows>
-TipMotion<Scalar> tip_motion(const Robot<Scalar, MaxJoints>& robot,
-                             const Trajectory<Scalar, MaxJoints, MaxWindows>& traj, Scalar t,
-                             JointState<Scalar, MaxJoints>& state, Frames<Scalar, MaxJoints>& frames) {
-  traj.sample(t, state);
-  chain_points(robot, state.q, frames);
+template <typename Scalar, int MaxJoints>
+TipMotion<Scalar> point_motion(const Frames<Scalar, MaxJoints>& frames,
+                               const JointState<Scalar, MaxJoints>& state, const Vec3<Scalar>& P,
+                               int joints) {
   Vec3<Scalar> v = Vec3<Scalar>::Zero(), a = Vec3<Scalar>::Zero(), w = Vec3<Scalar>::Zero();
-  for (int j = 0; j < robot.joints(); ++j) {
+  for (int j = 0; j < joints; ++j) {
     const Vec3<Scalar>& z = frames.axis[j];
-    const Vec3<Scalar> lever = z.cross(frames.tip - frames.axis_point[j]);
+    const Vec3<Scalar> lever = z.cross(P - frames.axis_point[j]);
     const Scalar qd = state.qd[j];
     v += qd * lever;
     a += state.qdd[j] * lever + qd * (Scalar(2) * w + qd * z).cross(lever);
@@ -217,6 +216,39 @@ TipMotion<Scalar> tip_motion(const Robot<Scalar, MaxJoints>& robot,
   out.speed = v.norm();
   out.acceleration = a.norm();
   return out;
+}
+}  // namespace detail
+
+// The tip's at time t, with the trajectory's state and the chain's frames written into the
+// caller's (the scans' workspace).
+template <typename Scalar, int MaxJoints, int MaxWindows>
+TipMotion<Scalar> tip_motion(const Robot<Scalar, MaxJoints>& robot,
+                             const Trajectory<Scalar, MaxJoints, MaxWindows>& traj, Scalar t,
+                             JointState<Scalar, MaxJoints>& state, Frames<Scalar, MaxJoints>& frames) {
+  traj.sample(t, state);
+  chain_points(robot, state.q, frames);
+  return detail::point_motion(frames, state, frames.tip, robot.joints());
+}
+
+// The exact motion of every point of the arm's pose (ArmPose numbering: the base, the frame
+// origins, the tip) that the bodies read: the tip's alone without link capsules.
+template <typename Scalar, int MaxJoints>
+struct ArmMotion {
+  TipMotion<Scalar> point[static_cast<std::size_t>(ArmPose<Scalar, MaxJoints>::kPoints)];
+};
+
+// Frame origin k (k = 1 .. joints) is placed by the joints before k (joint k - 1's axis passes
+// through it under modified DH, where its term vanishes); the tip by all of them.
+template <typename Scalar, int MaxJoints, int MaxWindows>
+void arm_motion(const Robot<Scalar, MaxJoints>& robot, const ArmBodies<Scalar, MaxJoints>& bodies,
+                const Trajectory<Scalar, MaxJoints, MaxWindows>& traj, Scalar t,
+                JointState<Scalar, MaxJoints>& state, Frames<Scalar, MaxJoints>& frames,
+                ArmMotion<Scalar, MaxJoints>& out) {
+  const int n = robot.joints();
+  out.point[n + 1] = tip_motion(robot, traj, t, state, frames);
+  if (!bodies.links()) return;
+  out.point[0] = TipMotion<Scalar>{};
+  for (int k = 1; k <= n; ++k) out.point[k] = detail::point_motion(frames, state, frames.origin[k], k);
 }
 
 // The certified clearance over [t0, t1] (length dt) from the arm's poses p0, p1 at its ends: at
@@ -230,19 +262,19 @@ TipMotion<Scalar> tip_motion(const Robot<Scalar, MaxJoints>& robot,
 // after the joint), so each point's distance obeys the bound with M from those; taking the least
 // over s on both sides keeps it, with min over s at the two ends, which is the capsule's distance
 // there. The drift bound holds point by point too.
-// bounds[0] holds for the tip (body 0), bounds[1] for every point of the arm: the halving's
-// tip bounds come from the tip's exact motion at the ends and are tighter (see the top of this
-// file); a capsule's points keep the loose ones. One pointer for both, because this frame lies
-// at the bottom of plan()'s deepest chain (Cortex-M7).
+// Body b's points obey bounds[b] (per_body) or bounds[0] (one set for every body). The halving's come
+// from the exact motion of the body's points at the ends and are tighter than the loose ones
+// (see the top of this file). A pointer and a flag, because this frame lies at the bottom of
+// plan()'s deepest chain (Cortex-M7).
 template <typename Scalar, int MaxJoints, int MaxObstacles>
 Scalar certified_interval_clearance(const ObstacleSet<Scalar, MaxObstacles>& obstacles,
                                     const ArmBodies<Scalar, MaxJoints>& bodies,
                                     const ArmPose<Scalar, MaxJoints>& p0,
                                     const ArmPose<Scalar, MaxJoints>& p1, Scalar dt,
-                                    const TipBounds<Scalar>* bounds) {
+                                    const TipBounds<Scalar>* bounds, bool per_body) {
   Scalar out = std::numeric_limits<Scalar>::infinity();
   for (int body = 0; body < bodies.count(); ++body) {
-    const TipBounds<Scalar>& bb = bounds[body == 0 ? 0 : 1];
+    const TipBounds<Scalar>& bb = bounds[per_body ? body : 0];
     const Scalar drift = Scalar(0.5) * bb.speed * dt;  // every point is this close to an end's
     for (int m = 0; m < obstacles.size(); ++m) {
       // Sphere (and bounding-sphere model): the axis point's distance to the centre,
@@ -290,8 +322,7 @@ Scalar certified_interval_clearance(const ObstacleSet<Scalar, MaxObstacles>& obs
                                     const ArmPose<Scalar, MaxJoints>& p0,
                                     const ArmPose<Scalar, MaxJoints>& p1, Scalar dt,
                                     const TipBounds<Scalar>& b) {
-  const TipBounds<Scalar> both[2] = {b, b};
-  return certified_interval_clearance(obstacles, bodies, p0, p1, dt, both);
+  return certified_interval_clearance(obstacles, bodies, p0, p1, dt, &b, false);
 }
 
 // The certified clearance over [t0, t1] with the interval split in halves (one more FK per
@@ -320,7 +351,7 @@ struct IntervalEnd {
   Scalar t = Scalar(0);
   Scalar c = Scalar(0);
   const ArmPose<Scalar, MaxJoints>* pose = nullptr;
-  TipMotion<Scalar> motion;
+  ArmMotion<Scalar, MaxJoints> motion;
 };
 
 // The halving's midpoint poses, one per level (about 0.9 KB for double and 7 joints). The caller
@@ -343,7 +374,7 @@ struct CertificateWorkspace {
   JointVector<Scalar, MaxJoints> reach;
   JointState<Scalar, MaxJoints> state;
   Frames<Scalar, MaxJoints> frames;
-  TipBounds<Scalar> bounds[2];  // interval_bound's: the tip's and every point's
+  TipBounds<Scalar> bounds[static_cast<std::size_t>(MaxJoints) + 1];  // interval_bound's, a body each
 };
 
 namespace detail {
@@ -371,16 +402,28 @@ SIDESTEP_NOINLINE Scalar interval_bound(const Halving<Scalar, MaxJoints, MaxWind
   // In the workspace, not this frame: it lies under certified_interval_clearance's.
   const Scalar dt = e1.t - e0.t;
   TipBounds<Scalar>* b = h.ws.bounds;
-  b[1] = tip_bounds(h.traj, h.reach, e0.t, e1.t);
-  // The tip's: from its exact motion at the ends (see the top of this file).
-  b[0] = b[1];
-  const Scalar speed = Scalar(0.5) * (e0.motion.speed + e1.motion.speed + b[1].acceleration * dt);
-  const Scalar acceleration =
-      Scalar(0.5) * (e0.motion.acceleration + e1.motion.acceleration + b[1].jerk * dt);
-  if (speed < b[0].speed) b[0].speed = speed;
-  if (acceleration < b[0].acceleration) b[0].acceleration = acceleration;
+  const TipBounds<Scalar> loose = tip_bounds(h.traj, h.reach, e0.t, e1.t);
+  // Each body's from its points' exact motion at the ends (see the top of this file): the tip's
+  // own, a capsule's the larger of its two axis ends' (each axis point's motion is a convex
+  // combination of theirs).
+  const int tip = h.robot.joints() + 1;
+  for (int body = 0; body < h.bodies.count(); ++body) {
+    const int from = body == 0 ? tip : h.bodies.capsule(body - 1).from;
+    const int to = body == 0 ? tip : h.bodies.capsule(body - 1).to;
+    const auto larger = [](const TipMotion<Scalar>& x, const TipMotion<Scalar>& y) {
+      return TipMotion<Scalar>{x.speed > y.speed ? x.speed : y.speed,
+                               x.acceleration > y.acceleration ? x.acceleration : y.acceleration};
+    };
+    const TipMotion<Scalar> m0 = larger(e0.motion.point[from], e0.motion.point[to]);
+    const TipMotion<Scalar> m1 = larger(e1.motion.point[from], e1.motion.point[to]);
+    b[body] = loose;
+    const Scalar speed = Scalar(0.5) * (m0.speed + m1.speed + loose.acceleration * dt);
+    const Scalar acceleration = Scalar(0.5) * (m0.acceleration + m1.acceleration + loose.jerk * dt);
+    if (speed < b[body].speed) b[body].speed = speed;
+    if (acceleration < b[body].acceleration) b[body].acceleration = acceleration;
+  }
   return certified_interval_clearance(h.obstacles, h.bodies, *e0.pose, *e1.pose, dt,
-                                      static_cast<const TipBounds<Scalar>*>(b));
+                                      static_cast<const TipBounds<Scalar>*>(b), true);
 }
 // The midpoint of [e0, e1] as level `level`'s end (CertificateWorkspace::middle and midpoint):
 // its pose, its clearance (arm_clearance, exact below 2 target) and the tip's motion. The
@@ -392,7 +435,7 @@ SIDESTEP_NOINLINE const IntervalEnd<Scalar, MaxJoints>& midpoint_at(
   IntervalEnd<Scalar, MaxJoints>& e = h.ws.middle[level];
   ArmPose<Scalar, MaxJoints>& pose = h.ws.midpoint[level];
   e.t = Scalar(0.5) * (e0.t + e1.t);
-  e.motion = tip_motion(h.robot, h.traj, e.t, h.ws.state, h.ws.frames);
+  arm_motion(h.robot, h.bodies, h.traj, e.t, h.ws.state, h.ws.frames, e.motion);
   // The pose from the same walk along the chain (arm_pose's points, to the bit): one FK.
   const int n = h.robot.joints();
   pose.joints = n;
@@ -419,11 +462,11 @@ SIDESTEP_NOINLINE Scalar begin_halving(const Halving<Scalar, MaxJoints, MaxWindo
   e[0].t = t0;
   e[0].c = c0;
   e[0].pose = &p0;
-  e[0].motion = tip_motion(h.robot, h.traj, t0, h.ws.state, h.ws.frames);
+  arm_motion(h.robot, h.bodies, h.traj, t0, h.ws.state, h.ws.frames, e[0].motion);
   e[1].t = t1;
   e[1].c = c1;
   e[1].pose = &p1;
-  e[1].motion = tip_motion(h.robot, h.traj, t1, h.ws.state, h.ws.frames);
+  arm_motion(h.robot, h.bodies, h.traj, t1, h.ws.state, h.ws.frames, e[1].motion);
   return loose;
 }
 

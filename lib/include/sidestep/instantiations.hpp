@@ -1,7 +1,10 @@
 // The default-capacity instantiations that the static library carries (lib/src/instantiations_*.cpp
 // defines them). Declared extern here so that a user's translation unit calls the library's
 // compiled copies instead of compiling its own: the firmware image then measures the library's
-// code whatever the including file looks like, and users' builds compile less.
+// code whatever the including file looks like, and users' builds compile less. arm_clearance is
+// among them because plan() calls it on its deepest chain: a copy compiled in a user's file (the
+// firmware's servo-loop check calls it) is the one the linker may keep, with that file's
+// inlining (Cortex-M7: 176 bytes of frame there, 160 in the library's).
 #pragma once
 
 #include "sidestep/planner.hpp"
@@ -20,7 +23,10 @@
       const Robot<S, kMaxJoints>&, const JointVector<S, kMaxJoints>&, Frames<S, kMaxJoints>&); \
   PREFIX void tip_jacobian<S, kMaxJoints>(const Robot<S, kMaxJoints>&,                      \
                                           const JointVector<S, kMaxJoints>&, Vec3<S>&,      \
-                                          PositionJacobian<S, kMaxJoints>&);
+                                          PositionJacobian<S, kMaxJoints>&);                \
+  PREFIX ArmClearance<S> arm_clearance<S, kMaxJoints, kMaxObstacles>(                       \
+      const ObstacleSet<S, kMaxObstacles>&, const ArmBodies<S, kMaxJoints>&,                 \
+      const ArmPose<S, kMaxJoints>&, S);
 // NOLINTEND(bugprone-macro-parentheses)
 
 #ifndef SIDESTEP_DEFINING_INSTANTIATIONS
