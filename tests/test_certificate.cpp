@@ -89,7 +89,7 @@ TEST(Certificate, TipMotionMatchesFiniteDifferences) {
     const RobotD robot = preset(trial);
     const TrajD traj = random_trajectory(rng, robot);
     const double t = rng.uniform(0.05, 14.95), h = 1e-4;
-    const TipMotion<double> m = tip_motion(robot, traj, t, state, frames);
+    const PointMotion<double> m = tip_motion(robot, traj, t, state, frames);
     const Vec3<double> xm = tip_position(robot, traj.position(t - h));
     const Vec3<double> x0 = tip_position(robot, traj.position(t));
     const Vec3<double> xp = tip_position(robot, traj.position(t + h));
@@ -147,8 +147,8 @@ TEST(Certificate, IntervalBoundNeverAboveTheDenseClearance) {
     // dense minimum, never looser, and on most intervals much tighter.
     TipBounds<double> bounds[2] = {loose, loose};  // the tip's, every point's
     TipBounds<double>& tight = bounds[0];
-    const TipMotion<double> m0 = tip_motion(robot, traj, t0, state, frames);
-    const TipMotion<double> m1 = tip_motion(robot, traj, t1, state, frames);
+    const PointMotion<double> m0 = tip_motion(robot, traj, t0, state, frames);
+    const PointMotion<double> m1 = tip_motion(robot, traj, t1, state, frames);
     tight.speed = std::min(loose.speed, 0.5 * (m0.speed + m1.speed + loose.acceleration * dt));
     tight.acceleration =
         std::min(loose.acceleration, 0.5 * (m0.acceleration + m1.acceleration + loose.jerk * dt));

@@ -35,8 +35,9 @@
 // with |x'''| <= sum_j reach_j |q'''_j| + 3 sum_ij reach_max(i,j) |q''_i| |q'_j|
 //              + sum_ijk reach_max(i,j,k) |q'_i| |q'_j| |q'_k| (a third derivative of the tip in
 // the joints is at most the latest joint's lever arm, as the second is). The extra term shrinks
-// with dt, so the halving's finest pieces see nearly the true curvature. This holds for the tip
-// only: a link point's speed is not the tip's, and capsules keep the loose bounds.
+// with dt, so the halving's finest pieces see nearly the true curvature. A link capsule's bounds
+// come the same way from its two axis ends, the frame origins it runs between (arm_motion): every
+// axis point moves as a convex combination of them, so the larger end's figures bound it.
 //
 // Bounded work: O(joints x (windows + 1) + obstacles) per interval, no allocation; where the
 // bound alone cannot certify an interval it is halved (certify_interval), a fixed number of
@@ -188,7 +189,7 @@ TipBounds<Scalar> tip_bounds(const Trajectory<Scalar, MaxJoints, MaxWindows>& tr
 
 // A point's exact speed |x'| and acceleration |x''| at one instant.
 template <typename Scalar>
-struct TipMotion {
+struct PointMotion {
   Scalar speed = Scalar(0);
   Scalar acceleration = Scalar(0);
 };
@@ -200,7 +201,7 @@ namespace detail {
 // z_i x l_j for i <= j: so P'' = sum_j (q''_j l_j + q'_j (2 w_j + q'_j z_j) x l_j), with
 // w_j = sum_{i<j} q'_i z_i.
 template <typename Scalar, int MaxJoints>
-TipMotion<Scalar> point_motion(const Frames<Scalar, MaxJoints>& frames,
+PointMotion<Scalar> point_motion(const Frames<Scalar, MaxJoints>& frames,
                                const JointState<Scalar, MaxJoints>& state, const Vec3<Scalar>& P,
                                int joints) {
   Vec3<Scalar> v = Vec3<Scalar>::Zero(), a = Vec3<Scalar>::Zero(), w = Vec3<Scalar>::Zero();
@@ -212,7 +213,7 @@ TipMotion<Scalar> point_motion(const Frames<Scalar, MaxJoints>& frames,
     a += state.qdd[j] * lever + qd * (Scalar(2) * w + qd * z).cross(lever);
     w += qd * z;
   }
-  TipMotion<Scalar> out;
+  PointMotion<Scalar> out;
   out.speed = v.norm();
   out.acceleration = a.norm();
   return out;
@@ -222,7 +223,7 @@ TipMotion<Scalar> point_motion(const Frames<Scalar, MaxJoints>& frames,
 // The tip's at time t, with the trajectory's state and the chain's frames written into the
 // caller's (the scans' workspace).
 template <typename Scalar, int MaxJoints, int MaxWindows>
-TipMotion<Scalar> tip_motion(const Robot<Scalar, MaxJoints>& robot,
+PointMotion<Scalar> tip_motion(const Robot<Scalar, MaxJoints>& robot,
                              const Trajectory<Scalar, MaxJoints, MaxWindows>& traj, Scalar t,
                              JointState<Scalar, MaxJoints>& state, Frames<Scalar, MaxJoints>& frames) {
   traj.sample(t, state);
@@ -234,7 +235,7 @@ TipMotion<Scalar> tip_motion(const Robot<Scalar, MaxJoints>& robot,
 // origins, the tip) that the bodies read: the tip's alone without link capsules.
 template <typename Scalar, int MaxJoints>
 struct ArmMotion {
-  TipMotion<Scalar> point[static_cast<std::size_t>(ArmPose<Scalar, MaxJoints>::kPoints)];
+  PointMotion<Scalar> point[static_cast<std::size_t>(ArmPose<Scalar, MaxJoints>::kPoints)];
 };
 
 // Frame origin k (k = 1 .. joints) is placed by the joints before k (joint k - 1's axis passes
@@ -247,7 +248,7 @@ void arm_motion(const Robot<Scalar, MaxJoints>& robot, const ArmBodies<Scalar, M
   const int n = robot.joints();
   out.point[n + 1] = tip_motion(robot, traj, t, state, frames);
   if (!bodies.links()) return;
-  out.point[0] = TipMotion<Scalar>{};
+  out.point[0] = PointMotion<Scalar>{};
   for (int k = 1; k <= n; ++k) out.point[k] = detail::point_motion(frames, state, frames.origin[k], k);
 }
 
@@ -410,12 +411,12 @@ SIDESTEP_NOINLINE Scalar interval_bound(const Halving<Scalar, MaxJoints, MaxWind
   for (int body = 0; body < h.bodies.count(); ++body) {
     const int from = body == 0 ? tip : h.bodies.capsule(body - 1).from;
     const int to = body == 0 ? tip : h.bodies.capsule(body - 1).to;
-    const auto larger = [](const TipMotion<Scalar>& x, const TipMotion<Scalar>& y) {
-      return TipMotion<Scalar>{x.speed > y.speed ? x.speed : y.speed,
+    const auto larger = [](const PointMotion<Scalar>& x, const PointMotion<Scalar>& y) {
+      return PointMotion<Scalar>{x.speed > y.speed ? x.speed : y.speed,
                                x.acceleration > y.acceleration ? x.acceleration : y.acceleration};
     };
-    const TipMotion<Scalar> m0 = larger(e0.motion.point[from], e0.motion.point[to]);
-    const TipMotion<Scalar> m1 = larger(e1.motion.point[from], e1.motion.point[to]);
+    const PointMotion<Scalar> m0 = larger(e0.motion.point[from], e0.motion.point[to]);
+    const PointMotion<Scalar> m1 = larger(e1.motion.point[from], e1.motion.point[to]);
     b[body] = loose;
     const Scalar speed = Scalar(0.5) * (m0.speed + m1.speed + loose.acceleration * dt);
     const Scalar acceleration = Scalar(0.5) * (m0.acceleration + m1.acceleration + loose.jerk * dt);
