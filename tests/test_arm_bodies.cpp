@@ -37,6 +37,14 @@ Set random_obstacle(Rng& rng, const Vec3<double>& near, bool ellipsoid) {
   return set;
 }
 
+// A random 15 s motion of n joints with one random window: what the certificate tests sweep.
+TrajD one_window_trajectory(Rng& rng, int n) {
+  TrajD traj;
+  EXPECT_EQ(traj.configure(rng.vector(n, -1.5, 1.5), rng.vector(n, -1.5, 1.5), 15.0), Status::ok);
+  EXPECT_EQ(traj.add_window(rng.uniform(2, 8), rng.uniform(2, 4), rng.vector(n, -0.5, 0.5)), Status::ok);
+  return traj;
+}
+
 // Least distance over the capsule's axis by dense sampling (the independent fact).
 double dense_capsule(const Set& set, const Vec3<double>& a, const Vec3<double>& b, double radius) {
   double best = std::numeric_limits<double>::infinity();
@@ -175,9 +183,7 @@ TEST(ArmBodies, CertificateHoldsForCapsules) {
     const int n = robot.joints();
     Bodies bodies;
     ASSERT_EQ(bodies.configure(robot, true, 0.1, 0.1), Status::ok);
-    TrajD traj;
-    ASSERT_EQ(traj.configure(rng.vector(n, -1.5, 1.5), rng.vector(n, -1.5, 1.5), 15.0), Status::ok);
-    ASSERT_EQ(traj.add_window(rng.uniform(2, 8), rng.uniform(2, 4), rng.vector(n, -0.5, 0.5)), Status::ok);
+    const TrajD traj = one_window_trajectory(rng, n);
     const int samples = std::vector<int>{101, 401, 1501}[static_cast<std::size_t>(trial % 3)];
     const double dt = 15.0 / (samples - 1), t0 = rng.uniform(0.0, 15.0 - dt), t1 = t0 + dt;
     Pose p0, p1, pm;
@@ -228,9 +234,7 @@ TEST(ArmBodies, ArmMotionMatchesFiniteDifferences) {
     const int n = robot.joints();
     Bodies bodies;
     ASSERT_EQ(bodies.configure(robot, true, 0.1, 0.1), Status::ok);
-    TrajD traj;
-    ASSERT_EQ(traj.configure(rng.vector(n, -1.5, 1.5), rng.vector(n, -1.5, 1.5), 15.0), Status::ok);
-    ASSERT_EQ(traj.add_window(rng.uniform(2, 8), rng.uniform(2, 4), rng.vector(n, -0.5, 0.5)), Status::ok);
+    const TrajD traj = one_window_trajectory(rng, n);
     const double t = rng.uniform(0.5, 14.5), h = 1e-4;
     arm_motion(robot, bodies, traj, t, state, frames, motion);
     Pose pm, p0, pp;
