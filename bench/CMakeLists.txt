@@ -12,3 +12,15 @@ if(TARGET sidestep_nlopt_reference)
   target_link_libraries(parity_survey PRIVATE sidestep::sidestep sidestep_nlopt_reference)
   target_compile_options(parity_survey PRIVATE ${SIDESTEP_WARNINGS} -Wno-useless-cast -Wno-maybe-uninitialized)
 endif()
+if(TARGET parity_survey)
+  # The survey's multi-seed totals on a handful of scenarios (a smoke test of its arithmetic and
+  # arguments: the figures themselves are benchmarks, quoted in docs/design.md, never asserted).
+  add_test(NAME parity_survey_seeds
+           COMMAND parity_survey --seeds 5:1,6:1 --samples 401)
+  set_tests_properties(parity_survey_seeds PROPERTIES
+    PASS_REGULAR_EXPRESSION "all seeds together.*totals: [0-9]+ plans with both ok"
+    LABELS bench)
+  add_test(NAME parity_survey_refuses_bad_seeds COMMAND parity_survey --seeds 5:x)
+  set_tests_properties(parity_survey_refuses_bad_seeds PROPERTIES
+    PASS_REGULAR_EXPRESSION "--seeds wants S:K" LABELS bench)
+endif()

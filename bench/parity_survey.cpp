@@ -3,7 +3,13 @@
 // library length / NLopt length, where NLopt solves the same windows from rho = 0. A benchmark,
 // not a test: it reads the wall clock and prints figures (docs/design.md quotes them).
 //
-//   parity_survey [--scenarios K] [--samples N,N,...] [--seed S] [--baseline]
+//   parity_survey [--scenarios K] [--samples N,N,...] [--seed S | --seeds S:K,S:K,...] [--baseline]
+//
+// --seeds runs each seed S with K scenarios per robot (for it, instead of --scenarios), prints
+// each seed's table, then the table of all of them together and one line of totals. A change is
+// judged on several seed sets, seen and unseen: which basin a plan ends in reshuffles from seed
+// to seed, and the counts above x1.005 of one set move by about ten per cent with it
+// (docs/design.md, "Measured and not kept, session 22").
 //
 // SURVEY_MAX_STARTS, SURVEY_MAX_EVALUATIONS, SURVEY_PROBE_ITERATIONS, SURVEY_FINALISTS, SURVEY_COARSE_SAMPLES,
 // SURVEY_MAX_ITERATIONS and SURVEY_OBJECTIVE_TOLERANCE in the
@@ -30,6 +36,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "nlopt_reference.hpp"
@@ -63,6 +70,27 @@ Status plan_float(const PlannerD& planner, const PlannerSettings<double>& settin
   for (int i = 0; i < planner.obstacles().size(); ++i)
     require_ok(out.obstacles().add(planner.obstacles()[i].cast<float>()));
   return out.plan(start.cast<float>(), goal.cast<float>(), 15.0f);
+}
+
+// b's scenarios added to a's (the same N).
+void merge(Figures& a, const Figures& b) {
+  const auto append = [](std::vector<double>& to, const std::vector<double>& from) {
+    to.insert(to.end(), from.begin(), from.end());
+  };
+  append(a.time_ratio, b.time_ratio);
+  append(a.length_ratio, b.length_ratio);
+  append(a.plan_us, b.plan_us);
+  append(a.nlopt_us, b.nlopt_us);
+  append(a.evaluations, b.evaluations);
+  append(a.float_length_ratio, b.float_length_ratio);
+  append(a.float_evaluations, b.float_evaluations);
+  a.scenarios += b.scenarios;
+  a.both_ok += b.both_ok;
+  a.library_only += b.library_only;
+  a.nlopt_only += b.nlopt_only;
+  a.neither += b.neither;
+  a.above_baseline += b.above_baseline;
+  a.float_failed += b.float_failed;
 }
 
 double quantile(std::vector<double> v, double q) {
@@ -243,11 +271,59 @@ Figures survey(int samples, int per_robot, unsigned seed, bool with_baseline, st
   return f;
 }
 
+long count_above(const std::vector<double>& v, double x) {
+  return static_cast<long>(std::count_if(v.begin(), v.end(), [&](double r) { return r > x; }));
+}
+
+void print_header(const char* title) {
+  std::printf("%s\n", title);
+  std::printf("%6s %5s %6s | %-27s | %-27s | %9s %9s %6s | %s\n", "N", "n", "both", "time ratio med/p95/max",
+              "length ratio med/p95/max", "plan us", "nlopt us", "evals", "lib-only/nlopt-only/neither, >baseline, >1.005, >1.01");
+}
+
+void print_row(int N, const Figures& f) {
+  std::printf("%6d %5d %6d | %8.4f %8.4f %8.4f | %8.5f %8.5f %8.5f | %9.0f %9.0f %6.0f | %d/%d/%d, %d, %ld, %ld\n",
+              N, f.scenarios, f.both_ok, quantile(f.time_ratio, 0.5), quantile(f.time_ratio, 0.95),
+              quantile(f.time_ratio, 1.0), quantile(f.length_ratio, 0.5),
+              quantile(f.length_ratio, 0.95), quantile(f.length_ratio, 1.0),
+              quantile(f.plan_us, 0.5), quantile(f.nlopt_us, 0.5), quantile(f.evaluations, 0.5),
+              f.library_only, f.nlopt_only, f.neither, f.above_baseline,
+              count_above(f.length_ratio, 1.005), count_above(f.length_ratio, 1.01));
+  if (!f.float_length_ratio.empty() || f.float_failed > 0) {
+    std::printf("%6s float: %d ok, %d not ok where NLopt is feasible | length ratio %8.5f %8.5f "
+                "%8.5f | evals %4.0f | >1.005 %ld, >1.01 %ld\n",
+                "", static_cast<int>(f.float_length_ratio.size()), f.float_failed,
+                quantile(f.float_length_ratio, 0.5), quantile(f.float_length_ratio, 0.95),
+                quantile(f.float_length_ratio, 1.0), quantile(f.float_evaluations, 0.5),
+                count_above(f.float_length_ratio, 1.005), count_above(f.float_length_ratio, 1.01));
+  }
+  std::fflush(stdout);
+}
+
+// "S:K,S:K,...": seeds and their scenarios per robot; false when malformed.
+bool parse_seeds(const char* text, std::vector<std::pair<unsigned, int>>& out) {
+  out.clear();
+  for (const char* p = text; *p != '\0';) {
+    char* end = nullptr;
+    const unsigned long seed = std::strtoul(p, &end, 10);
+    if (end == p || *end != ':') return false;
+    p = end + 1;
+    const long count = std::strtol(p, &end, 10);
+    if (end == p || count < 1) return false;
+    out.emplace_back(static_cast<unsigned>(seed), static_cast<int>(count));
+    p = end;
+    if (*p == ',') ++p;
+    else if (*p != '\0') return false;
+  }
+  return !out.empty();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int per_robot = 30;
   unsigned seed = 2026;
+  std::vector<std::pair<unsigned, int>> seeds;
   std::vector<int> sample_counts = {401, 751, 1501, 3001};
   bool with_baseline = false;
   for (int i = 1; i < argc; ++i)
@@ -259,7 +335,12 @@ int main(int argc, char** argv) {
     }
     if (std::strcmp(argv[i], "--scenarios") == 0) per_robot = std::atoi(argv[i + 1]);
     else if (std::strcmp(argv[i], "--seed") == 0) seed = static_cast<unsigned>(std::atoi(argv[i + 1]));
-    else if (std::strcmp(argv[i], "--samples") == 0) {
+    else if (std::strcmp(argv[i], "--seeds") == 0) {
+      if (!parse_seeds(argv[i + 1], seeds)) {
+        std::fprintf(stderr, "parity_survey: --seeds wants S:K[,S:K...], got %s\n", argv[i + 1]);
+        return 2;
+      }
+    } else if (std::strcmp(argv[i], "--samples") == 0) {
       sample_counts.clear();
       for (const char* p = argv[i + 1]; *p != '\0';) {
         sample_counts.push_back(std::atoi(p));
@@ -268,6 +349,7 @@ int main(int argc, char** argv) {
       }
     }
   }
+  if (seeds.empty()) seeds.emplace_back(seed, per_robot);
   std::FILE* csv = nullptr;
   if (const char* path = std::getenv("SURVEY_CSV")) {
     csv = std::fopen(path, "a");
@@ -276,35 +358,34 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::printf("parity survey: %d scenarios per robot (melfa_rv1a, panda, ur5e), seed %u\n",
-              per_robot, seed);
-  std::printf("%6s %5s %6s | %-27s | %-27s | %9s %9s %6s | %s\n", "N", "n", "both", "time ratio med/p95/max",
-              "length ratio med/p95/max", "plan us", "nlopt us", "evals", "lib-only/nlopt-only/neither, >baseline, >1.005, >1.01");
-  for (const int N : sample_counts) {
-    const Figures f = survey(N, per_robot, seed, with_baseline, csv);
-    const auto count_above = [&](double x) {
-      return std::count_if(f.length_ratio.begin(), f.length_ratio.end(), [&](double r) { return r > x; });
-    };
-    std::printf("%6d %5d %6d | %8.4f %8.4f %8.4f | %8.5f %8.5f %8.5f | %9.0f %9.0f %6.0f | %d/%d/%d, %d, %ld, %ld\n",
-                N, f.scenarios, f.both_ok, quantile(f.time_ratio, 0.5), quantile(f.time_ratio, 0.95),
-                quantile(f.time_ratio, 1.0), quantile(f.length_ratio, 0.5),
-                quantile(f.length_ratio, 0.95), quantile(f.length_ratio, 1.0),
-                quantile(f.plan_us, 0.5), quantile(f.nlopt_us, 0.5), quantile(f.evaluations, 0.5),
-                f.library_only, f.nlopt_only, f.neither, f.above_baseline,
-                static_cast<long>(count_above(1.005)), static_cast<long>(count_above(1.01)));
-    if (!f.float_length_ratio.empty() || f.float_failed > 0) {
-      const auto float_above = [&](double x) {
-        return std::count_if(f.float_length_ratio.begin(), f.float_length_ratio.end(),
-                             [&](double r) { return r > x; });
-      };
-      std::printf("%6s float: %d ok, %d not ok where NLopt is feasible | length ratio %8.5f %8.5f "
-                  "%8.5f | evals %4.0f | >1.005 %ld, >1.01 %ld\n",
-                  "", static_cast<int>(f.float_length_ratio.size()), f.float_failed,
-                  quantile(f.float_length_ratio, 0.5), quantile(f.float_length_ratio, 0.95),
-                  quantile(f.float_length_ratio, 1.0), quantile(f.float_evaluations, 0.5),
-                  static_cast<long>(float_above(1.005)), static_cast<long>(float_above(1.01)));
+  std::vector<Figures> all(sample_counts.size());
+  for (const auto& [s, k] : seeds) {
+    char title[128];
+    std::snprintf(title, sizeof title,
+                  "parity survey: %d scenarios per robot (melfa_rv1a, panda, ur5e), seed %u", k, s);
+    print_header(title);
+    for (std::size_t i = 0; i < sample_counts.size(); ++i) {
+      const Figures f = survey(sample_counts[i], k, s, with_baseline, csv);
+      print_row(sample_counts[i], f);
+      merge(all[i], f);
     }
-    std::fflush(stdout);
+  }
+  if (seeds.size() > 1) {
+    print_header("all seeds together");
+    long above5 = 0, above10 = 0, both = 0, nlopt_only = 0;
+    double median_evaluations = 0;
+    for (std::size_t i = 0; i < sample_counts.size(); ++i) {
+      print_row(sample_counts[i], all[i]);
+      above5 += count_above(all[i].length_ratio, 1.005);
+      above10 += count_above(all[i].length_ratio, 1.01);
+      both += all[i].both_ok;
+      nlopt_only += all[i].nlopt_only;
+      median_evaluations += quantile(all[i].evaluations, 0.5);
+    }
+    std::printf("totals: %ld plans with both ok, %ld above x1.005 (%.2f %% within), %ld above x1.01, "
+                "%ld NLopt feasible and the plan not, mean of the per-N median evaluations %.1f\n",
+                both, above5, both > 0 ? 100.0 * static_cast<double>(both - above5) / static_cast<double>(both) : 0.0,
+                above10, nlopt_only, median_evaluations / static_cast<double>(sample_counts.size()));
   }
   if (csv) std::fclose(csv);
   return 0;
