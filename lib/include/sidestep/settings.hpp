@@ -54,7 +54,8 @@ struct OptimiserBudget {
   int probe_iterations = 4;   // iterations every start gets before the most promising go on
   int probe_samples = 24;     // coarse samples of the probes' grid (sparser than the descents')
   int finalists = 1;          // probed starts run to convergence (besides the rho = 0 start),
-                              // each from a basin no finished descent found
+                              // each from a basin no finished descent found; 2 ends fewer plans
+                              // in a longer basin for ~16 % more work (docs/design.md)
   int max_iterations = 40;    // SQP iterations of one descent to convergence
   int max_evaluations = 600;  // cap on coarse evaluations, shared by the plan's windows
   int max_repairs = 2;        // re-optimisations after a full-grid check finds a violation
