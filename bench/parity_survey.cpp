@@ -19,11 +19,11 @@
 // beside a random link (of at least 10 cm) instead of the tip's path: the whole-arm survey.
 // --baseline also counts plans longer than the one-common-rho baseline (slow: 2^n subsets).
 // SURVEY_CSV=FILE appends one row per scenario (N, robot, attempt, the library's status, length,
-// time, evaluations and certificate retries, NLopt's feasibility, length and time), so that two
-// builds can be compared scenario by scenario: a scenario is named by its draw (robot, attempt),
-// which does not depend on what the planner answers. SURVEY_FLOAT=1 also plans every scenario
-// with Planner<float> (the same scenario cast, as the Cortex-M4F build plans it) and reports its
-// length against NLopt's (double) and its evaluations on a second line per N.
+// time, evaluations and certificate retries, NLopt's feasibility, length and time, the seed), so
+// that two builds can be compared scenario by scenario: a scenario is named by its draw (seed,
+// robot, attempt), which does not depend on what the planner answers. SURVEY_FLOAT=1 also plans
+// every scenario with Planner<float> (the same scenario cast, as the Cortex-M4F build plans it)
+// and reports its length against NLopt's (double) and its evaluations on a second line per N.
 //
 // Scenarios: melfa_rv1a, panda and ur5e in turn; random start and goal inside the limits, T =
 // 15 s, one to three spheres near the pre-designed tip path at random times in [4, 11] s.
@@ -227,10 +227,10 @@ Figures survey(int samples, int per_robot, unsigned seed, bool with_baseline, st
         }
       }
       if (csv)
-        std::fprintf(csv, "%d,%d,%d,%s,%.12g,%.1f,%d,%d,%d,%.12g,%.1f\n", samples, r, attempts,
+        std::fprintf(csv, "%d,%d,%d,%s,%.12g,%.1f,%d,%d,%d,%.12g,%.1f,%u\n", samples, r, attempts,
                      to_string(st), planner->statistics().optimised_length, us,
                      planner->statistics().evaluations, planner->statistics().certificate_retries,
-                     nl.feasible ? 1 : 0, nl.path_length, nl.time_us);
+                     nl.feasible ? 1 : 0, nl.path_length, nl.time_us, seed);
       if (ok && nl.feasible) {
         ++f.both_ok;
         f.length_ratio.push_back(planner->statistics().optimised_length / nl.path_length);

@@ -345,8 +345,8 @@ Scalar certified_interval_clearance(const ObstacleSet<Scalar, MaxObstacles>& obs
 // Levels of halving certify_interval may use (16 pieces: the curvature term / 256).
 inline constexpr int kCertificateDepth = 4;
 
-// One end of an interval the halving works on: its time, its clearance, its pose and the tip's
-// exact motion there.
+// One end of an interval the halving works on: its time, its clearance, its pose and the exact
+// motion there of the points the bodies read (arm_motion).
 template <typename Scalar, int MaxJoints>
 struct IntervalEnd {
   Scalar t = Scalar(0);
@@ -365,7 +365,7 @@ struct IntervalEnd {
 // pointer, the two ends of a level's halves are not held in registers its frame saves across
 // the recursion (Cortex-M7: a level's frame 80 bytes with the times and clearances as
 // arguments, 40 so).
-// tip_motion's state and frames live here too (about 0.9 KB more for double and 7 joints, in the
+// arm_motion's state and frames live here too (about 0.9 KB more for double and 7 joints, in the
 // scans' half of the planner's scratch union, which the optimiser's half is larger than).
 template <typename Scalar, int MaxJoints>
 struct CertificateWorkspace {
@@ -427,7 +427,7 @@ SIDESTEP_NOINLINE Scalar interval_bound(const Halving<Scalar, MaxJoints, MaxWind
                                       static_cast<const TipBounds<Scalar>*>(b), true);
 }
 // The midpoint of [e0, e1] as level `level`'s end (CertificateWorkspace::middle and midpoint):
-// its pose, its clearance (arm_clearance, exact below 2 target) and the tip's motion. The
+// its pose, its clearance (arm_clearance, exact below 2 target) and the arm's motion. The
 // levels below use lower entries, so it stays intact for both halves.
 template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
 SIDESTEP_NOINLINE const IntervalEnd<Scalar, MaxJoints>& midpoint_at(
@@ -449,7 +449,7 @@ SIDESTEP_NOINLINE const IntervalEnd<Scalar, MaxJoints>& midpoint_at(
 }
 
 // The interval's bound from the loose bounds alone; where that is below the target, the two ends
-// with the tip's exact motion into CertificateWorkspace::ends, for the halving (where the loose
+// with the arm's exact motion into CertificateWorkspace::ends, for the halving (where the loose
 // bounds certify the interval already, the ends' motion is not needed). Out of line: inlined,
 // its locals sat in the scan's frame, under the whole halving (Cortex-M7: 144 -> 184 bytes).
 template <typename Scalar, int MaxJoints, int MaxWindows, int MaxObstacles>
