@@ -178,10 +178,14 @@ void chain_points(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scala
 // joint's axis (robot.joints() of them), kept until the tip is known; the overload below keeps
 // it on the stack, the planner's window problem passes its own (the bottom of plan()'s deepest
 // call chain).
+// column_scale (optional): column i comes out times column_scale[i] * common, the chain rule of
+// a caller whose joints move as q_i = q0_i + column_scale[i] common rho_i (the window problem's
+// d tip / d rho), in the same pass and to the bit what scaling J afterwards gives.
 template <typename Scalar, int MaxJoints>
 void tip_jacobian(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scalar, MaxJoints>& q,
                   Vec3<Scalar>& tip, PositionJacobian<Scalar, MaxJoints>& J,
-                  Vec3<Scalar>* on_axis) {
+                  Vec3<Scalar>* on_axis, const Scalar* column_scale = nullptr,
+                  Scalar common = Scalar(1)) {
   // The axes wait in J's own columns until the tip is known.
   const int n = robot.joints();
   J.resize(3, n);
@@ -193,7 +197,11 @@ void tip_jacobian(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scala
                            });
   for (int i = 0; i < n; ++i) {
     const Vec3<Scalar> axis = J.col(i);
-    J.col(i) = axis.cross(tip - on_axis[i]);
+    if (column_scale == nullptr) {
+      J.col(i) = axis.cross(tip - on_axis[i]);
+    } else {
+      J.col(i) = axis.cross(tip - on_axis[i]) * (column_scale[i] * common);
+    }
   }
 }
 template <typename Scalar, int MaxJoints>

@@ -178,14 +178,20 @@ class WindowProblem {
     // Only window w moves sample k (windows do not overlap); its amplitude A_w = scale rho.
     const Scalar t = grid_.time(k);
     const Scalar b = traj_->window_shape(window_, t);
-    const Vector q = traj_->predesigned(t) + scale_.cwiseProduct(rho) * b;
+    // configuration(k, rho), joint by joint: as an Eigen expression of dynamic size its loop
+    // cost more than the sums it holds.
+    const Scalar S = profile345(t / traj_->duration()).value;
+    const int n = joints();
+    Vector q(n);
+    const Scalar* q0 = traj_->start().data();
+    const Scalar* D = traj_->delta().data();
+    for (int j = 0; j < n; ++j) q[j] = (q0[j] + D[j] * S) + (scale_[j] * rho[j]) * b;
     if (bump_out) *bump_out = b;
     if (G == nullptr) {
       x = tip_position(*robot_, q);
       return;
     }
-    tip_jacobian(*robot_, q, x, *G, on_axis_);
-    for (int j = 0; j < q.size(); ++j) G->col(j) *= scale_[j] * b;
+    tip_jacobian(*robot_, q, x, *G, on_axis_, scale_.data(), b);  // d q_j / d rho_j = scale_j b
   }
 
   // q at full-grid sample k for amplitudes rho: only window w moves it.
@@ -516,13 +522,19 @@ class WindowProblem {
       for (int i = 0; i < n; ++i) (*curvature)(i, j) += side.col(i).dot(side.col(j)) / len;
   }
 
+  // x to the nearest integer, halves away from zero (std::lround without its library call,
+  // which cost 0.8 % of a plan's instructions on the host; |x| is a few thousand at most).
+  static int round_to_int(Scalar x) {
+    return static_cast<int>(x >= Scalar(0) ? x + Scalar(0.5) : x - Scalar(0.5));
+  }
+
   // The coarse grid is every window sample (short windows, small N, or asked for).
   bool full_grid() const { return coarse_ == last_ - first_ + 1; }
 
   // Full-grid index of coarse sample i (0 and coarse_ - 1 are the window's end samples).
   int coarse_index(int i) const {
     if (full_grid()) return first_ + i;
-    return first_ + static_cast<int>(std::lround(Scalar(i) * spacing_));
+    return first_ + round_to_int(Scalar(i) * spacing_);
   }
 
   // Full-grid sample nearest the least distance around a coarse candidate: the vertex of the
@@ -543,7 +555,7 @@ class WindowProblem {
     }
     // The dip model then looks at this sample and its two neighbours; the full-grid check
     // after convergence catches a dip that slipped between coarse samples.
-    const int centre = k + static_cast<int>(std::lround(shift * spacing_));
+    const int centre = k + round_to_int(shift * spacing_);
     return centre < first_ ? first_ : (centre > last_ ? last_ : centre);
   }
 
