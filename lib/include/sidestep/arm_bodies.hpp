@@ -64,11 +64,13 @@ void body_pose(const Robot<Scalar, MaxJoints>& robot, const ArmBodies<Scalar, Ma
   out.point[out.joints + 1] = tip_position(robot, q);
 }
 
-// The pose and the tip's 3 x n position Jacobian, in one walk along the chain.
+// The pose and the tip's 3 x n position Jacobian, in one walk along the chain. column_scale
+// and common as tip_jacobian's (kinematics.hpp).
 template <typename Scalar, int MaxJoints>
 void arm_pose_jacobian(const Robot<Scalar, MaxJoints>& robot,
                        const JointVector<Scalar, MaxJoints>& q, ArmPose<Scalar, MaxJoints>& out,
-                       PositionJacobian<Scalar, MaxJoints>& J) {
+                       PositionJacobian<Scalar, MaxJoints>& J, const Scalar* column_scale = nullptr,
+                       Scalar common = Scalar(1)) {
   const int n = robot.joints();
   out.joints = n;
   out.point[0].setZero();
@@ -86,7 +88,11 @@ void arm_pose_jacobian(const Robot<Scalar, MaxJoints>& robot,
   const int on_axis = robot.convention() == DhConvention::modified ? 1 : 0;
   for (int i = 0; i < n; ++i) {
     const Vec3<Scalar> axis = J.col(i);
-    J.col(i) = axis.cross(tip - out.point[i + on_axis]);
+    if (column_scale == nullptr) {
+      J.col(i) = axis.cross(tip - out.point[i + on_axis]);
+    } else {
+      J.col(i) = axis.cross(tip - out.point[i + on_axis]) * (column_scale[i] * common);
+    }
   }
 }
 

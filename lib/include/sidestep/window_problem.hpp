@@ -178,14 +178,8 @@ class WindowProblem {
     // Only window w moves sample k (windows do not overlap); its amplitude A_w = scale rho.
     const Scalar t = grid_.time(k);
     const Scalar b = traj_->window_shape(window_, t);
-    // configuration(k, rho), joint by joint: as an Eigen expression of dynamic size its loop
-    // cost more than the sums it holds.
-    const Scalar S = profile345(t / traj_->duration()).value;
-    const int n = joints();
-    Vector q(n);
-    const Scalar* q0 = traj_->start().data();
-    const Scalar* D = traj_->delta().data();
-    for (int j = 0; j < n; ++j) q[j] = (q0[j] + D[j] * S) + (scale_[j] * rho[j]) * b;
+    Vector q;
+    configuration_into(t, b, rho, q);
     if (bump_out) *bump_out = b;
     if (G == nullptr) {
       x = tip_position(*robot_, q);
@@ -197,7 +191,21 @@ class WindowProblem {
   // q at full-grid sample k for amplitudes rho: only window w moves it.
   Vector configuration(int k, const Vector& rho) const {
     const Scalar t = grid_.time(k);
-    return traj_->predesigned(t) + scale_.cwiseProduct(rho) * traj_->window_shape(window_, t);
+    Vector q;
+    configuration_into(t, traj_->window_shape(window_, t), rho, q);
+    return q;
+  }
+
+  // q at time t, where window w's shape is b: predesigned(t) + scale rho b, joint by joint (the
+  // same sums in the same order as that expression; as an Eigen expression of dynamic size its
+  // loop cost more than the sums it holds).
+  void configuration_into(Scalar t, Scalar b, const Vector& rho, Vector& q) const {
+    const Scalar S = profile345(t / traj_->duration()).value;
+    const int n = joints();
+    q.resize(n);
+    const Scalar* q0 = traj_->start().data();
+    const Scalar* D = traj_->delta().data();
+    for (int j = 0; j < n; ++j) q[j] = (q0[j] + D[j] * S) + (scale_[j] * rho[j]) * b;
   }
 
   // Body `body`'s distance to obstacle m at full-grid sample k for amplitudes rho, with
@@ -222,7 +230,7 @@ class WindowProblem {
     // (scratch), not on the stack: this is the deepest call chain of plan() (evaluate, dip,
     // here, the segment distance).
     Vector& q = capsule_q_;
-    q = traj_->predesigned(t) + scale_.cwiseProduct(rho) * b;  // configuration(k, rho)
+    configuration_into(t, b, rho, q);
     const int n = joints();
     if (gradient == nullptr && closest == nullptr && closest_jacobian == nullptr) {
       arm_pose(*robot_, q, pose_);
@@ -582,9 +590,9 @@ class WindowProblem {
                PositionJacobian<Scalar, MaxJoints>& G) const {
     const Scalar t = grid_.time(k);
     const Scalar b = traj_->window_shape(window_, t);
-    const Vector q = traj_->predesigned(t) + scale_.cwiseProduct(rho) * b;
-    arm_pose_jacobian(*robot_, q, pose, G);
-    for (int j = 0; j < q.size(); ++j) G.col(j) *= scale_[j] * b;
+    Vector q;
+    configuration_into(t, b, rho, q);
+    arm_pose_jacobian(*robot_, q, pose, G, scale_.data(), b);  // d q_j / d rho_j = scale_j b
   }
 
   // Body b's distance to obstacle m less the target, with its gradient, at full-grid sample k:
