@@ -104,6 +104,15 @@ TEST(ArmBodies, PoseIsTheFramesOriginsAndTheTip) {
     EXPECT_EQ(p.tip(), f.tip);
     EXPECT_EQ(pj.tip(), tip);
     EXPECT_LT((G - Jt).norm(), 1e-15);
+    // Scaled in the same pass (the window problem's d tip / d rho): to the bit G scaled.
+    const Vec scale = rng.vector(n, -2, 2);
+    const double common = rng.uniform(0, 2);
+    Pose ps;
+    PositionJacobian<double, J> Gs(3, n);
+    arm_pose_jacobian(robot, q, ps, Gs, scale.data(), common);
+    EXPECT_EQ(ps.tip(), pj.tip());
+    for (int i = 0; i < n; ++i)
+      EXPECT_EQ(Vec3<double>(Gs.col(i)), Vec3<double>(G.col(i) * (scale[i] * common)));
   }
 }
 

@@ -93,6 +93,32 @@ TEST(Kinematics, JacobianMatchesFiniteDifferences) {
   }
 }
 
+// The window problem's d tip / d rho: J's columns scaled in the same pass, to the bit what
+// scaling them afterwards gives (the plans depend on it being the same sums).
+TEST(Kinematics, ScaledJacobianIsTheJacobianWithItsColumnsScaled) {
+  Rng rng(33);
+  for (DhConvention conv : {DhConvention::modified, DhConvention::standard}) {
+    for (int trial = 0; trial < 40; ++trial) {
+      const RobotD r = random_robot(rng, conv, rng.integer(3, 7));
+      const int n = r.joints();
+      const Vec q = rng.vector(n, -kPi<double>, kPi<double>);
+      const Vec scale = rng.vector(n, -2, 2);
+      const double common = rng.uniform(0, 2);
+      Vec3<double> tip, tip_scaled;
+      PositionJacobian<double, J> Jac, scaled;
+      tip_jacobian(r, q, tip, Jac);
+      Vec3<double> on_axis[J];
+      tip_jacobian(r, q, tip_scaled, scaled, on_axis, scale.data(), common);
+      EXPECT_EQ(tip_scaled, tip);
+      ASSERT_EQ(scaled.cols(), n);
+      for (int i = 0; i < n; ++i) {
+        const Vec3<double> expected = Jac.col(i) * (scale[i] * common);
+        EXPECT_EQ(Vec3<double>(scaled.col(i)), expected) << to_string(conv) << " col " << i;
+      }
+    }
+  }
+}
+
 TEST(Kinematics, FramesAgreeWithTipAndAreRigid) {
   Rng rng(33);
   for (DhConvention conv : {DhConvention::modified, DhConvention::standard}) {

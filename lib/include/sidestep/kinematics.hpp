@@ -195,13 +195,16 @@ void tip_jacobian(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scala
                              J.col(i) = z;
                              on_axis[i] = p;
                            });
+  if (column_scale == nullptr) {
+    for (int i = 0; i < n; ++i) {
+      const Vec3<Scalar> axis = J.col(i);
+      J.col(i) = axis.cross(tip - on_axis[i]);
+    }
+    return;
+  }
   for (int i = 0; i < n; ++i) {
     const Vec3<Scalar> axis = J.col(i);
-    if (column_scale == nullptr) {
-      J.col(i) = axis.cross(tip - on_axis[i]);
-    } else {
-      J.col(i) = axis.cross(tip - on_axis[i]) * (column_scale[i] * common);
-    }
+    J.col(i) = axis.cross(tip - on_axis[i]) * (column_scale[i] * common);
   }
 }
 template <typename Scalar, int MaxJoints>
