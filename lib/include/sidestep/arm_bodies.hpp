@@ -86,17 +86,7 @@ void arm_pose_jacobian(const Robot<Scalar, MaxJoints>& robot,
       });
   out.point[n + 1] = tip;
   const int on_axis = robot.convention() == DhConvention::modified ? 1 : 0;
-  if (column_scale == nullptr) {
-    for (int i = 0; i < n; ++i) {
-      const Vec3<Scalar> axis = J.col(i);
-      J.col(i) = axis.cross(tip - out.point[i + on_axis]);
-    }
-    return;
-  }
-  for (int i = 0; i < n; ++i) {
-    const Vec3<Scalar> axis = J.col(i);
-    J.col(i) = axis.cross(tip - out.point[i + on_axis]) * (column_scale[i] * common);
-  }
+  detail::axes_to_jacobian(J, n, tip, out.point + on_axis, column_scale, common);
 }
 
 // Pose point f of a full FK result (the same numbering as ArmPose).

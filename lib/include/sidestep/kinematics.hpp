@@ -155,6 +155,27 @@ void fill_frames(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scalar
                                 },
                                 walk);
 }
+
+// J's columns, which hold the joint axes z_i, into the Jacobian's: z_i x (tip - point[i]), with
+// point[i] on axis i; times column_scale[i] * common where column_scale is given (see
+// tip_jacobian). The branch is outside the loops: inside, it cost the Cortex-M7 0.6 % more
+// instructions.
+template <typename Scalar, int MaxJoints>
+SIDESTEP_ALWAYS_INLINE void axes_to_jacobian(PositionJacobian<Scalar, MaxJoints>& J, int n,
+                                             const Vec3<Scalar>& tip, const Vec3<Scalar>* point,
+                                             const Scalar* column_scale, Scalar common) {
+  if (column_scale == nullptr) {
+    for (int i = 0; i < n; ++i) {
+      const Vec3<Scalar> axis = J.col(i);
+      J.col(i) = axis.cross(tip - point[i]);
+    }
+    return;
+  }
+  for (int i = 0; i < n; ++i) {
+    const Vec3<Scalar> axis = J.col(i);
+    J.col(i) = axis.cross(tip - point[i]) * (column_scale[i] * common);
+  }
+}
 }  // namespace detail
 
 // Every frame origin, every joint axis, and the tip.
@@ -195,17 +216,7 @@ void tip_jacobian(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scala
                              J.col(i) = z;
                              on_axis[i] = p;
                            });
-  if (column_scale == nullptr) {
-    for (int i = 0; i < n; ++i) {
-      const Vec3<Scalar> axis = J.col(i);
-      J.col(i) = axis.cross(tip - on_axis[i]);
-    }
-    return;
-  }
-  for (int i = 0; i < n; ++i) {
-    const Vec3<Scalar> axis = J.col(i);
-    J.col(i) = axis.cross(tip - on_axis[i]) * (column_scale[i] * common);
-  }
+  detail::axes_to_jacobian(J, n, tip, on_axis, column_scale, common);
 }
 template <typename Scalar, int MaxJoints>
 void tip_jacobian(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scalar, MaxJoints>& q,
