@@ -355,6 +355,7 @@ class SidestepError(RuntimeError):
       .def_readonly("verifications", &Stats::verifications)
       .def_readonly("starts", &Stats::starts)
       .def_readonly("feasible_starts", &Stats::feasible_starts)
+      .def_readonly("merged_descents", &Stats::merged_descents)
       .def_readonly("predesigned_length", &Stats::predesigned_length)
       .def_readonly("optimised_length", &Stats::optimised_length)
       .def_readonly("predesigned_min_clearance", &Stats::predesigned_min_clearance)

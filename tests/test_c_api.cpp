@@ -67,6 +67,7 @@ void expect_same_statistics(const sidestep_statistics& c, const PlanStatistics<d
   EXPECT_EQ(c.min_clearance, s.min_clearance);
   EXPECT_EQ(c.certified_clearance, s.certified_clearance);
   EXPECT_EQ(c.certificate_retries, s.certificate_retries);
+  EXPECT_EQ(c.merged_descents, s.merged_descents);
 }
 
 template <typename Planner, typename CPlanner, typename SampleFn>

@@ -80,20 +80,20 @@ namespace host {
 inline constexpr sidestep::Status kStatus = sidestep::Status::ok;
 inline constexpr double kPredesignedLength = 1.7230026789974147;  // m
 inline constexpr double kPredesignedMinClearance = -0.07738842323982272;  // m
-inline constexpr double kOptimisedLength = 1.7173277040810015;  // m
+inline constexpr double kOptimisedLength = 1.7173277044130484;  // m
 inline constexpr double kMinClearance = 0.1000030002985047;  // m
 inline constexpr int kWindowCount = 1;
-inline constexpr int kEvaluations = 103;
-inline constexpr int kIterations = 60;
+inline constexpr int kEvaluations = 101;
+inline constexpr int kIterations = 58;
 inline constexpr int kStarts = 10;
-inline constexpr int kVerifications = 2;
+inline constexpr int kVerifications = 1;
 inline constexpr int kWorstCaseEvaluations = 600;
 struct WindowRow {
   double start, duration;  // s
   double rho[kJoints];
 };
 inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
-    {4.128, 4.0, {0.2566422524274138, -0.09983303172769868, 0.07750981028330904, -0.1058904236665817, 0.8490573628566009, 4.021306618658782e-15}},
+    {4.128, 4.0, {0.2566422524274165, -0.09983303172697651, 0.07750981028284978, -0.10589148758518004, 0.8490568402241756, -4.837897563675172e-16}},
 };
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 1.7230100631713867;  // m
@@ -101,10 +101,10 @@ inline constexpr double kPredesignedMinClearanceFloat = -0.0773884579539299;  //
 inline constexpr double kOptimisedLengthFloat = 1.717340111732483;  // m
 inline constexpr double kMinClearanceFloat = 0.10000766068696976;  // m
 inline constexpr int kWindowCountFloat = 1;
-inline constexpr int kEvaluationsFloat = 100;
-inline constexpr int kIterationsFloat = 57;
+inline constexpr int kEvaluationsFloat = 93;
+inline constexpr int kIterationsFloat = 54;
 inline constexpr int kStartsFloat = 10;
-inline constexpr int kVerificationsFloat = 2;
+inline constexpr int kVerificationsFloat = 1;
 }  // namespace host
 
 }  // namespace sidestep_scenario

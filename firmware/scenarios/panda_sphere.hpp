@@ -81,10 +81,10 @@ inline constexpr double kPredesignedMinClearance = 0.04000491899845534;  // m
 inline constexpr double kOptimisedLength = 0.9686251175782099;  // m
 inline constexpr double kMinClearance = 0.10000305162407827;  // m
 inline constexpr int kWindowCount = 1;
-inline constexpr int kEvaluations = 153;
-inline constexpr int kIterations = 68;
+inline constexpr int kEvaluations = 152;
+inline constexpr int kIterations = 67;
 inline constexpr int kStarts = 10;
-inline constexpr int kVerifications = 3;
+inline constexpr int kVerifications = 2;
 inline constexpr int kWorstCaseEvaluations = 600;
 struct WindowRow {
   double start, duration;  // s
@@ -99,10 +99,10 @@ inline constexpr double kPredesignedMinClearanceFloat = 0.04000499099493027;  //
 inline constexpr double kOptimisedLengthFloat = 0.9686333537101746;  // m
 inline constexpr double kMinClearanceFloat = 0.10000764578580856;  // m
 inline constexpr int kWindowCountFloat = 1;
-inline constexpr int kEvaluationsFloat = 156;
-inline constexpr int kIterationsFloat = 63;
+inline constexpr int kEvaluationsFloat = 147;
+inline constexpr int kIterationsFloat = 61;
 inline constexpr int kStartsFloat = 10;
-inline constexpr int kVerificationsFloat = 3;
+inline constexpr int kVerificationsFloat = 2;
 }  // namespace host
 
 }  // namespace sidestep_scenario

@@ -78,20 +78,20 @@ namespace host {
 inline constexpr sidestep::Status kStatus = sidestep::Status::ok;
 inline constexpr double kPredesignedLength = 0.5326052583891253;  // m
 inline constexpr double kPredesignedMinClearance = 0.025395405126174705;  // m
-inline constexpr double kOptimisedLength = 0.5814981027953001;  // m
-inline constexpr double kMinClearance = 0.10000312009810801;  // m
+inline constexpr double kOptimisedLength = 0.58149810369382;  // m
+inline constexpr double kMinClearance = 0.10000311929286;  // m
 inline constexpr int kWindowCount = 1;
-inline constexpr int kEvaluations = 138;
-inline constexpr int kIterations = 82;
+inline constexpr int kEvaluations = 132;
+inline constexpr int kIterations = 76;
 inline constexpr int kStarts = 10;
-inline constexpr int kVerifications = 2;
+inline constexpr int kVerifications = 1;
 inline constexpr int kWorstCaseEvaluations = 600;
 struct WindowRow {
   double start, duration;  // s
   double rho[kJoints];
 };
 inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
-    {4.926, 5.148, {0.061272804318493315, 0.01933643424033994, -0.7624879591907591, -0.2880248121555728, 0.861510954749737, 2.0796805486680836e-06}},
+    {4.926, 5.148, {0.061272783369138106, 0.019336583662754227, -0.7624879885275674, -0.28802467207463944, 0.8615112674718435, 0.0}},
 };
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 0.532606303691864;  // m

@@ -83,10 +83,10 @@ inline constexpr double kPredesignedMinClearance = 0.025395405126174705;  // m
 inline constexpr double kOptimisedLength = 0.66512524003037;  // m
 inline constexpr double kMinClearance = 0.10000305503637887;  // m
 inline constexpr int kWindowCount = 1;
-inline constexpr int kEvaluations = 68;
-inline constexpr int kIterations = 48;
+inline constexpr int kEvaluations = 67;
+inline constexpr int kIterations = 46;
 inline constexpr int kStarts = 10;
-inline constexpr int kVerifications = 2;
+inline constexpr int kVerifications = 1;
 inline constexpr int kWorstCaseEvaluations = 600;
 struct WindowRow {
   double start, duration;  // s
@@ -98,13 +98,13 @@ inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 0.532606303691864;  // m
 inline constexpr double kPredesignedMinClearanceFloat = 0.02539537474513054;  // m
-inline constexpr double kOptimisedLengthFloat = 0.6652257442474365;  // m
-inline constexpr double kMinClearanceFloat = 0.10000766813755035;  // m
+inline constexpr double kOptimisedLengthFloat = 0.6652256846427917;  // m
+inline constexpr double kMinClearanceFloat = 0.10000765323638916;  // m
 inline constexpr int kWindowCountFloat = 1;
-inline constexpr int kEvaluationsFloat = 66;
-inline constexpr int kIterationsFloat = 49;
+inline constexpr int kEvaluationsFloat = 64;
+inline constexpr int kIterationsFloat = 47;
 inline constexpr int kStartsFloat = 10;
-inline constexpr int kVerificationsFloat = 2;
+inline constexpr int kVerificationsFloat = 1;
 }  // namespace host
 
 }  // namespace sidestep_scenario

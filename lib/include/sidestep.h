@@ -209,6 +209,7 @@ typedef struct sidestep_statistics {
   double min_clearance;
   double certified_clearance;
   int certificate_retries;
+  int merged_descents;
 } sidestep_statistics;
 
 /* ---- double planner ---------------------------------------------------------------------- */

@@ -327,6 +327,7 @@ sidestep_status statistics(const S* storage, sidestep_statistics* out) {
   out->verifications = s.verifications;
   out->starts = s.starts;
   out->feasible_starts = s.feasible_starts;
+  out->merged_descents = s.merged_descents;
   out->predesigned_length = sidestep::convert<double>(s.predesigned_length);
   out->optimised_length = sidestep::convert<double>(s.optimised_length);
   out->predesigned_min_clearance = sidestep::convert<double>(s.predesigned_min_clearance);

@@ -76,6 +76,11 @@ class WindowOptimiser {
     bool correct = true;
     // The last step's QP could not meet every linearised constraint inside the trust region.
     bool infeasible_qp = false;
+    // The basins a descent may merge into (see merges()): starts k < `basins` (0: merging is
+    // off) with basin[k], i.e. whose descent ran to its end feasible (a merged one did not).
+    bool basin[kMaxStarts] = {};
+    int basins = 0;
+    bool merged = false;  // the last descent stopped in one of them
   };
 
   // Budget shared by every window of one plan.
@@ -86,6 +91,7 @@ class WindowOptimiser {
     int verifications = 0;
     int starts = 0;
     int feasible_starts = 0;
+    int merged_descents = 0;  // descents stopped in a basin a finished one converged in
     // What run()'s optional work (the descents it makes once a feasible answer is known) must
     // leave for the windows after this one and for the certificate's refinements; the caller
     // sets it per window (Planner: an even share of what is left, plus a reserve).
@@ -108,7 +114,7 @@ class WindowOptimiser {
     Vector* rho = ws.starts;
     Scalar* score = ws.score;
     bool* finished = ws.finished;
-    for (int i = 0; i < kMaxStarts; ++i) finished[i] = false;
+    for (int i = 0; i < kMaxStarts; ++i) finished[i] = ws.basin[i] = false;
     int zero_start = 0;
     const int count = starting_points(p, obstacles, hazard_sample, s, ws, rho, zero_start);
     // Probes rank basins, they need not find the minimum: a sparser grid does that for less.
@@ -160,12 +166,21 @@ class WindowOptimiser {
         break;
       }
       p.clear_pins();
+      // Once an answer is feasible, a descent that reaches a finished descent's basin stops
+      // there (merges()): it would only find that minimum again.
+      ws.basins = best.feasible ? count : 0;
       const Descent d = descend(p, s, budget, ws, rho[pick], best, s.max_iterations);
+      ws.basins = 0;
       // A finished start's score becomes the objective its descent reached (the least of its
       // basin, see most_promising); an infeasible end covers nothing by its value.
       score[pick] = d.violation <= violation_slack(p, s) ? d.objective
                                                           : -std::numeric_limits<Scalar>::infinity();
+      if (ws.merged) {
+        ++budget.merged_descents;
+        continue;  // not checked: its point is no answer, and the basin's answer is known
+      }
       finish(p, s, budget, ws, rho[pick], best);
+      ws.basin[pick] = d.violation <= violation_slack(p, s);
     }
     budget.floor = 0;
     return best;
@@ -179,6 +194,34 @@ class WindowOptimiser {
   // Basins next to each other are closer than 0.1 rho_max only where the problem is nearly flat
   // between them; 0.05 changed almost nothing, 0.2 skipped probes that led to better minima.
   static constexpr double kBasin = 0.1;
+
+  // A descent that comes within kMerge rho_max (max norm) of the point where a finished descent
+  // converged, feasible, with an objective no lower than that descent's and at most kMergeGap
+  // (metres of coarse path) above it, is taken to be in its basin and stopped (finalists only,
+  // once an answer is feasible; probes never). On paper_like at N = 1501 the finalist's descent
+  // slid 24 iterations into the pre-designed point's minimum. Measured on the parity survey's
+  // five seed sets (9,921 plans with both ok; docs/design.md, "Merging descents"): the same
+  // 182 plans above x1.005 of NLopt and 115 above x1.01, 111.8 -> 108.2 evaluations (mean of the
+  // per-N medians). Nearness alone is no basin: at 0.05 rho_max and no gap the merged descents
+  // stood a median 0.6 mm of path above their basin's objective (p90 16 mm), and that saved
+  // more but lost plans (184 / 116 at 106.8). Both bounds are needed: in a recorded UR5e
+  // scenario (Parity.FinalistsLeaveTheBasinsAlreadyFound, x1.0127 of NLopt when merged) the
+  // pre-designed point's descent had stopped on a flat stretch that is no minimum, and the
+  // finalist passed it 0.05 rho_max away and 0.84 mm above on its way to a path 1.3 % shorter.
+  // 0.05 rho_max with a 1 mm gap: 182 / 115 at 108.0; with 0.3 mm: 182 / 115 at 108.8.
+  static constexpr double kMerge = 0.03;
+  static constexpr double kMergeGap = 1e-3;
+
+  // Whether the descent at rho (feasible, objective `objective`) has reached the basin of a
+  // finished descent (see kMerge).
+  static bool merges(const PlannerSettings<Scalar>& s, const Workspace& ws, const Vector& rho,
+                     Scalar objective) {
+    for (int k = 0; k < ws.basins; ++k)  // score[k]: the objective that descent reached
+      if (ws.basin[k] && objective >= ws.score[k] && objective <= ws.score[k] + Scalar(kMergeGap) &&
+          (rho - ws.starts[k]).cwiseAbs().maxCoeff() < s.rho_max * Scalar(kMerge))
+        return true;
+    return false;
+  }
 
   // The unfinished start with the lowest probe score whose point is not within `basin` (max
   // norm) of a finished start's point (a finished start's point is where its descent ended);
@@ -340,6 +383,7 @@ class WindowOptimiser {
     const int n = p.joints();
     Evaluation& e = ws.e;
     p.clamp_in_place(rho);
+    ws.merged = false;
     Descent out;
     if (!spend(budget)) return out;
     p.evaluate(rho, e, &ws.H);  // the first metric: the Gauss-Newton curvature
@@ -420,6 +464,10 @@ class WindowOptimiser {
       }
       radius = next_radius(radius, alpha, step, s.rho_max);
       if (alpha * step <= s.step_tolerance && e.violation() <= slack) return done(e, true);
+      if (ws.basins > 0 && e.violation() <= slack && merges(s, ws, rho, e.objective)) {
+        ws.merged = true;
+        return done(e, false);
+      }
     }
     if (max_iterations >= s.max_iterations) best.hit_iteration_limit = true;
     return done(e, false);

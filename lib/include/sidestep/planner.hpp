@@ -466,6 +466,7 @@ class Planner {
     stats.verifications = budget.verifications;
     stats.starts = budget.starts;
     stats.feasible_starts = budget.feasible_starts;
+    stats.merged_descents = budget.merged_descents;
     stats.optimiser = evaluation_limit  ? OptimiserStatus::evaluation_limit
                        : iteration_limit ? OptimiserStatus::iteration_limit
                                          : OptimiserStatus::converged;

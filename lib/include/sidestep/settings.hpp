@@ -54,8 +54,9 @@ struct OptimiserBudget {
   int probe_iterations = 4;   // iterations every start gets before the most promising go on
   int probe_samples = 24;     // coarse samples of the probes' grid (sparser than the descents')
   int finalists = 1;          // probed starts run to convergence (besides the rho = 0 start),
-                              // each from a basin no finished descent found; 2 ends fewer plans
-                              // in a longer basin for ~16 % more work (docs/design.md)
+                              // each from a basin no finished descent found; 2 ends a third
+                              // fewer plans in a longer basin for ~12 % more work
+                              // (docs/design.md, "Merging descents")
   int max_iterations = 40;    // SQP iterations of one descent to convergence
   int max_evaluations = 600;  // cap on coarse evaluations, shared by the plan's windows
   int max_repairs = 2;        // re-optimisations after a full-grid check finds a violation
@@ -124,6 +125,7 @@ struct PlanStatistics {
   int verifications = 0;   // full-grid feasibility checks
   int starts = 0;          // starting points tried
   int feasible_starts = 0; // starts that ended feasible on the full grid
+  int merged_descents = 0; // descents stopped in the basin of one already finished (optimiser.hpp)
   Scalar predesigned_length = Scalar(0);
   Scalar optimised_length = Scalar(0);
   Scalar predesigned_min_clearance = Scalar(0);
