@@ -345,60 +345,61 @@ TEST(Planner, OptionalDescentsLeaveTheBudgetsReserve) {
 }
 
 // Once an answer is feasible, a finalist's descent that comes within kMerge rho_max of a finished
-// descent's point, no lower, stops there (optimiser.hpp, merges()). On paper_like the finalist
-// slides into the pre-designed point's minimum; the merge must stop it only where the premise
-// holds: the stopped point lies next to a finished descent's answer and no lower, and a descent
-// continued from it finds that answer again.
+// descent's checked answer, no lower and at most kMergeGap above its objective, stops there
+// (optimiser.hpp, merges()). On paper_like the finalist slides into the pre-designed point's
+// minimum at some sample counts (which ones depends on the last bits of the arithmetic, so all
+// four are run and at least one merge is asked for). Every merged start must meet the rule, and
+// a descent continued from where it stopped must find the plan's answer again.
 TEST(Planner, AFinalistReachingAFinishedBasinStopsThere) {
   using Optimiser = PlannerD::Optimiser;
-  PlannerD planner;
-  ASSERT_EQ(configure_paper_like(planner), Status::ok);
-  ASSERT_EQ(plan_paper_like(planner), Status::ok);
-  EXPECT_GE(planner.statistics().merged_descents, 1);
-  ProblemD p;
-  planner.window_problem(0, p, planner.settings().coarse_samples);
-  const int hazard = planner.placement().window[0].closest;
   static Optimiser::Workspace ws;  // 7 KB: not on the test's stack
-  Optimiser::Budget budget;
-  budget.evaluations_left = 1000;
-  const auto answer = Optimiser::run(p, planner.obstacles(), hazard, planner.settings(), budget, ws);
-  ASSERT_TRUE(answer.feasible);
-  const double best_rho_objective = answer.objective;
-  ASSERT_GE(budget.merged_descents, 1);
-  const double rho_max = planner.settings().rho_max;
-  int merged = 0;
-  const int starts = planner.settings().max_starts;
-  // The stopped points and their basins, copied: refine() below reuses the workspace.
-  std::vector<Vec> stopped, basin_point;
-  std::vector<double> basin_score;
-  for (int i = 0; i < starts; ++i) {
-    if (!ws.finished[i] || ws.basin[i] ||
-        ws.score[i] == -std::numeric_limits<double>::infinity())
-      continue;  // not a merged descent (a probe, a basin, or an infeasible end)
-    ++merged;
-    int near = -1;
-    for (int k = 0; k < starts; ++k)
-      if (ws.basin[k] && ws.score[i] >= ws.score[k] &&
-          (ws.starts[i] - ws.starts[k]).cwiseAbs().maxCoeff() < Optimiser::kMerge * rho_max)
-        near = k;
-    ASSERT_GE(near, 0) << "start " << i << " stopped away from every finished basin";
-    stopped.push_back(ws.starts[i]);
-    basin_point.push_back(ws.starts[near]);
-    basin_score.push_back(ws.score[near]);
+  int merges = 0;
+  for (const int samples : {401, 751, 1501, 3001}) {
+    const fixture::PaperLike pl;
+    PlannerSettings<double> settings;
+    settings.samples = samples;
+    PlannerD planner;
+    ASSERT_EQ(planner.configure(melfa_rv1a<double, J>(), settings), Status::ok);
+    ASSERT_EQ(planner.obstacles().add(pl.sphere()), Status::ok);
+    ASSERT_EQ(planner.plan(pl.start, pl.goal, pl.duration), Status::ok);
+    ProblemD p;
+    planner.window_problem(0, p, settings.coarse_samples);
+    const int hazard = planner.placement().window[0].closest;
+    Optimiser::Budget budget;
+    budget.evaluations_left = 1000;  // no budget floor: every finalist descends
+    const auto answer = Optimiser::run(p, planner.obstacles(), hazard, settings, budget, ws);
+    ASSERT_TRUE(answer.feasible) << samples;
+    const double best = answer.objective;
+    const double rho_max = settings.rho_max;
+    // The stopped points, copied: refine() below reuses the workspace. A merged start is a
+    // finished one that is no basin and ended feasible (finite score).
+    std::vector<Vec> stopped;
+    for (int i = 0; i < Optimiser::kMaxStarts; ++i) {
+      if (!ws.finished[i] || ws.basin[i] || ws.score[i] == -std::numeric_limits<double>::infinity())
+        continue;
+      bool near = false;
+      for (int k = 0; k < Optimiser::kMaxStarts; ++k)
+        near = near || (ws.basin[k] && ws.score[i] >= ws.score[k] &&
+                        ws.score[i] <= ws.score[k] + Optimiser::kMergeGap &&
+                        (ws.starts[i] - ws.starts[k]).cwiseAbs().maxCoeff() <
+                            Optimiser::kMerge * rho_max);
+      EXPECT_TRUE(near) << "N = " << samples << ": start " << i << " stopped outside every basin";
+      stopped.push_back(ws.starts[i]);
+    }
+    EXPECT_EQ(static_cast<int>(stopped.size()), budget.merged_descents) << samples;
+    merges += budget.merged_descents;
+    for (const Vec& from : stopped) {
+      Optimiser::Budget more;
+      more.evaluations_left = 1000;
+      const auto went_on = Optimiser::refine(p, settings, more, from, ws);
+      ASSERT_TRUE(went_on.feasible) << samples;
+      std::printf("N = %d: a merged descent, continued, ends at %.9f; the answer %.9f\n", samples,
+                  went_on.objective, best);
+      // Within 1 um of path (the descents' objective tolerance is 1e-6 m): the same minimum.
+      EXPECT_NEAR(went_on.objective, best, 1e-6) << samples;
+    }
   }
-  EXPECT_EQ(merged, budget.merged_descents);
-  for (std::size_t m = 0; m < stopped.size(); ++m) {
-    Optimiser::Budget more;
-    more.evaluations_left = 1000;
-    const auto went_on = Optimiser::refine(p, planner.settings(), more, stopped[m], ws);
-    ASSERT_TRUE(went_on.feasible);
-    std::printf("merged descent %zu: continued to %.9f (its basin: coarse %.9f; the answer %.9f), "
-                "%.4f rho_max apart at the stop\n",
-                m, went_on.objective, basin_score[m], best_rho_objective,
-                (stopped[m] - basin_point[m]).cwiseAbs().maxCoeff() / rho_max);
-    // Within 1 um of path (the descent's objective tolerance is 1e-6 m): the same minimum.
-    EXPECT_NEAR(went_on.objective, best_rho_objective, 1e-6);
-  }
+  EXPECT_GE(merges, 1);
 }
 
 // Under a tight max_evaluations a plan with several windows shares it: the first window's

@@ -179,8 +179,9 @@ class WindowOptimiser {
         ++budget.merged_descents;
         continue;  // not checked: its point is no answer, and the basin's answer is known
       }
-      finish(p, s, budget, ws, rho[pick], best);
-      ws.basin[pick] = d.violation <= violation_slack(p, s);
+      // A basin is a descent's end that passed the full-grid check: its answer is known.
+      ws.basin[pick] = finish(p, s, budget, ws, rho[pick], best) &&
+                       d.violation <= violation_slack(p, s);
     }
     budget.floor = 0;
     return best;
@@ -196,19 +197,21 @@ class WindowOptimiser {
   static constexpr double kBasin = 0.1;
 
   // A descent that comes within kMerge rho_max (max norm) of the point where a finished descent
-  // converged, feasible, with an objective no lower than that descent's and at most kMergeGap
-  // (metres of coarse path) above it, is taken to be in its basin and stopped (finalists only,
-  // once an answer is feasible; probes never). On paper_like at N = 1501 the finalist's descent
+  // ended (feasible on the coarse grid, and checked on the full one), feasible itself, with an
+  // objective no lower than that descent's and at most kMergeGap (metres of coarse path) above
+  // it, is taken to be in its basin and stopped (finalists only, once an answer is feasible;
+  // probes never). The finished descent's objective is the one it reached before any repair. On paper_like at N = 1501 the finalist's descent
   // slid 24 iterations into the pre-designed point's minimum. Measured on the parity survey's
   // five seed sets (9,921 plans with both ok; docs/design.md, "Merging descents"): the same
   // 182 plans above x1.005 of NLopt and 115 above x1.01, 111.8 -> 108.2 evaluations (mean of the
   // per-N medians). Nearness alone is no basin: at 0.05 rho_max and no gap the merged descents
   // stood a median 0.6 mm of path above their basin's objective (p90 16 mm), and that saved
-  // more but lost plans (184 / 116 at 106.8). Both bounds are needed: in a recorded UR5e
-  // scenario (Parity.FinalistsLeaveTheBasinsAlreadyFound, x1.0127 of NLopt when merged) the
-  // pre-designed point's descent had stopped on a flat stretch that is no minimum, and the
-  // finalist passed it 0.05 rho_max away and 0.84 mm above on its way to a path 1.3 % shorter.
-  // 0.05 rho_max with a 1 mm gap: 182 / 115 at 108.0; with 0.3 mm: 182 / 115 at 108.8.
+  // more but lost plans (184 / 116 at 106.8). Each bound keeps a recorded case: in a UR5e
+  // scenario of Parity.FinalistsLeaveTheBasinsAlreadyFound (x1.0127 of NLopt when merged at
+  // 0.05 rho_max, 1 mm) the pre-designed point's descent had stopped on a flat stretch that is
+  // no minimum, and the finalist passed it 0.05 rho_max away and 0.84 mm above on its way to a
+  // path 1.3 % shorter; a whole-arm UR5e plan (5.6 % longer with no gap) passed its basin 7 mm
+  // above it. 0.05 rho_max with a 1 mm gap: 182 / 115 at 108.0; with 0.3 mm: 182 / 115 at 108.8.
   static constexpr double kMerge = 0.03;
   static constexpr double kMergeGap = 1e-3;
 
@@ -306,10 +309,12 @@ class WindowOptimiser {
 
   // Full-grid check of a converged point; a violation the coarse grid missed is pinned as a
   // permanent constraint and the descent repeated, at most max_repairs times. to_target: the
-  // check also asks for the problem's own target (the certificate retries' refine()).
-  static void finish(Problem& p, const PlannerSettings<Scalar>& s, Budget& budget,
+  // check also asks for the problem's own target (the certificate retries' refine()). True when
+  // a point it checked passed (and was offered to best).
+  static bool finish(Problem& p, const PlannerSettings<Scalar>& s, Budget& budget,
                      Workspace& ws, Vector& rho, Result& best, bool to_target = false) {
     const bool feasible_before = best.feasible;
+    bool found = false;
     for (int repair = 0;; ++repair) {
       restore(p, s, budget, ws, rho);
       const WindowCheck<Scalar> check = p.verify(rho);
@@ -319,12 +324,16 @@ class WindowOptimiser {
       // the coarse grid did not see) is pinned and the descent repeated.
       const bool short_of_target =
           to_target && check.feasible && check.min_clearance < p.target() - violation_slack(p, s);
-      if (check.feasible) consider(p, s, rho, check, best, !short_of_target);
+      if (check.feasible) {
+        consider(p, s, rho, check, best, !short_of_target);
+        found = true;
+      }
       if (check.feasible && !short_of_target) break;
       if (repair >= s.max_repairs || !p.pin(check.worst_sample, check.worst_obstacle, check.worst_body)) break;
       descend(p, s, budget, ws, rho, best, s.max_iterations);
     }
     if (best.feasible && !feasible_before) ++budget.feasible_starts;
+    return found;
   }
 
   // A descent can end short of its constraints (its iteration cap, or a line search that only
