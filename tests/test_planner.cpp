@@ -104,9 +104,7 @@ TEST(WindowProblem, TipPointsAreTheTrajectorysBitForBit) {
     PlannerSettings<double> settings;
     settings.amplitude = mode;
     PlannerD planner;
-    ASSERT_EQ(planner.configure(melfa_rv1a<double, J>(), settings), Status::ok);
-    ASSERT_EQ(planner.obstacles().add(s.sphere()), Status::ok);
-    ASSERT_EQ(planner.plan(s.start, s.goal, s.duration), Status::ok);
+    ASSERT_EQ(plan_paper_like(planner, settings), Status::ok);
     ASSERT_GE(planner.trajectory().window_count(), 1);
     ProblemD p;
     planner.window_problem(0, p);
@@ -355,13 +353,10 @@ TEST(Planner, AFinalistReachingAFinishedBasinStopsThere) {
   static Optimiser::Workspace ws;  // 7 KB: not on the test's stack
   int merges = 0;
   for (const int samples : {401, 751, 1501, 3001}) {
-    const fixture::PaperLike pl;
     PlannerSettings<double> settings;
     settings.samples = samples;
     PlannerD planner;
-    ASSERT_EQ(planner.configure(melfa_rv1a<double, J>(), settings), Status::ok);
-    ASSERT_EQ(planner.obstacles().add(pl.sphere()), Status::ok);
-    ASSERT_EQ(planner.plan(pl.start, pl.goal, pl.duration), Status::ok);
+    ASSERT_EQ(plan_paper_like(planner, settings), Status::ok);
     ProblemD p;
     planner.window_problem(0, p, settings.coarse_samples);
     const int hazard = planner.placement().window[0].closest;

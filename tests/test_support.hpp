@@ -91,19 +91,21 @@ inline void random_ends(Rng& rng, const RobotD& robot, double margin, double cap
   }
 }
 
-// `planner` configured afresh for the paper_like scenario: the RV-1A, default settings, its
-// sphere alone (other obstacles removed).
-inline Status configure_paper_like(Planner<double>& planner) {
-  const Status st = planner.configure(melfa_rv1a<double, J>(), PlannerSettings<double>{});
+// `planner` configured afresh for the paper_like scenario: the RV-1A, `settings` (default ones
+// unless given), its sphere alone (other obstacles removed).
+inline Status configure_paper_like(Planner<double>& planner,
+                                   const PlannerSettings<double>& settings = {}) {
+  const Status st = planner.configure(melfa_rv1a<double, J>(), settings);
   if (st != Status::ok) return st;
   planner.obstacles().clear();
   return planner.obstacles().add(fixture::PaperLike().sphere());
 }
 
 // ... and planned: the known plan the robustness tests compare a reused planner with.
-inline Status plan_paper_like(Planner<double>& planner) {
+inline Status plan_paper_like(Planner<double>& planner,
+                              const PlannerSettings<double>& settings = {}) {
   const fixture::PaperLike pl;
-  const Status st = configure_paper_like(planner);
+  const Status st = configure_paper_like(planner, settings);
   return st != Status::ok ? st : planner.plan(pl.start, pl.goal, pl.duration);
 }
 

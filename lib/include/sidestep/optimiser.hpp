@@ -77,7 +77,7 @@ class WindowOptimiser {
     // The last step's QP could not meet every linearised constraint inside the trust region.
     bool infeasible_qp = false;
     // The basins a descent may merge into (see merges()): starts k < `basins` (0: merging is
-    // off) with basin[k], i.e. whose descent ran to its end feasible (a merged one did not).
+    // off) with basin[k], i.e. whose descent ended feasible and passed the full-grid check.
     bool basin[kMaxStarts] = {};
     int basins = 0;
     bool merged = false;  // the last descent stopped in one of them
@@ -173,15 +173,14 @@ class WindowOptimiser {
       ws.basins = 0;
       // A finished start's score becomes the objective its descent reached (the least of its
       // basin, see most_promising); an infeasible end covers nothing by its value.
-      score[pick] = d.violation <= violation_slack(p, s) ? d.objective
-                                                          : -std::numeric_limits<Scalar>::infinity();
+      const bool ended_feasible = d.violation <= violation_slack(p, s);
+      score[pick] = ended_feasible ? d.objective : -std::numeric_limits<Scalar>::infinity();
       if (ws.merged) {
         ++budget.merged_descents;
         continue;  // not checked: its point is no answer, and the basin's answer is known
       }
       // A basin is a descent's end that passed the full-grid check: its answer is known.
-      ws.basin[pick] = finish(p, s, budget, ws, rho[pick], best) &&
-                       d.violation <= violation_slack(p, s);
+      ws.basin[pick] = finish(p, s, budget, ws, rho[pick], best) && ended_feasible;
     }
     budget.floor = 0;
     return best;
@@ -200,8 +199,9 @@ class WindowOptimiser {
   // ended (feasible on the coarse grid, and checked on the full one), feasible itself, with an
   // objective no lower than that descent's and at most kMergeGap (metres of coarse path) above
   // it, is taken to be in its basin and stopped (finalists only, once an answer is feasible;
-  // probes never). The finished descent's objective is the one it reached before any repair. On paper_like at N = 1501 the finalist's descent
-  // slid 24 iterations into the pre-designed point's minimum. Measured on the parity survey's
+  // probes never). The finished descent's objective is the one it reached before any repair.
+  // On paper_like at N = 1501 the finalist's descent slid 24 iterations into the pre-designed
+  // point's minimum. Measured on the parity survey's
   // five seed sets (9,921 plans with both ok; docs/design.md, "Merging descents"): the same
   // 182 plans above x1.005 of NLopt and 115 above x1.01, 111.8 -> 108.2 evaluations (mean of the
   // per-N medians). Nearness alone is no basin: at 0.05 rho_max and no gap the merged descents
