@@ -32,6 +32,7 @@ endmacro()
 
 sidestep_test(test_shapes test_shapes.cpp)
 sidestep_test(test_sincos test_sincos.cpp)
+sidestep_test(test_joint_rotor test_joint_rotor.cpp)
 sidestep_test(test_trajectory test_trajectory.cpp)
 sidestep_test(test_kinematics test_kinematics.cpp)
 sidestep_test(test_obstacles test_obstacles.cpp)

@@ -123,16 +123,27 @@ TEST(GridScan, SkippedDistancesChangeNoFigureThatDecides) {
     ASSERT_EQ(static_cast<int>(scanned.size()), grid.samples);
     // Brute force: at every sample the exact clearance, and what an unskipped scan computes
     // there (exact ellipsoids exact below 2 a, a bound above, as the scan asks arm_clearance).
+    // The poses are walked as the scan walks them, the joints' sin/cos turned on from sample to
+    // sample and taken afresh at every block's last sample (joint_rotor.hpp), so that the
+    // figures can be compared to the bit; each pose is within 1e-12 m of the direct FK's.
+    const int block = scan_block_size(grid.samples);
     std::vector<Pose> poses(static_cast<std::size_t>(grid.samples));
     std::vector<double> exact(static_cast<std::size_t>(grid.samples));
     std::vector<double> unskipped(static_cast<std::size_t>(grid.samples));
+    JointRotor<double, J> rotor;
     for (int k = 0; k < grid.samples; ++k) {
       const auto uk = static_cast<std::size_t>(k);
-      body_pose(c->robot, c->bodies, c->traj.position(grid.time(k)), poses[uk]);
+      if ((k + 1) % block == 0) rotor.reset();
+      const Vec q = c->traj.position(grid.time(k));
+      body_pose(c->robot, c->bodies, q, poses[uk], rotor);
+      Pose direct;
+      body_pose(c->robot, c->bodies, q, direct);
+      const int first = c->bodies.links() ? 0 : direct.joints + 1;
+      for (int j = first; j <= direct.joints + 1; ++j)
+        ASSERT_LT((poses[uk].point[j] - direct.point[j]).norm(), 1e-12) << "case " << i << " sample " << k;
       exact[uk] = arm_clearance(c->obstacles, c->bodies, poses[uk]).distance;
       unskipped[uk] = arm_clearance(c->obstacles, c->bodies, poses[uk], 2 * a).distance;
     }
-    const int block = scan_block_size(grid.samples);
     double block_scan = std::numeric_limits<double>::infinity(), block_unskipped = block_scan;
     for (int k = 0; k < grid.samples; ++k) {
       const auto uk = static_cast<std::size_t>(k);

@@ -78,10 +78,10 @@ inline constexpr double kLinkClearance = -1.0;  // m (< 0: kClearance)
 // over the same grid. The *Float figures come from Planner<float> on the host.
 namespace host {
 inline constexpr sidestep::Status kStatus = sidestep::Status::ok;
-inline constexpr double kPredesignedLength = 0.7099153989557205;  // m
-inline constexpr double kPredesignedMinClearance = 0.05464023513770671;  // m
-inline constexpr double kOptimisedLength = 0.720380497574465;  // m
-inline constexpr double kMinClearance = 0.10000291979151192;  // m
+inline constexpr double kPredesignedLength = 0.7099153989557203;  // m
+inline constexpr double kPredesignedMinClearance = 0.05464023513770682;  // m
+inline constexpr double kOptimisedLength = 0.7203804975744643;  // m
+inline constexpr double kMinClearance = 0.10000291979151146;  // m
 inline constexpr int kWindowCount = 1;
 inline constexpr int kEvaluations = 231;
 inline constexpr int kIterations = 106;
@@ -93,7 +93,7 @@ struct WindowRow {
   double rho[kJoints];
 };
 inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
-    {5.87, 4.0, {-0.07458163223862423, 0.004004499704358602, -0.20240720839024642, -2.0, 0.9019757928538197, 0.0}},
+    {5.87, 4.0, {-0.07458163223872591, 0.004004499704358538, -0.20240720839081705, -2.0, 0.9019757928570293, 0.0}},
 };
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 0.7099164724349976;  // m

@@ -78,12 +78,12 @@ inline constexpr double kLinkClearance = -1.0;  // m (< 0: kClearance)
 // over the same grid. The *Float figures come from Planner<float> on the host.
 namespace host {
 inline constexpr sidestep::Status kStatus = sidestep::Status::ok;
-inline constexpr double kPredesignedLength = 1.7230026789974147;  // m
-inline constexpr double kPredesignedMinClearance = -0.07738842323982272;  // m
-inline constexpr double kOptimisedLength = 1.7173277044130484;  // m
-inline constexpr double kMinClearance = 0.1000030002985047;  // m
+inline constexpr double kPredesignedLength = 1.723002678997418;  // m
+inline constexpr double kPredesignedMinClearance = -0.07738842323982277;  // m
+inline constexpr double kOptimisedLength = 1.717327704413057;  // m
+inline constexpr double kMinClearance = 0.10000300029850467;  // m
 inline constexpr int kWindowCount = 1;
-inline constexpr int kEvaluations = 101;
+inline constexpr int kEvaluations = 100;
 inline constexpr int kIterations = 58;
 inline constexpr int kStarts = 10;
 inline constexpr int kVerifications = 1;
@@ -93,7 +93,7 @@ struct WindowRow {
   double rho[kJoints];
 };
 inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
-    {4.128, 4.0, {0.2566422524274165, -0.09983303172697651, 0.07750981028284978, -0.10589148758518004, 0.8490568402241756, -4.837897563675172e-16}},
+    {4.128, 4.0, {0.25664225242738953, -0.09983303172728157, 0.07750981028300089, -0.10589148758522977, 0.849056840224356, 8.237439217634997e-16}},
 };
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 1.7230100631713867;  // m

@@ -76,10 +76,10 @@ inline constexpr double kLinkClearance = -1.0;  // m (< 0: kClearance)
 // over the same grid. The *Float figures come from Planner<float> on the host.
 namespace host {
 inline constexpr sidestep::Status kStatus = sidestep::Status::ok;
-inline constexpr double kPredesignedLength = 0.9159267944327737;  // m
-inline constexpr double kPredesignedMinClearance = 0.04000491899845534;  // m
-inline constexpr double kOptimisedLength = 0.9686251175782099;  // m
-inline constexpr double kMinClearance = 0.10000305162407827;  // m
+inline constexpr double kPredesignedLength = 0.9159267944327757;  // m
+inline constexpr double kPredesignedMinClearance = 0.040004918998455465;  // m
+inline constexpr double kOptimisedLength = 0.9686251175782108;  // m
+inline constexpr double kMinClearance = 0.10000305162407824;  // m
 inline constexpr int kWindowCount = 1;
 inline constexpr int kEvaluations = 152;
 inline constexpr int kIterations = 67;
@@ -91,7 +91,7 @@ struct WindowRow {
   double rho[kJoints];
 };
 inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
-    {7.0, 4.0, {0.011657224905884084, 0.047837666409008786, -0.04927816951057694, -0.021770402306566843, -0.11239969116681375, 0.198370351227088, -1.6176867838852065e-15}},
+    {7.0, 4.0, {0.011657224906620162, 0.04783766640902228, -0.049278169510629403, -0.021770402306636252, -0.11239969116679746, 0.19837035122696467, 1.7808688057890032e-15}},
 };
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 0.915927529335022;  // m

@@ -76,13 +76,13 @@ inline constexpr double kLinkClearance = -1.0;  // m (< 0: kClearance)
 // over the same grid. The *Float figures come from Planner<float> on the host.
 namespace host {
 inline constexpr sidestep::Status kStatus = sidestep::Status::ok;
-inline constexpr double kPredesignedLength = 0.5326052583891253;  // m
-inline constexpr double kPredesignedMinClearance = 0.025395405126174705;  // m
-inline constexpr double kOptimisedLength = 0.58149810369382;  // m
-inline constexpr double kMinClearance = 0.10000311929286;  // m
+inline constexpr double kPredesignedLength = 0.5326052583891266;  // m
+inline constexpr double kPredesignedMinClearance = 0.02539540512617458;  // m
+inline constexpr double kOptimisedLength = 0.5814980948081915;  // m
+inline constexpr double kMinClearance = 0.10000310515033721;  // m
 inline constexpr int kWindowCount = 1;
 inline constexpr int kEvaluations = 132;
-inline constexpr int kIterations = 76;
+inline constexpr int kIterations = 82;
 inline constexpr int kStarts = 10;
 inline constexpr int kVerifications = 1;
 inline constexpr int kWorstCaseEvaluations = 600;
@@ -91,7 +91,7 @@ struct WindowRow {
   double rho[kJoints];
 };
 inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
-    {4.926, 5.148, {0.061272783369138106, 0.019336583662754227, -0.7624879885275674, -0.28802467207463944, 0.8615112674718435, 0.0}},
+    {4.926, 5.148, {0.06127276490403963, 0.019336745902959404, -0.7624879885275674, -0.2880245689815227, 0.861511554957743, 0.0}},
 };
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 0.532606303691864;  // m

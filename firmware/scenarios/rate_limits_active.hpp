@@ -78,10 +78,10 @@ inline constexpr double kLinkClearance = -1.0;  // m (< 0: kClearance)
 // over the same grid. The *Float figures come from Planner<float> on the host.
 namespace host {
 inline constexpr sidestep::Status kStatus = sidestep::Status::ok;
-inline constexpr double kPredesignedLength = 0.5326052583891253;  // m
-inline constexpr double kPredesignedMinClearance = 0.025395405126174705;  // m
+inline constexpr double kPredesignedLength = 0.5326052583891266;  // m
+inline constexpr double kPredesignedMinClearance = 0.02539540512617458;  // m
 inline constexpr double kOptimisedLength = 0.66512524003037;  // m
-inline constexpr double kMinClearance = 0.10000305503637887;  // m
+inline constexpr double kMinClearance = 0.10000305503637895;  // m
 inline constexpr int kWindowCount = 1;
 inline constexpr int kEvaluations = 67;
 inline constexpr int kIterations = 46;
@@ -93,7 +93,7 @@ struct WindowRow {
   double rho[kJoints];
 };
 inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
-    {4.926, 5.148, {0.05722797939440337, -0.23164837152663326, -0.4832066415529499, -0.021520227322517148, 0.45846765325530187, 0.0}},
+    {4.926, 5.148, {0.05722797939440354, -0.2316483715266325, -0.483206641552951, -0.021520227322517144, 0.45846765325530353, 0.0}},
 };
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 0.532606303691864;  // m

@@ -38,9 +38,10 @@ struct ArmPose {
   const Vec3<Scalar>& tip() const { return point[joints + 1]; }
 };
 
-template <typename Scalar, int MaxJoints>
+// angles: the joints' sin/cos (as tip_jacobian's).
+template <typename Scalar, int MaxJoints, typename Angles = detail::DirectAngles>
 void arm_pose(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scalar, MaxJoints>& q,
-              ArmPose<Scalar, MaxJoints>& out) {
+              ArmPose<Scalar, MaxJoints>& out, const Angles& angles = Angles()) {
   const int n = robot.joints();
   out.joints = n;
   out.point[0].setZero();
@@ -48,7 +49,8 @@ void arm_pose(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scalar, M
       robot, q, nullptr,
       [&out](int i, const Vec3<Scalar>&, const Vec3<Scalar>&, const Vec3<Scalar>& origin) {
         out.point[i + 1] = origin;
-      });
+      },
+      MaxJoints, angles);
 }
 
 // What `bodies` read of the pose: every point with link capsules, the tool point alone without
@@ -63,14 +65,28 @@ void body_pose(const Robot<Scalar, MaxJoints>& robot, const ArmBodies<Scalar, Ma
   out.joints = robot.joints();
   out.point[out.joints + 1] = tip_position(robot, q);
 }
+// The same for the next sample of a walk over consecutive samples: rotor turns the joints'
+// sin/cos on from the sample before (joint_rotor.hpp).
+template <typename Scalar, int MaxJoints>
+void body_pose(const Robot<Scalar, MaxJoints>& robot, const ArmBodies<Scalar, MaxJoints>& bodies,
+               const JointVector<Scalar, MaxJoints>& q, ArmPose<Scalar, MaxJoints>& out,
+               JointRotor<Scalar, MaxJoints>& rotor) {
+  rotor.turn(robot, q);
+  if (bodies.links()) {
+    arm_pose(robot, q, out, rotor.held());
+    return;
+  }
+  out.joints = robot.joints();
+  out.point[out.joints + 1] = tip_position(robot, q, rotor.held());
+}
 
 // The pose and the tip's 3 x n position Jacobian, in one walk along the chain. column_scale
 // and common as tip_jacobian's (kinematics.hpp).
-template <typename Scalar, int MaxJoints>
+template <typename Scalar, int MaxJoints, typename Angles = detail::DirectAngles>
 void arm_pose_jacobian(const Robot<Scalar, MaxJoints>& robot,
                        const JointVector<Scalar, MaxJoints>& q, ArmPose<Scalar, MaxJoints>& out,
                        PositionJacobian<Scalar, MaxJoints>& J, const Scalar* column_scale = nullptr,
-                       Scalar common = Scalar(1)) {
+                       Scalar common = Scalar(1), const Angles& angles = Angles()) {
   const int n = robot.joints();
   out.joints = n;
   out.point[0].setZero();
@@ -83,7 +99,8 @@ void arm_pose_jacobian(const Robot<Scalar, MaxJoints>& robot,
       [&](int i, const Vec3<Scalar>& z, const Vec3<Scalar>&, const Vec3<Scalar>& origin) {
         J.col(i) = z;
         out.point[i + 1] = origin;
-      });
+      },
+      MaxJoints, angles);
   out.point[n + 1] = tip;
   const int on_axis = robot.convention() == DhConvention::modified ? 1 : 0;
   detail::axes_to_jacobian(J, n, tip, out.point + on_axis, column_scale, common);

@@ -62,6 +62,7 @@ struct ScanWorkspace {
   CertificateWorkspace<Scalar, MaxJoints> certificate;
   JointVector<Scalar, MaxJoints> q;
   GridPoint<Scalar> point;  // what the scan hands its visitor
+  JointRotor<Scalar, MaxJoints> rotor;  // the joints' sin/cos, sample to sample
 };
 
 namespace detail {
@@ -115,10 +116,14 @@ void scan_grid(const Robot<Scalar, MaxJoints>& robot,
   // The poses of the interval's two ends (the certificate needs both).
   ArmPose<Scalar, MaxJoints>* poses = ws.ends;
   int now = 0;
+  // The rotor, too, starts afresh at every block's last sample (and here), so that a block
+  // scanned on its own computes every pose as the whole scan does.
+  JointRotor<Scalar, MaxJoints>& rotor = ws.rotor;
+  rotor.reset();
   if (k0 > 0) {
     p.k = k0 - 1;
     p.t = grid.time(k0 - 1);
-    body_pose(robot, bodies, traj.position(p.t), poses[now]);
+    body_pose(robot, bodies, traj.position(p.t), poses[now], rotor);
     p.x = poses[now].tip();
     p.clearance = arm_clearance(obstacles, bodies, poses[now], exact_below).distance;
   }
@@ -134,7 +139,8 @@ void scan_grid(const Robot<Scalar, MaxJoints>& robot,
       traj.position(t, q);
     }
     const int next = 1 - now;
-    body_pose(robot, bodies, q, poses[next]);
+    if ((k + 1) % block == 0) rotor.reset();
+    body_pose(robot, bodies, q, poses[next], rotor);
     const Vec3<Scalar>& x = poses[next].tip();
     Scalar c;
     if (!skipping) {

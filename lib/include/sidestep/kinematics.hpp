@@ -9,6 +9,7 @@
 
 #include <cmath>
 
+#include "sidestep/joint_rotor.hpp"
 #include "sidestep/robot.hpp"
 #include "sidestep/sincos.hpp"
 #include "sidestep/types.hpp"
@@ -44,6 +45,16 @@ SIDESTEP_ALWAYS_INLINE void rotate_x(const Robot<Scalar, MaxJoints>& robot, int 
   v_out = ca * v - sa * u;
 }
 
+// The sin and cos walk_chain turns joint i by, of theta = q_i + offset_i: by sincos here, or
+// the pairs a JointRotor filled beforehand (JointRotor::Held, joint_rotor.hpp), with the same
+// call.
+struct DirectAngles {
+  template <typename Scalar>
+  SIDESTEP_ALWAYS_INLINE void operator()(int, Scalar theta, Scalar& s, Scalar& c) const {
+    sincos(theta, s, c);
+  }
+};
+
 // (R's type is not deduced, so that callers may pass nullptr; std::type_identity is C++20.)
 template <typename T>
 struct NonDeduced {
@@ -58,12 +69,14 @@ struct NonDeduced {
 // seven, and R is left unset. The tip is the same to the bit: R tool = c0 0 + c1 0 + c2 t_z is
 // c2 t_z whatever the skipped columns would hold.
 // walk < joints: only the first `walk` joints are visited (what a body near the base reads),
-// and the return value and R mean nothing.
-template <bool TipOnly = false, typename Scalar, int MaxJoints, typename Visit>
+// and the return value and R mean nothing. angles(i, theta, s, c) gives each joint's sin/cos
+// (DirectAngles, or JointRotor::Held), for the joints the walk turns, in order.
+template <bool TipOnly = false, typename Scalar, int MaxJoints, typename Visit,
+          typename Angles = DirectAngles>
 SIDESTEP_ALWAYS_INLINE Vec3<Scalar> walk_chain(const Robot<Scalar, MaxJoints>& robot,
                         const JointVector<Scalar, MaxJoints>& q,
                         typename NonDeduced<Mat3<Scalar>>::type* R, Visit&& visit,
-                        int walk = MaxJoints) {
+                        int walk = MaxJoints, const Angles& angles = Angles()) {
   Vec3<Scalar> c0(Scalar(1), Scalar(0), Scalar(0));
   Vec3<Scalar> c1(Scalar(0), Scalar(1), Scalar(0));
   Vec3<Scalar> c2(Scalar(0), Scalar(0), Scalar(1));
@@ -86,7 +99,7 @@ SIDESTEP_ALWAYS_INLINE Vec3<Scalar> walk_chain(const Robot<Scalar, MaxJoints>& r
       }
       const Scalar th = q[i] + jt.offset;
       Scalar st, ct;
-      sincos(th, st, ct);
+      angles(i, th, st, ct);
       const Vec3<Scalar> x = ct * c0 + st * y;       // RotZ(theta_i)
       c1 = ct * y - st * c0;
       c0 = x;
@@ -105,7 +118,7 @@ SIDESTEP_ALWAYS_INLINE Vec3<Scalar> walk_chain(const Robot<Scalar, MaxJoints>& r
       }
       const Scalar th = q[i] + jt.offset;
       Scalar st, ct;
-      sincos(th, st, ct);
+      angles(i, th, st, ct);
       const Vec3<Scalar> x = ct * c0 + st * c1;      // RotZ(theta_i)
       const Vec3<Scalar> y = ct * c1 - st * c0;
       if (jt.d != Scalar(0)) p += jt.d * c2;         // TransZ(d_i)
@@ -123,8 +136,14 @@ SIDESTEP_ALWAYS_INLINE Vec3<Scalar> walk_chain(const Robot<Scalar, MaxJoints>& r
     R->col(2) = c2;
   }
   // p + R tool, column by column, whether or not R is formed (so every walk gives the same tip).
+  // One short statement a column: GCC left the constructor of the whole expression out of line
+  // once several walks were instantiated, and the walk's vectors then lived in memory (the
+  // Cortex-M7's frame of tip_jacobian doubled, 232 -> 472 bytes). The sums are the same.
   const Vec3<Scalar>& tool = robot.tool();
-  return p + (c0 * tool.x() + c1 * tool.y() + c2 * tool.z());
+  Vec3<Scalar> offset = c0 * tool.x();
+  offset += c1 * tool.y();
+  offset += c2 * tool.z();
+  return p + offset;
 }
 
 }  // namespace detail
@@ -136,6 +155,15 @@ Vec3<Scalar> tip_position(const Robot<Scalar, MaxJoints>& robot,
   return detail::walk_chain<true>(robot, q, nullptr,
                                   [](int, const Vec3<Scalar>&, const Vec3<Scalar>&,
                                      const Vec3<Scalar>&) {});
+}
+// The same with the joints' sin/cos from angles (JointRotor::Held: joint_rotor.hpp).
+template <typename Scalar, int MaxJoints, typename Angles>
+Vec3<Scalar> tip_position(const Robot<Scalar, MaxJoints>& robot,
+                          const JointVector<Scalar, MaxJoints>& q, const Angles& angles) {
+  return detail::walk_chain<true>(robot, q, nullptr,
+                                  [](int, const Vec3<Scalar>&, const Vec3<Scalar>&,
+                                     const Vec3<Scalar>&) {},
+                                  MaxJoints, angles);
 }
 
 namespace detail {
@@ -202,11 +230,12 @@ void chain_points(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scala
 // column_scale (optional): column i comes out times column_scale[i] * common, the chain rule of
 // a caller whose joints move as q_i = q0_i + column_scale[i] common rho_i (the window problem's
 // d tip / d rho), in the same pass and to the bit what scaling J afterwards gives.
-template <typename Scalar, int MaxJoints>
+// angles: the joints' sin/cos (detail::DirectAngles, or JointRotor::Held: joint_rotor.hpp).
+template <typename Scalar, int MaxJoints, typename Angles = detail::DirectAngles>
 void tip_jacobian(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scalar, MaxJoints>& q,
                   Vec3<Scalar>& tip, PositionJacobian<Scalar, MaxJoints>& J,
                   Vec3<Scalar>* on_axis, const Scalar* column_scale = nullptr,
-                  Scalar common = Scalar(1)) {
+                  Scalar common = Scalar(1), const Angles& angles = Angles()) {
   // The axes wait in J's own columns until the tip is known.
   const int n = robot.joints();
   J.resize(3, n);
@@ -215,14 +244,19 @@ void tip_jacobian(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scala
                                      const Vec3<Scalar>&) {
                              J.col(i) = z;
                              on_axis[i] = p;
-                           });
+                           },
+                                 MaxJoints, angles);
   detail::axes_to_jacobian(J, n, tip, on_axis, column_scale, common);
 }
 template <typename Scalar, int MaxJoints>
 void tip_jacobian(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scalar, MaxJoints>& q,
                   Vec3<Scalar>& tip, PositionJacobian<Scalar, MaxJoints>& J) {
   Vec3<Scalar> on_axis[static_cast<std::size_t>(MaxJoints)];
-  tip_jacobian(robot, q, tip, J, on_axis);
+  // The joints' sin/cos filled first, as the planner's walks do: one compiled walk serves both.
+  JointRotor<Scalar, MaxJoints> angles;
+  angles.direct(robot, q);
+  tip_jacobian(robot, q, tip, J, on_axis, static_cast<const Scalar*>(nullptr), Scalar(1),
+               angles.held());
 }
 
 }  // namespace sidestep

@@ -172,20 +172,27 @@ class WindowProblem {
   // Tip position and d tip / d rho (3 x n) at full-grid sample k for amplitudes rho. Out of
   // line: its q sat in the frames of evaluate() and tip_distance_at(), both on plan()'s deepest
   // chain, one above the other.
+  // consecutive: k follows the sample before in a walk over consecutive samples (the coarse
+  // pass, polyline()), whose joints' sin/cos the rotor turns on from there (joint_rotor.hpp).
   SIDESTEP_NOINLINE void tip_at(int k, const Vector& rho, Vec3<Scalar>& x,
                                 PositionJacobian<Scalar, MaxJoints>* G,
-                                Scalar* bump_out = nullptr) const {
+                                Scalar* bump_out = nullptr, bool consecutive = false) const {
     // Only window w moves sample k (windows do not overlap); its amplitude A_w = scale rho.
     const Scalar t = grid_.time(k);
     const Scalar b = traj_->window_shape(window_, t);
     Vector q;
     configuration_into(t, b, rho, q);
     if (bump_out) *bump_out = b;
+    if (consecutive)
+      rotor_.turn(*robot_, q);
+    else
+      rotor_.direct(*robot_, q);
+    const auto angles = rotor_.held();
     if (G == nullptr) {
-      x = tip_position(*robot_, q);
+      x = tip_position(*robot_, q, angles);
       return;
     }
-    tip_jacobian(*robot_, q, x, *G, on_axis_, scale_.data(), b);  // d q_j / d rho_j = scale_j b
+    tip_jacobian(*robot_, q, x, *G, on_axis_, scale_.data(), b, angles);  // d q_j / d rho_j = scale_j b
   }
 
   // q at full-grid sample k for amplitudes rho: only window w moves it.
@@ -233,7 +240,8 @@ class WindowProblem {
     configuration_into(t, b, rho, q);
     const int n = joints();
     if (gradient == nullptr && closest == nullptr && closest_jacobian == nullptr) {
-      arm_pose(*robot_, q, pose_);
+      rotor_.direct(*robot_, q);  // (the walk the coarse pass and polyline() compile)
+      arm_pose(*robot_, q, pose_, rotor_.held());
       return body_distance(*obstacles_, m, *bodies_, body, pose_).distance;
     }
     Frames<Scalar, MaxJoints>& f = body_frames_;
@@ -384,6 +392,7 @@ class WindowProblem {
     Candidates& cand = candidates_;
     cand.count = 0;
     ArmPose<Scalar, MaxJoints>& pose = pose_;
+    rotor_.reset();
     for (int i = 0; i < coarse_; ++i) {
       const int k = coarse_index(i);
       PositionJacobian<Scalar, MaxJoints>& g = jac[now];
@@ -391,7 +400,7 @@ class WindowProblem {
         pose_at(k, rho, pose, g);
         x = pose.tip();
       } else {
-        tip_at(k, rho, x, &g);
+        tip_at(k, rho, x, &g, nullptr, true);
       }
       accumulate_segment(x - prev_x, g, jac[1 - now], length, e, curvature);
       prev_x = x;
@@ -429,7 +438,9 @@ class WindowProblem {
   // As the scans (grid_scan.hpp), it skips the distances where the clearance at the previous
   // sample less how far the bodies moved since is at least a and at least the least clearance
   // evaluated so far: the least clearance and the verdict are those of an exact check.
-  WindowCheck<Scalar> verify(const Vector& rho) const {
+  // Out of line: inlined into the optimiser (GCC's choice, by the unit's size), its locals sat
+  // in the frames of finish() and descend(), on plan()'s deepest chain.
+  SIDESTEP_NOINLINE WindowCheck<Scalar> verify(const Vector& rho) const {
     WindowCheck<Scalar> out;
     out.min_clearance = std::numeric_limits<Scalar>::infinity();
     const Scalar exact_below = Scalar(2) * clearance_;
@@ -460,7 +471,8 @@ class WindowProblem {
                             pose_.joints = pose.joints;
                             const int from = bodies_->links() ? 0 : pose.joints + 1;
                             for (int i = from; i <= pose.joints + 1; ++i) pose_.point[i] = pose.point[i];
-                          });
+                          },
+                          false);
     out.feasible = !(out.min_clearance < clearance_) && within_box(rho);
     return out;
   }
@@ -586,13 +598,16 @@ class WindowProblem {
   }
 
   // The pose at full-grid sample k and d tip / d rho (3 x n), in one walk along the chain.
+  // The coarse pass's: the rotor turns on from the coarse sample before.
   void pose_at(int k, const Vector& rho, ArmPose<Scalar, MaxJoints>& pose,
                PositionJacobian<Scalar, MaxJoints>& G) const {
     const Scalar t = grid_.time(k);
     const Scalar b = traj_->window_shape(window_, t);
     Vector q;
     configuration_into(t, b, rho, q);
-    arm_pose_jacobian(*robot_, q, pose, G, scale_.data(), b);  // d q_j / d rho_j = scale_j b
+    rotor_.turn(*robot_, q);
+    // d q_j / d rho_j = scale_j b
+    arm_pose_jacobian(*robot_, q, pose, G, scale_.data(), b, rotor_.held());
   }
 
   // Body b's distance to obstacle m less the target, with its gradient, at full-grid sample k:
@@ -694,21 +709,31 @@ class WindowProblem {
   // The window's tip polyline at rho: from the fixed point before the window through samples
   // index(0) .. index(count - 1) to the fixed point after it. Returns its length; visit(k, pose)
   // sees each sample's pose (the tip alone is filled without link collisions). (evaluate()
-  // walks the coarse samples itself: it needs the Jacobians too.)
+  // walks the coarse samples itself: it needs the Jacobians too.) consecutive: the rotor turns
+  // the joints' sin/cos on from one sample to the next (the coarse samples); else each sample's
+  // are its own, as tip_at() and sample_clearance() compute them (the full-grid check, whose
+  // verdict and worst sample are then theirs to the bit).
   template <typename Index, typename Visit>
-  Scalar polyline(const Vector& rho, int count, Index index, Visit&& visit) const {
+  Scalar polyline(const Vector& rho, int count, Index index, Visit&& visit,
+                  bool consecutive) const {
     Scalar length = Scalar(0);
     Vec3<Scalar> prev = before_;
     // The pose lives in the problem: in verify()'s frame it sat under the distances of every
     // sample, the deepest chain of a plan with capsules and an exact ellipsoid (Cortex-M7).
     ArmPose<Scalar, MaxJoints>& pose = polyline_pose_;
     pose.joints = joints();
+    rotor_.reset();
     for (int i = 0; i < count; ++i) {
       const int k = index(i);
       if (bodies_->links()) {
-        arm_pose(*robot_, configuration(k, rho), pose);
+        const Vector q = configuration(k, rho);
+        if (consecutive)
+          rotor_.turn(*robot_, q);
+        else
+          rotor_.direct(*robot_, q);
+        arm_pose(*robot_, q, pose, rotor_.held());
       } else {
-        tip_at(k, rho, pose.point[pose.joints + 1], nullptr);
+        tip_at(k, rho, pose.point[pose.joints + 1], nullptr, nullptr, consecutive);
       }
       const Vec3<Scalar>& x = pose.tip();
       length += (x - prev).norm();
@@ -720,7 +745,7 @@ class WindowProblem {
 
   Scalar coarse_length(const Vector& rho) const {
     return polyline(rho, coarse_, [this](int i) { return coarse_index(i); },
-                    [](int, const ArmPose<Scalar, MaxJoints>&) {});
+                    [](int, const ArmPose<Scalar, MaxJoints>&) {}, true);
   }
 
   // The exact box from |rho| <= rho_max and the joint limits at every window sample.
@@ -813,6 +838,9 @@ class WindowProblem {
   // (verify() keeps the previous sample's in pose_).
   mutable Vector capsule_q_, capsule_gradient_;
   mutable ArmPose<Scalar, MaxJoints> polyline_pose_;
+  // The joints' sin/cos of tip_at() and pose_at(): turned on along the coarse pass and
+  // polyline(), which call nothing else that uses it; direct (and forgetting) elsewhere.
+  mutable JointRotor<Scalar, MaxJoints> rotor_;
 };
 
 }  // namespace sidestep
