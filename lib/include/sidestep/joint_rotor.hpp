@@ -22,7 +22,9 @@
 // compiled walk serves the consecutive samples and the lone ones.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 #include "sidestep/platform.hpp"
@@ -53,7 +55,7 @@ class JointRotor {
   // wherever a re-scan may start (grid_scan.hpp), so that both compute the same poses to the
   // bit. (A NaN angle makes every step "too large": no flags to test in the loop.)
   void reset() {
-    for (Scalar& th : theta_) th = std::numeric_limits<Scalar>::quiet_NaN();
+    std::fill(std::begin(theta_), std::end(theta_), std::numeric_limits<Scalar>::quiet_NaN());
   }
 
   // The pairs of theta_j = q_j + offset_j, for the joints a walk of the tool point turns
@@ -121,7 +123,7 @@ class JointRotor {
     c_[j] = c * cd - s * sd;
   }
 
-  Scalar theta_[static_cast<std::size_t>(MaxJoints)];
+  Scalar theta_[static_cast<std::size_t>(MaxJoints)] = {};  // (NaN from the constructor on)
   Scalar s_[static_cast<std::size_t>(MaxJoints)] = {};
   Scalar c_[static_cast<std::size_t>(MaxJoints)] = {};
 };
