@@ -5,9 +5,9 @@
 // keeps (sin theta, cos theta) of each joint's last angle and turns the pair through d by the
 // angle-addition formulas, with sin d and cos d from short Taylor series, instead of a
 // range-reduced sincos (sincos.hpp). Steps larger than kMaxStep (a jump, or the first sample
-// after reset()) take sincos. On the Cortex-M7 this took 8.6 % off paper_like's plan() (14.80 ->
-// 13.53 M instructions for the same 124 evaluations); on x86-64, where GCC inlines the polynomial
-// sincos, it is even (docs/design.md).
+// after reset()) take sincos. On the Cortex-M7 this took 6.8 % off paper_like's plan() (14.80 ->
+// 13.79 M instructions for the same 124 evaluations); on x86-64, where GCC inlines the polynomial
+// sincos into the walk, it does not pay (+1.3 %, docs/design.md).
 //
 // Accuracy (double): the series leave a truncation error below 4e-17 in sin d and 3e-19 in
 // cos d; d = theta_new - theta_old is exact for small steps (Sterbenz), so the pair's angle
