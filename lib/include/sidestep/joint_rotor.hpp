@@ -9,13 +9,16 @@
 // 13.79 M instructions for the same 124 evaluations); on x86-64, where GCC inlines the polynomial
 // sincos into the walk, it does not pay (+1.3 %, docs/design.md).
 //
-// Accuracy (double): the series leave a truncation error below 4e-17 in sin d and 3e-19 in
-// cos d; d = theta_new - theta_old is exact for small steps (Sterbenz), so the pair's angle
-// drifts from the true one only by the rounding of each turn, about an ulp a step:
-// tests/test_joint_rotor.cpp measures 4e-15 after 3,000 steps (the longest walk, a window's
-// full grid at N = 3001), against the 1e-9 m the planner's checks resolve. In float the same
-// drift would be about 1e-4 rad, far above its other errors: there the rotor is sincos at every
-// sample.
+// Accuracy (double): the short series (|d| <= 1/16) leave a truncation error of at most 4.1e-17
+// in sin d and 2.6e-19 in cos d, the long ones (|d| <= 1/4) 2.4e-18 and 4.3e-20. d =
+// theta_new - theta_old is exact where the two angles are within a factor two of each other
+// (Sterbenz; near theta = 0 it is rounded by an ulp of d), so the pair's angle drifts from the
+// true one by about an ulp a turn, plus the truncation (one-signed, but below 1e-18 a step at
+// the full grid's steps). The longest walks are a scan block (ceil(N / 32) samples, 94 at
+// N = 3001) and the coarse pass (40 samples by default); tests/test_joint_rotor.cpp walks
+// 3,000 turns of one pair and measures 9e-15 against the 1e-9 m the planner's checks resolve.
+// In float the same drift would be about 1e-4 rad, far above its other errors: there the rotor
+// is sincos at every sample.
 //
 // The rotor fills its pairs before the chain is walked (turn(), or direct() for a lone sample),
 // and the walk reads them (held()): the kinematics' loop stays a loop without calls, and one
@@ -23,7 +26,6 @@
 #pragma once
 
 #include <algorithm>
-#include <cmath>
 #include <iterator>
 #include <limits>
 
@@ -76,7 +78,7 @@ class JointRotor {
           const Scalar cd = Scalar(1) + z * (Scalar(-0.5) + z * (Scalar(1.0 / 24) +
                             z * (Scalar(-1.0 / 720) + z * Scalar(1.0 / 40320))));
           rotate(j, sd, cd);
-        } else if (z <= kMaxStep * kMaxStep) {  // below 3e-18 (sin d) and 5e-20 (cos d)
+        } else if (z <= kMaxStep * kMaxStep) {
           const Scalar sd = d + d * z * (Scalar(-1.0 / 6) + z * (Scalar(1.0 / 120) +
                             z * (Scalar(-1.0 / 5040) + z * (Scalar(1.0 / 362880) +
                             z * Scalar(-1.0 / 39916800)))));
@@ -117,6 +119,8 @@ class JointRotor {
   static int turned_joints(const Robot<Scalar, MaxJoints>& robot) {
     return robot.joints() - (robot.tip_ignores_last_angle() ? 1 : 0);
   }
+  // sin(theta + d) = sin theta cos d + cos theta sin d; cos(theta + d) = cos theta cos d -
+  // sin theta sin d.
   void rotate(int j, Scalar sd, Scalar cd) {
     const Scalar s = s_[j], c = c_[j];
     s_[j] = s * cd + c * sd;

@@ -245,7 +245,7 @@ void tip_jacobian(const Robot<Scalar, MaxJoints>& robot, const JointVector<Scala
                              J.col(i) = z;
                              on_axis[i] = p;
                            },
-                                 MaxJoints, angles);
+                           MaxJoints, angles);
   detail::axes_to_jacobian(J, n, tip, on_axis, column_scale, common);
 }
 template <typename Scalar, int MaxJoints>

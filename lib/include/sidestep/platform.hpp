@@ -40,6 +40,12 @@
 #  endif
 #endif
 
+// The library uses IEEE infinities and NaN as values (empty minima, the joint rotor's "no angle
+// held"): a build that assumes neither would silently compute something else.
+#if defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__
+#  error "sidestep needs IEEE infinities and NaN: do not build it with -ffinite-math-only / -ffast-math"
+#endif
+
 #ifndef SIDESTEP_POLYNOMIAL_SINCOS
 #  define SIDESTEP_POLYNOMIAL_SINCOS 1
 #endif

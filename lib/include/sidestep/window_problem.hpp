@@ -192,7 +192,8 @@ class WindowProblem {
       x = tip_position(*robot_, q, angles);
       return;
     }
-    tip_jacobian(*robot_, q, x, *G, on_axis_, scale_.data(), b, angles);  // d q_j / d rho_j = scale_j b
+    // d q_j / d rho_j = scale_j b
+    tip_jacobian(*robot_, q, x, *G, on_axis_, scale_.data(), b, angles);
   }
 
   // q at full-grid sample k for amplitudes rho: only window w moves it.
@@ -838,8 +839,9 @@ class WindowProblem {
   // (verify() keeps the previous sample's in pose_).
   mutable Vector capsule_q_, capsule_gradient_;
   mutable ArmPose<Scalar, MaxJoints> polyline_pose_;
-  // The joints' sin/cos of tip_at() and pose_at(): turned on along the coarse pass and
-  // polyline(), which call nothing else that uses it; direct (and forgetting) elsewhere.
+  // The joints' sin/cos of tip_at(), pose_at(), polyline() and capsule_distance_at(): turned on
+  // along the coarse pass and the coarse polyline, which call nothing else that uses it; filled
+  // directly (and the walk forgotten) everywhere else.
   mutable JointRotor<Scalar, MaxJoints> rotor_;
 };
 
