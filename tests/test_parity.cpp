@@ -775,6 +775,39 @@ TEST(Parity, ADescentEndingShortOfItsConstraintsIsRestoredBeforeItsCheck) {
   EXPECT_LE(ratio, 1.005);
 }
 
+// parity_survey --seed 99: plans that spent the whole cap of 600 evaluations and failed where
+// NLopt finds a path. The first descents ended short of their own coarse constraints and were
+// repaired from there, max_repairs descents more each, ending where they stood, and the budget
+// was gone before the starts that lead to a feasible path had their turn. While nothing is
+// feasible, such a descent is no longer repaired (WindowOptimiser::finish).
+const DumpedCase kUnrepairedCases[] = {
+    {"melfa_rv1a, N = 401, two spheres: failed after 600 evaluations", 0, 401, 6,
+     {-2.1941926049261453, 0.24343417427785352, 2.3070918908361349, 1.7360415510314855, -0.51508329780603668, -1.8442033409921637},
+     {0.89943951904679942, 1.1558497706252733, 1.4589236361820694, -0.28986383007473382, -1.235908980803907, 0.54518965486361548},
+     2, {{0.010879979941113407, -0.31823681181729752, 0.41470944742928428, 0.045926274385631544}, {0.31944726187099226, -0.17606911248885226, 0.3533359380553957, 0.023313784121728742}}},
+    {"melfa_rv1a, N = 751, one sphere: failed after 600 evaluations", 0, 751, 6,
+     {1.5424071392191196, 0.76121579864731903, 2.3521459905382298, 1.0301050917625405, 0.075285780704705152, -0.15616473518329954},
+     {0.92883170741947074, -0.042711300986467693, 1.4015179109482281, 1.6511299403431918, 1.2875908376386662, 1.0129546111477392},
+     1, {{0.057445989961637592, 0.3069399081819788, 0.46219370742923471, 0.021504816775502127}, {0, 0, 0, 0}}},
+    {"panda, N = 401, one sphere: failed after 600 evaluations", 1, 401, 7,
+     {-1.2283322655118414, -0.67508263900763821, 0.9113589531707782, -2.1228256346900389, -1.2011089009714033, 1.3508056658384007, -0.64742460286550463},
+     {-1.4437586875275905, -0.64921303042012091, -1.6016476443555268, -1.4139929126331281, 0.085728294801339811, 2.0183314736861795, -0.58026721500411371},
+     1, {{0.25111395331720926, -0.21130279165811006, 0.73536370786689942, 0.035378740597674437}, {0, 0, 0, 0}}},
+};
+
+TEST(Parity, DescentsShortOfTheirCoarseConstraintsAreNotRepairedWhileNothingIsFeasible) {
+  for (const DumpedCase& c : kUnrepairedCases) {
+    expect_planned_and_certified(c);
+    auto planner = std::make_unique<PlannerD>();
+    if (plan_dumped(c, *planner) != Status::ok) continue;  // reported above
+    const NloptPlanResult nlopt = reference::solve_plan_nlopt(*planner);
+    EXPECT_TRUE(nlopt.feasible) << c.what;
+    std::printf("  %s: %d evaluations, library / NLopt length %.5f\n", c.what,
+                planner->statistics().evaluations,
+                planner->statistics().optimised_length / nlopt.path_length);
+  }
+}
+
 TEST(Parity, CertificateRetriesLeaveAnInfeasibleSmallRegion) {
   for (const DumpedCase& c : kRetryCases) expect_planned_and_certified(c);
 }

@@ -329,6 +329,22 @@ class WindowOptimiser {
         found = true;
       }
       if (check.feasible && !short_of_target) break;
+      // While nothing is feasible, a descent that still misses its own coarse constraints after
+      // restore() is not repaired. A pin adds a full-grid sample the coarse grid missed, which
+      // cannot mend a point the coarse constraints already refuse. Each repair is one more
+      // descent (up to 40 iterations) from the same point, and it used to end there too. The
+      // next start gets those evaluations instead. Measured on the parity survey's five seed sets
+      // (about 15,600 plans):
+      // - 18 plans that spent the whole cap and failed are ok now, 4 of them where NLopt finds a
+      //   path (those failures 6 -> 2);
+      // - no ok plan failed;
+      // - 31 plans changed length; above x1.005 of NLopt 185 -> 186, above x1.01 116 -> 117;
+      // - 1.2 % fewer evaluations in all;
+      // - the whole arm: 4 of its failures are ok now, none the other way.
+      // Certificate retries (to_target) keep their repairs: their descent from an answer can end
+      // a hair short of the raised target and reach it in a repair (a whole-arm plan failed its
+      // certificate without them).
+      if (!to_target && !feasible_before && ws.e.violation() > violation_slack(p, s)) break;
       if (repair >= s.max_repairs || !p.pin(check.worst_sample, check.worst_obstacle, check.worst_body)) break;
       descend(p, s, budget, ws, rho, best, s.max_iterations);
     }
