@@ -779,7 +779,10 @@ TEST(Parity, ADescentEndingShortOfItsConstraintsIsRestoredBeforeItsCheck) {
 // NLopt finds a path. The first descents ended short of their own coarse constraints and were
 // repaired from there, max_repairs descents more each, ending where they stood, and the budget
 // was gone before the starts that lead to a feasible path had their turn. While nothing is
-// feasible, such a descent is no longer repaired (WindowOptimiser::finish).
+// feasible, such a descent is no longer repaired (WindowOptimiser::finish). These are three of
+// the four such failures of the five seed sets (the fourth has three spheres, more than a
+// DumpedCase holds); the first is within x1.005 of NLopt's path now, the second 22 % shorter,
+// the third 29 % longer (its certificate retry ends at the cap).
 const DumpedCase kUnrepairedCases[] = {
     {"melfa_rv1a, N = 401, two spheres: failed after 600 evaluations", 0, 401, 6,
      {-2.1941926049261453, 0.24343417427785352, 2.3070918908361349, 1.7360415510314855, -0.51508329780603668, -1.8442033409921637},
@@ -796,15 +799,24 @@ const DumpedCase kUnrepairedCases[] = {
 };
 
 TEST(Parity, DescentsShortOfTheirCoarseConstraintsAreNotRepairedWhileNothingIsFeasible) {
-  for (const DumpedCase& c : kUnrepairedCases) {
-    expect_planned_and_certified(c);
+  const double within[] = {1.005, 1.0, 1.3};  // library / NLopt length, at most
+  static_assert(sizeof(within) / sizeof(within[0]) ==
+                    sizeof(kUnrepairedCases) / sizeof(kUnrepairedCases[0]),
+                "one bound a case");
+  for (std::size_t i = 0; i < sizeof(within) / sizeof(within[0]); ++i) {
+    const DumpedCase& c = kUnrepairedCases[i];
     auto planner = std::make_unique<PlannerD>();
-    if (plan_dumped(c, *planner) != Status::ok) continue;  // reported above
+    const Status st = plan_dumped(c, *planner);
+    ASSERT_EQ(st, Status::ok) << c.what;
+    EXPECT_TRUE(planner->feasible()) << c.what;
+    EXPECT_GE(planner->statistics().certified_clearance, PlannerSettings<double>().clearance)
+        << c.what;
     const NloptPlanResult nlopt = reference::solve_plan_nlopt(*planner);
-    EXPECT_TRUE(nlopt.feasible) << c.what;
+    ASSERT_TRUE(nlopt.feasible) << c.what;
+    const double ratio = planner->statistics().optimised_length / nlopt.path_length;
     std::printf("  %s: %d evaluations, library / NLopt length %.5f\n", c.what,
-                planner->statistics().evaluations,
-                planner->statistics().optimised_length / nlopt.path_length);
+                planner->statistics().evaluations, ratio);
+    EXPECT_LE(ratio, within[i]) << c.what;
   }
 }
 

@@ -255,10 +255,11 @@ TEST(Planner, RandomScenariosOnMelfaAreFeasibleWheneverOk) {
 // worst_case_evaluations() is a true bound, and the cap is honoured to the evaluation: a plan
 // with no feasible answer (a sphere on the middle of the path and amplitudes capped far below
 // what it takes to pass it) spends everything it may. With max_iterations and the tolerances set so that no descent
-// converges, every start runs its probe and its descent (which ends short of its coarse
-// constraints, so it is not repaired: WindowOptimiser::finish); the count must stay within the
-// bound for one window (probe + (1 + repairs) descents per start, plus the certificate's
-// retries), and a smaller cap must stop it at exactly the cap.
+// converges, every start runs its probe and its descent. Each descent ends short of its coarse
+// constraints, so only the last start's is repaired (WindowOptimiser::finish: the others leave
+// the budget to the next start). The count must stay within the bound for one window (probe +
+// (1 + repairs) descents per start, plus the certificate's retries), and a smaller cap must stop
+// it at exactly the cap.
 TEST(Planner, WorstCaseEvaluationsIsATrueBoundAndTheCapIsExact) {
   const PaperLike s;
   PlannerSettings<double> settings;

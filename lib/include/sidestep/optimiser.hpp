@@ -180,7 +180,9 @@ class WindowOptimiser {
         continue;  // not checked: its point is no answer, and the basin's answer is known
       }
       // A basin is a descent's end that passed the full-grid check: its answer is known.
-      ws.basin[pick] = finish(p, s, budget, ws, rho[pick], best) && ended_feasible;
+      bool others_left = false;  // a start that may still descend if this one fails
+      for (int j = 0; j < count; ++j) others_left = others_left || !finished[j];
+      ws.basin[pick] = finish(p, s, budget, ws, rho[pick], best, false, others_left) && ended_feasible;
     }
     budget.floor = 0;
     return best;
@@ -309,10 +311,12 @@ class WindowOptimiser {
 
   // Full-grid check of a converged point; a violation the coarse grid missed is pinned as a
   // permanent constraint and the descent repeated, at most max_repairs times. to_target: the
-  // check also asks for the problem's own target (the certificate retries' refine()). True when
-  // a point it checked passed (and was offered to best).
+  // check also asks for the problem's own target (the certificate retries' refine()).
+  // others_left: another start may still descend (run()), see the repairs below. True when a
+  // point it checked passed (and was offered to best).
   static bool finish(Problem& p, const PlannerSettings<Scalar>& s, Budget& budget,
-                     Workspace& ws, Vector& rho, Result& best, bool to_target = false) {
+                     Workspace& ws, Vector& rho, Result& best, bool to_target = false,
+                     bool others_left = false) {
     const bool feasible_before = best.feasible;
     bool found = false;
     for (int repair = 0;; ++repair) {
@@ -329,22 +333,24 @@ class WindowOptimiser {
         found = true;
       }
       if (check.feasible && !short_of_target) break;
-      // While nothing is feasible, a descent that still misses its own coarse constraints after
-      // restore() is not repaired. A pin adds a full-grid sample the coarse grid missed, which
-      // cannot mend a point the coarse constraints already refuse. Each repair is one more
-      // descent (up to 40 iterations) from the same point, and it used to end there too. The
-      // next start gets those evaluations instead. Measured on the parity survey's five seed sets
-      // (about 15,600 plans):
+      // While nothing is feasible and another start may still descend, a descent that still
+      // misses its own coarse constraints after restore() is not repaired: the next start gets
+      // the evaluations. The pin a repair adds (a full-grid sample the coarse grid missed) does
+      // not address what the coarse constraints refuse; what a repair adds is one more descent
+      // of up to max_iterations from the same point, and in the survey's failures those ended
+      // where they began. The last start keeps its repairs: nothing else could use the budget.
+      // Measured on the parity survey's five seed sets (about 15,600 plans):
       // - 18 plans that spent the whole cap and failed are ok now, 4 of them where NLopt finds a
       //   path (those failures 6 -> 2);
       // - no ok plan failed;
       // - 31 plans changed length; above x1.005 of NLopt 185 -> 186, above x1.01 116 -> 117;
-      // - 1.2 % fewer evaluations in all;
-      // - the whole arm: 4 of its failures are ok now, none the other way.
+      // - 1.1 % fewer evaluations in all;
+      // - the whole arm: 4 of its failures (NLopt fails them too) are ok now, none the other way.
       // Certificate retries (to_target) keep their repairs: their descent from an answer can end
       // a hair short of the raised target and reach it in a repair (a whole-arm plan failed its
       // certificate without them).
-      if (!to_target && !feasible_before && ws.e.violation() > violation_slack(p, s)) break;
+      if (!to_target && others_left && !feasible_before && ws.e.violation() > violation_slack(p, s))
+        break;
       if (repair >= s.max_repairs || !p.pin(check.worst_sample, check.worst_obstacle, check.worst_body)) break;
       descend(p, s, budget, ws, rho, best, s.max_iterations);
     }
