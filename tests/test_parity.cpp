@@ -713,16 +713,21 @@ const DumpedCase kRetryCases[] = {
 };
 
 // Plans the dumped scenario and expects ok, certified between the samples.
+// Plans c with `planner` and expects it ok and certified; returns the status.
+Status expect_planned_and_certified(const DumpedCase& c, PlannerD& planner) {
+  const Status st = plan_dumped(c, planner);
+  std::printf("  %s: %s, %d certificate retries, certified %.9f m\n", c.what, to_string(st),
+              planner.statistics().certificate_retries,
+              planner.statistics().certified_clearance);
+  EXPECT_EQ(st, Status::ok) << c.what;
+  EXPECT_TRUE(planner.feasible()) << c.what;
+  EXPECT_GE(planner.statistics().certified_clearance, PlannerSettings<double>().clearance)
+      << c.what;
+  return st;
+}
 void expect_planned_and_certified(const DumpedCase& c) {
   auto planner = std::make_unique<PlannerD>();
-  const Status st = plan_dumped(c, *planner);
-  std::printf("  %s: %s, %d certificate retries, certified %.9f m\n", c.what, to_string(st),
-              planner->statistics().certificate_retries,
-              planner->statistics().certified_clearance);
-  EXPECT_EQ(st, Status::ok) << c.what;
-  EXPECT_TRUE(planner->feasible()) << c.what;
-  EXPECT_GE(planner->statistics().certified_clearance, PlannerSettings<double>().clearance)
-      << c.what;
+  static_cast<void>(expect_planned_and_certified(c, *planner));  // its expectations report
 }
 
 // Panda, parity_survey --seed 2026 --samples 3001: the first answer missed the certificate by
@@ -806,11 +811,7 @@ TEST(Parity, DescentsShortOfTheirCoarseConstraintsAreNotRepairedWhileNothingIsFe
   for (std::size_t i = 0; i < sizeof(within) / sizeof(within[0]); ++i) {
     const DumpedCase& c = kUnrepairedCases[i];
     auto planner = std::make_unique<PlannerD>();
-    const Status st = plan_dumped(c, *planner);
-    ASSERT_EQ(st, Status::ok) << c.what;
-    EXPECT_TRUE(planner->feasible()) << c.what;
-    EXPECT_GE(planner->statistics().certified_clearance, PlannerSettings<double>().clearance)
-        << c.what;
+    ASSERT_EQ(expect_planned_and_certified(c, *planner), Status::ok) << c.what;
     const NloptPlanResult nlopt = reference::solve_plan_nlopt(*planner);
     ASSERT_TRUE(nlopt.feasible) << c.what;
     const double ratio = planner->statistics().optimised_length / nlopt.path_length;

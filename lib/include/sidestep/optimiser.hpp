@@ -180,7 +180,10 @@ class WindowOptimiser {
         continue;  // not checked: its point is no answer, and the basin's answer is known
       }
       // A basin is a descent's end that passed the full-grid check: its answer is known.
-      bool others_left = false;  // a start that may still descend if this one fails
+      // A start that may still descend if this one fails. (f + 1 < count says the same, since
+      // each pass finishes one start, but GCC then spilled more: the M7's plan() stack bound
+      // 2,000 -> 2,016 B, docs/firmware.md.)
+      bool others_left = false;
       for (int j = 0; j < count; ++j) others_left = others_left || !finished[j];
       ws.basin[pick] = finish(p, s, budget, ws, rho[pick], best, false, others_left) && ended_feasible;
     }
