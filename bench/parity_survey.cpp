@@ -9,7 +9,7 @@
 // each seed's table, then the table of all of them together and one line of totals. A change is
 // judged on several seed sets, seen and unseen: which basin a plan ends in reshuffles from seed
 // to seed, and the counts above x1.005 of one set move by about ten per cent with it
-// (docs/design.md, "Measured and not kept, session 22").
+// (docs/measurements.md, session 22).
 //
 // SURVEY_MAX_STARTS, SURVEY_MAX_EVALUATIONS, SURVEY_PROBE_ITERATIONS, SURVEY_FINALISTS, SURVEY_COARSE_SAMPLES,
 // SURVEY_MAX_ITERATIONS and SURVEY_OBJECTIVE_TOLERANCE in the
