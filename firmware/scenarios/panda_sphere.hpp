@@ -81,8 +81,8 @@ inline constexpr double kPredesignedMinClearance = 0.040004918998455465;  // m
 inline constexpr double kOptimisedLength = 0.9686251175782108;  // m
 inline constexpr double kMinClearance = 0.10000305162407824;  // m
 inline constexpr int kWindowCount = 1;
-inline constexpr int kEvaluations = 152;
-inline constexpr int kIterations = 67;
+inline constexpr int kEvaluations = 225;
+inline constexpr int kIterations = 98;
 inline constexpr int kStarts = 10;
 inline constexpr int kVerifications = 2;
 inline constexpr int kWorstCaseEvaluations = 600;
@@ -99,10 +99,10 @@ inline constexpr double kPredesignedMinClearanceFloat = 0.04000499099493027;  //
 inline constexpr double kOptimisedLengthFloat = 0.9686333537101746;  // m
 inline constexpr double kMinClearanceFloat = 0.10000764578580856;  // m
 inline constexpr int kWindowCountFloat = 1;
-inline constexpr int kEvaluationsFloat = 147;
-inline constexpr int kIterationsFloat = 61;
+inline constexpr int kEvaluationsFloat = 196;
+inline constexpr int kIterationsFloat = 77;
 inline constexpr int kStartsFloat = 10;
-inline constexpr int kVerificationsFloat = 2;
+inline constexpr int kVerificationsFloat = 3;
 }  // namespace host
 
 }  // namespace sidestep_scenario

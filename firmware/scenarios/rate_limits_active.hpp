@@ -83,8 +83,8 @@ inline constexpr double kPredesignedMinClearance = 0.02539540512617458;  // m
 inline constexpr double kOptimisedLength = 0.66512524003037;  // m
 inline constexpr double kMinClearance = 0.10000305503637895;  // m
 inline constexpr int kWindowCount = 1;
-inline constexpr int kEvaluations = 67;
-inline constexpr int kIterations = 46;
+inline constexpr int kEvaluations = 69;
+inline constexpr int kIterations = 47;
 inline constexpr int kStarts = 10;
 inline constexpr int kVerifications = 1;
 inline constexpr int kWorstCaseEvaluations = 600;
@@ -101,10 +101,10 @@ inline constexpr double kPredesignedMinClearanceFloat = 0.02539537474513054;  //
 inline constexpr double kOptimisedLengthFloat = 0.6652256846427917;  // m
 inline constexpr double kMinClearanceFloat = 0.10000765323638916;  // m
 inline constexpr int kWindowCountFloat = 1;
-inline constexpr int kEvaluationsFloat = 64;
-inline constexpr int kIterationsFloat = 47;
+inline constexpr int kEvaluationsFloat = 68;
+inline constexpr int kIterationsFloat = 49;
 inline constexpr int kStartsFloat = 10;
-inline constexpr int kVerificationsFloat = 1;
+inline constexpr int kVerificationsFloat = 2;
 }  // namespace host
 
 }  // namespace sidestep_scenario

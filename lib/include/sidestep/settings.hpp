@@ -53,10 +53,10 @@ struct OptimiserBudget {
   int max_starts = 10;        // starting points per window (the problem has several minima)
   int probe_iterations = 4;   // iterations every start gets before the most promising go on
   int probe_samples = 24;     // coarse samples of the probes' grid (sparser than the descents')
-  int finalists = 1;          // probed starts run to convergence (besides the rho = 0 start),
-                              // each from a basin no finished descent found; 2 ends a third
-                              // fewer plans in a longer basin for ~12 % more work
-                              // (docs/design.md, "Merging descents")
+  int finalists = 2;          // probed starts run to convergence (besides the rho = 0 start),
+                              // each from a basin no finished descent found; 1 plans ~10 %
+                              // faster and ends 1.6x as many plans over 1 % longer than the
+                              // best path known (docs/design.md, "Starts")
   int max_iterations = 40;    // SQP iterations of one descent to convergence
   int max_evaluations = 600;  // cap on coarse evaluations, shared by the plan's windows
   int max_repairs = 2;        // re-optimisations after a full-grid check finds a violation
