@@ -24,6 +24,8 @@
 // robot, attempt), which does not depend on what the planner answers. SURVEY_FLOAT=1 also plans
 // every scenario with Planner<float> (the same scenario cast, as the Cortex-M4F build plans it)
 // and reports its length against NLopt's (double) and its evaluations on a second line per N.
+// SURVEY_DUMP=R:A prints draw A of robot R (a CSV row's robot and attempt) at every N: its start,
+// goal and spheres, as tests/test_parity.cpp's dumped cases hold them.
 //
 // Scenarios: melfa_rv1a, panda and ur5e in turn; random start and goal inside the limits, T =
 // 15 s, one to three spheres near the pre-designed tip path at random times in [4, 11] s.
@@ -193,8 +195,11 @@ Figures survey(int samples, int per_robot, unsigned seed, bool with_baseline, st
       }
       Status st = Status::ok;
       const double us = median_time_us(*planner, start, goal, st);
-      if (const char* dump = std::getenv("SURVEY_DUMP")) {  // "robot:scenario": its numbers
-        if (std::atoi(dump) == r && std::atoi(std::strchr(dump, ':') + 1) == made) {
+      // "robot:attempt", as the CSV names a scenario (the draw, not the count of those kept):
+      // its numbers.
+      if (const char* dump = std::getenv("SURVEY_DUMP")) {
+        const char* colon = std::strchr(dump, ':');
+        if (colon != nullptr && std::atoi(dump) == r && std::atoi(colon + 1) == attempts) {
           std::printf("dump robot %d samples %d\n", r, samples);
           for (int j = 0; j < n; ++j) std::printf("%.17g %.17g\n", start[j], goal[j]);
           for (int i = 0; i < planner->obstacles().size(); ++i)
