@@ -583,7 +583,7 @@ struct DumpedCase {
   int joints;
   double start[7], goal[7];
   int spheres;
-  double sphere[2][4];  // centre, radius
+  double sphere[3][4];  // centre, radius
 
   Vec start_vector() const { return vector(start); }
   Vec goal_vector() const { return vector(goal); }
@@ -818,6 +818,46 @@ TEST(Parity, DescentsShortOfTheirCoarseConstraintsAreNotRepairedWhileNothingIsFe
     std::printf("  %s: %d evaluations, library / NLopt length %.5f\n", c.what,
                 planner->statistics().evaluations, ratio);
     EXPECT_LE(ratio, within[i]) << c.what;
+  }
+}
+
+// Draws where the first finalist's basin is the pre-designed point's and only the second one
+// leads to NLopt's (parity_survey, SURVEY_DUMP=robot:attempt, session 27): with one finalist the
+// plan came out 11.3 %, 5.6 % and 2.4 % longer than NLopt, with two within 0.01 %. So the
+// default plans them within x1.005, and the same planner with `finalists` = 1 does not (the
+// check that it is the second finalist that finds them).
+const DumpedCase kSecondFinalistCases[] = {
+    {"ur5e, N = 751, three spheres (--seeds 99:300, attempt 40)", 2, 751, 6,
+     {-4.4643291854175207, 0.99668320481995032, 2.9046373872194224, -5.1715810917019827, 2.1988907852239841, 0.55789881926842622},
+     {4.8917063706226749, 3.5877771117821364, 0.56602191336092345, 3.8925377230277221, -4.5478833411480135, 3.4420653824308989},
+     3, {{-0.35228455321397634, -0.28469146727155381, -0.03950781282879641, 0.059704989261213703}, {-0.63785180419270626, -0.061648861331166802, 0.38907645033764887, 0.033816290482389738}, {0.45431005921792456, -0.038387663512601929, 0.18162786904604333, 0.052739999741290178}}},
+    {"melfa_rv1a, N = 751, one sphere (--seeds 123:300, attempt 204)", 0, 751, 6,
+     {1.2281325896866275, -0.76610637076945365, 2.0865975677365971, 2.142497281622239, -1.0935336855133175, 0.48350586590588218},
+     {-2.2741650265830922, 0.67133747610920957, 1.5704289791393984, 0.002190312820418594, 1.1636240035784295, 1.2745461801640481},
+     1, {{0.014043543668995993, -0.29033924485667822, 0.48345727370181774, 0.040130945410005003}}},
+    {"ur5e, N = 1501, one sphere (--seeds 123:300, attempt 295)", 2, 1501, 6,
+     {2.5203774156307936, 3.2250108428768751, 1.8383930178671917, -0.74769566826837419, 5.4775889703431524, -3.9406304896649997},
+     {-6.0215448244940566, 5.0268785205387729, -0.016336090883917187, 1.4555914377419965, -1.687562769454332, 5.49406117282129},
+     1, {{0.15449088886524573, 0.020316922975481891, 0.67416512878207191, 0.031352698283392808}}},
+};
+
+TEST(Parity, TheSecondFinalistFindsTheBasinTheFirstMisses) {
+  for (const DumpedCase& c : kSecondFinalistCases) {
+    auto planner = std::make_unique<PlannerD>();
+    ASSERT_EQ(PlannerSettings<double>().finalists, 2) << "the default this test is about";
+    ASSERT_EQ(expect_planned_and_certified(c, *planner), Status::ok) << c.what;
+    const double two = planner->statistics().optimised_length;
+    const NloptPlanResult nlopt = reference::solve_plan_nlopt(*planner);
+    ASSERT_TRUE(nlopt.feasible) << c.what;
+    PlannerSettings<double> settings = planner->settings();
+    settings.finalists = 1;
+    ASSERT_EQ(planner->configure(planner->robot(), settings), Status::ok) << c.what;
+    ASSERT_EQ(planner->plan(c.start_vector(), c.goal_vector(), 15.0), Status::ok) << c.what;
+    const double one = planner->statistics().optimised_length;
+    std::printf("  %s: library / NLopt length %.5f (one finalist %.5f)\n", c.what,
+                two / nlopt.path_length, one / nlopt.path_length);
+    EXPECT_LE(two / nlopt.path_length, 1.005) << c.what;
+    EXPECT_GT(one / nlopt.path_length, 1.02) << c.what;
   }
 }
 
