@@ -14,7 +14,8 @@ if(TARGET sidestep_nlopt_reference)
 endif()
 if(TARGET parity_survey)
   # The survey's multi-seed totals on a handful of scenarios (a smoke test of its arithmetic and
-  # arguments: the figures themselves are benchmarks, quoted in docs/design.md and docs/measurements.md, never asserted).
+  # arguments: the figures themselves are benchmarks, quoted in docs/design.md and
+  # docs/measurements.md, never asserted).
   add_test(NAME parity_survey_seeds
            COMMAND parity_survey --seeds 5:1,6:1 --samples 401)
   set_tests_properties(parity_survey_seeds PROPERTIES

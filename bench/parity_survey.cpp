@@ -200,7 +200,7 @@ Figures survey(int samples, int per_robot, unsigned seed, bool with_baseline, st
       if (const char* dump = std::getenv("SURVEY_DUMP")) {
         const char* colon = std::strchr(dump, ':');
         if (colon != nullptr && std::atoi(dump) == r && std::atoi(colon + 1) == attempts) {
-          std::printf("dump robot %d samples %d\n", r, samples);
+          std::printf("dump seed %u robot %d attempt %d samples %d\n", seed, r, attempts, samples);
           for (int j = 0; j < n; ++j) std::printf("%.17g %.17g\n", start[j], goal[j]);
           for (int i = 0; i < planner->obstacles().size(); ++i)
             std::printf("sphere %.17g %.17g %.17g %.17g\n", planner->obstacles()[i].center.x(),
@@ -221,9 +221,9 @@ Figures survey(int samples, int per_robot, unsigned seed, bool with_baseline, st
               static_cast<double>(planner_float->statistics().optimised_length) / nl.path_length);
           f.float_evaluations.push_back(planner_float->statistics().evaluations);
           if (std::getenv("SURVEY_VERBOSE") && f.float_length_ratio.back() > 1.005)
-            std::printf("  N %d robot %d scenario %d: float length ratio %.5f (double %.5f), %d "
+            std::printf("  N %d robot %d attempt %d: float length ratio %.5f (double %.5f), %d "
                         "evaluations, %d windows\n",
-                        samples, r, made - 1, f.float_length_ratio.back(),
+                        samples, r, attempts, f.float_length_ratio.back(),
                         ok ? planner->statistics().optimised_length / nl.path_length : 0.0,
                         planner_float->statistics().evaluations,
                         planner_float->statistics().windows);
@@ -240,8 +240,8 @@ Figures survey(int samples, int per_robot, unsigned seed, bool with_baseline, st
         ++f.both_ok;
         f.length_ratio.push_back(planner->statistics().optimised_length / nl.path_length);
         if (std::getenv("SURVEY_VERBOSE") && f.length_ratio.back() > 1.005)
-          std::printf("  N %d robot %d scenario %d: length ratio %.5f, %d evaluations, %d windows\n",
-                      samples, r, made - 1, f.length_ratio.back(), planner->statistics().evaluations,
+          std::printf("  N %d robot %d attempt %d: length ratio %.5f, %d evaluations, %d windows\n",
+                      samples, r, attempts, f.length_ratio.back(), planner->statistics().evaluations,
                       planner->statistics().windows);
         f.time_ratio.push_back(us / nl.time_us);
         f.plan_us.push_back(us);
@@ -252,9 +252,9 @@ Figures survey(int samples, int per_robot, unsigned seed, bool with_baseline, st
       } else if (nl.feasible) {
         ++f.nlopt_only;
         if (std::getenv("SURVEY_VERBOSE"))
-          std::printf("  N %d robot %d scenario %d: library %s (NLopt feasible), %d certificate "
+          std::printf("  N %d robot %d attempt %d: library %s (NLopt feasible), %d certificate "
                       "retries, least clearance %.7f, certified %.7f\n",
-                      samples, r, made - 1, to_string(st), planner->statistics().certificate_retries,
+                      samples, r, attempts, to_string(st), planner->statistics().certificate_retries,
                       planner->statistics().min_clearance, planner->statistics().certified_clearance);
       } else {
         ++f.neither;

@@ -641,7 +641,7 @@ TEST(Parity, FloatPlansOfOnceHardScenariosMatchDouble) {
     ASSERT_EQ(robot.joints(), c.joints) << c.what;
     PlannerSettings<double> settings;
     settings.samples = c.samples;
-    const Obstacle<double> obstacles[2] = {c.obstacle(0), c.obstacle(1)};
+    const Obstacle<double> obstacles[3] = {c.obstacle(0), c.obstacle(1), c.obstacle(2)};
     auto planner = std::make_unique<PlannerD>();
     auto planner_float = std::make_unique<Planner<float>>();
     const BothPlans plans =
@@ -785,8 +785,8 @@ TEST(Parity, ADescentEndingShortOfItsConstraintsIsRestoredBeforeItsCheck) {
 // repaired from there, max_repairs descents more each, ending where they stood, and the budget
 // was gone before the starts that lead to a feasible path had their turn. While nothing is
 // feasible, such a descent is no longer repaired (WindowOptimiser::finish). These are three of
-// the four such failures of the five seed sets (the fourth has three spheres, more than a
-// DumpedCase holds); the first is within x1.005 of NLopt's path now, the second 22 % shorter,
+// the four such failures of the five seed sets (the fourth, with three spheres, is not kept
+// here: DumpedCase held two then); the first is within x1.005 of NLopt's path now, the second 22 % shorter,
 // the third 29 % longer (its certificate retry ends at the cap).
 const DumpedCase kUnrepairedCases[] = {
     {"melfa_rv1a, N = 401, two spheres: failed after 600 evaluations", 0, 401, 6,
@@ -857,7 +857,8 @@ TEST(Parity, TheSecondFinalistFindsTheBasinTheFirstMisses) {
     std::printf("  %s: library / NLopt length %.5f (one finalist %.5f)\n", c.what,
                 two / nlopt.path_length, one / nlopt.path_length);
     EXPECT_LE(two / nlopt.path_length, 1.005) << c.what;
-    EXPECT_GT(one / nlopt.path_length, 1.02) << c.what;
+    EXPECT_GT(one / nlopt.path_length, 1.02)
+        << c.what << ": one finalist finds this basin now; pick cases where it does not";
   }
 }
 

@@ -56,7 +56,7 @@ struct OptimiserBudget {
   int finalists = 2;          // probed starts run to convergence (besides the rho = 0 start),
                               // each from a basin no finished descent found; 1 plans ~10 %
                               // faster and ends 1.6x as many plans over 1 % longer than the
-                              // best path known (docs/design.md, "Starts")
+                              // best path known (docs/design.md, "Two finalists")
   int max_iterations = 40;    // SQP iterations of one descent to convergence
   int max_evaluations = 600;  // cap on coarse evaluations, shared by the plan's windows
   int max_repairs = 2;        // re-optimisations after a full-grid check finds a violation
