@@ -730,6 +730,17 @@ void expect_planned_and_certified(const DumpedCase& c) {
   static_cast<void>(expect_planned_and_certified(c, *planner));  // its expectations report
 }
 
+// Plans c with `planner` (expected ok and certified) and returns the length of NLopt's path from
+// rho = 0 on the same problem; NaN when either side has no path (the expectations report it), so
+// that every ratio against it fails its bound.
+double nlopt_length_of_planned(const DumpedCase& c, PlannerD& planner) {
+  if (expect_planned_and_certified(c, planner) != Status::ok)
+    return std::numeric_limits<double>::quiet_NaN();
+  const NloptPlanResult nlopt = reference::solve_plan_nlopt(planner);
+  EXPECT_TRUE(nlopt.feasible) << c.what;
+  return nlopt.feasible ? nlopt.path_length : std::numeric_limits<double>::quiet_NaN();
+}
+
 // Panda, parity_survey --seed 2026 --samples 3001: the first answer missed the certificate by
 // 0.15 um; the retries raised the target by 0.3 um, less than the coarse problem resolves, and
 // the plan failed certified 0.03 um short of a. A raise is now at least a micrometre.
@@ -811,10 +822,8 @@ TEST(Parity, DescentsShortOfTheirCoarseConstraintsAreNotRepairedWhileNothingIsFe
   for (std::size_t i = 0; i < sizeof(within) / sizeof(within[0]); ++i) {
     const DumpedCase& c = kUnrepairedCases[i];
     auto planner = std::make_unique<PlannerD>();
-    ASSERT_EQ(expect_planned_and_certified(c, *planner), Status::ok) << c.what;
-    const NloptPlanResult nlopt = reference::solve_plan_nlopt(*planner);
-    ASSERT_TRUE(nlopt.feasible) << c.what;
-    const double ratio = planner->statistics().optimised_length / nlopt.path_length;
+    const double nlopt = nlopt_length_of_planned(c, *planner);  // plans first
+    const double ratio = planner->statistics().optimised_length / nlopt;
     std::printf("  %s: %d evaluations, library / NLopt length %.5f\n", c.what,
                 planner->statistics().evaluations, ratio);
     EXPECT_LE(ratio, within[i]) << c.what;
@@ -842,22 +851,19 @@ const DumpedCase kSecondFinalistCases[] = {
 };
 
 TEST(Parity, TheSecondFinalistFindsTheBasinTheFirstMisses) {
+  ASSERT_EQ(PlannerSettings<double>().finalists, 2) << "the default this test is about";
   for (const DumpedCase& c : kSecondFinalistCases) {
     auto planner = std::make_unique<PlannerD>();
-    ASSERT_EQ(PlannerSettings<double>().finalists, 2) << "the default this test is about";
-    ASSERT_EQ(expect_planned_and_certified(c, *planner), Status::ok) << c.what;
-    const double two = planner->statistics().optimised_length;
-    const NloptPlanResult nlopt = reference::solve_plan_nlopt(*planner);
-    ASSERT_TRUE(nlopt.feasible) << c.what;
+    const double nlopt = nlopt_length_of_planned(c, *planner);  // plans first
+    const double two = planner->statistics().optimised_length / nlopt;
     PlannerSettings<double> settings = planner->settings();
     settings.finalists = 1;
     ASSERT_EQ(planner->configure(planner->robot(), settings), Status::ok) << c.what;
     ASSERT_EQ(planner->plan(c.start_vector(), c.goal_vector(), 15.0), Status::ok) << c.what;
-    const double one = planner->statistics().optimised_length;
-    std::printf("  %s: library / NLopt length %.5f (one finalist %.5f)\n", c.what,
-                two / nlopt.path_length, one / nlopt.path_length);
-    EXPECT_LE(two / nlopt.path_length, 1.005) << c.what;
-    EXPECT_GT(one / nlopt.path_length, 1.02)
+    const double one = planner->statistics().optimised_length / nlopt;
+    std::printf("  %s: library / NLopt length %.5f (one finalist %.5f)\n", c.what, two, one);
+    EXPECT_LE(two, 1.005) << c.what;
+    EXPECT_GT(one, 1.02)
         << c.what << ": one finalist finds this basin now; pick cases where it does not";
   }
 }
