@@ -83,10 +83,10 @@ inline constexpr double kPredesignedMinClearance = 0.05464023513770682;  // m
 inline constexpr double kOptimisedLength = 0.7203804975744643;  // m
 inline constexpr double kMinClearance = 0.10000291979151146;  // m
 inline constexpr int kWindowCount = 1;
-inline constexpr int kEvaluations = 275;
-inline constexpr int kIterations = 121;
+inline constexpr int kEvaluations = 236;
+inline constexpr int kIterations = 108;
 inline constexpr int kStarts = 10;
-inline constexpr int kVerifications = 6;
+inline constexpr int kVerifications = 5;
 inline constexpr int kWorstCaseEvaluations = 600;
 struct WindowRow {
   double start, duration;  // s
@@ -101,10 +101,10 @@ inline constexpr double kPredesignedMinClearanceFloat = 0.05464022979140282;  //
 inline constexpr double kOptimisedLengthFloat = 0.7203847169876099;  // m
 inline constexpr double kMinClearanceFloat = 0.10000764578580856;  // m
 inline constexpr int kWindowCountFloat = 1;
-inline constexpr int kEvaluationsFloat = 230;
-inline constexpr int kIterationsFloat = 99;
+inline constexpr int kEvaluationsFloat = 221;
+inline constexpr int kIterationsFloat = 95;
 inline constexpr int kStartsFloat = 10;
-inline constexpr int kVerificationsFloat = 6;
+inline constexpr int kVerificationsFloat = 5;
 }  // namespace host
 
 }  // namespace sidestep_scenario

@@ -83,8 +83,8 @@ inline constexpr double kPredesignedMinClearance = -0.07738842323982277;  // m
 inline constexpr double kOptimisedLength = 1.717327704413057;  // m
 inline constexpr double kMinClearance = 0.10000300029850467;  // m
 inline constexpr int kWindowCount = 1;
-inline constexpr int kEvaluations = 114;
-inline constexpr int kIterations = 65;
+inline constexpr int kEvaluations = 132;
+inline constexpr int kIterations = 78;
 inline constexpr int kStarts = 10;
 inline constexpr int kVerifications = 2;
 inline constexpr int kWorstCaseEvaluations = 600;
@@ -101,10 +101,10 @@ inline constexpr double kPredesignedMinClearanceFloat = -0.0773884579539299;  //
 inline constexpr double kOptimisedLengthFloat = 1.717340111732483;  // m
 inline constexpr double kMinClearanceFloat = 0.10000766068696976;  // m
 inline constexpr int kWindowCountFloat = 1;
-inline constexpr int kEvaluationsFloat = 107;
-inline constexpr int kIterationsFloat = 64;
+inline constexpr int kEvaluationsFloat = 144;
+inline constexpr int kIterationsFloat = 75;
 inline constexpr int kStartsFloat = 10;
-inline constexpr int kVerificationsFloat = 1;
+inline constexpr int kVerificationsFloat = 2;
 }  // namespace host
 
 }  // namespace sidestep_scenario

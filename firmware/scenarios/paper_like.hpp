@@ -96,11 +96,11 @@ inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 0.532606303691864;  // m
 inline constexpr double kPredesignedMinClearanceFloat = 0.02539537474513054;  // m
-inline constexpr double kOptimisedLengthFloat = 0.5820440649986267;  // m
-inline constexpr double kMinClearanceFloat = 0.1000077873468399;  // m
+inline constexpr double kOptimisedLengthFloat = 0.5819159150123596;  // m
+inline constexpr double kMinClearanceFloat = 0.10000774264335632;  // m
 inline constexpr int kWindowCountFloat = 1;
-inline constexpr int kEvaluationsFloat = 112;
-inline constexpr int kIterationsFloat = 68;
+inline constexpr int kEvaluationsFloat = 136;
+inline constexpr int kIterationsFloat = 78;
 inline constexpr int kStartsFloat = 10;
 inline constexpr int kVerificationsFloat = 2;
 }  // namespace host

@@ -101,8 +101,8 @@ inline constexpr double kPredesignedMinClearanceFloat = 0.02539537474513054;  //
 inline constexpr double kOptimisedLengthFloat = 0.6652256846427917;  // m
 inline constexpr double kMinClearanceFloat = 0.10000765323638916;  // m
 inline constexpr int kWindowCountFloat = 1;
-inline constexpr int kEvaluationsFloat = 68;
-inline constexpr int kIterationsFloat = 49;
+inline constexpr int kEvaluationsFloat = 67;
+inline constexpr int kIterationsFloat = 48;
 inline constexpr int kStartsFloat = 10;
 inline constexpr int kVerificationsFloat = 2;
 }  // namespace host

@@ -61,6 +61,10 @@ class WindowOptimiser {
     Result result;
     Vector starts[kMaxStarts];
     Scalar score[kMaxStarts] = {};
+    // A probe's objective plus kMostViolationWeight times its violation: the estimate of its
+    // basin's objective that most_promising() trusts to say the probe lies outside a finished
+    // basin (see violation_weight()).
+    Scalar cautious[kMaxStarts] = {};
     bool finished[kMaxStarts] = {};
     Evaluation e, trial;
     Matrix H, H0;
@@ -81,6 +85,10 @@ class WindowOptimiser {
     bool basin[kMaxStarts] = {};
     int basins = 0;
     bool merged = false;  // the last descent stopped in one of them
+    // The largest clearance multiplier of the last QP the descent solved: metres of path per
+    // metre of clearance. Infinite when that QP could not meet its linearised constraints (its
+    // multipliers then price nothing) or none was solved.
+    Scalar multiplier = std::numeric_limits<Scalar>::infinity();
   };
 
   // Budget shared by every window of one plan.
@@ -133,7 +141,8 @@ class WindowOptimiser {
       p.clear_pins();
       const Descent d = descend(p, s, budget, ws, rho[i], best, s.probe_iterations, true,
                                 i == zero_start ? zero_radius(s) : Scalar(-1));
-      score[i] = d.objective + Scalar(100) * d.violation;
+      score[i] = d.objective + violation_weight(ws.multiplier) * d.violation;
+      ws.cautious[i] = d.objective + Scalar(kMostViolationWeight) * d.violation;
     }
     p.set_coarse_samples(coarse);
     ws.correct = true;
@@ -150,10 +159,11 @@ class WindowOptimiser {
       // next finalist is the most promising probe outside every finished basin, and when there
       // is none the search is over.
       if (pick < 0 && best.feasible) {
-        pick = most_promising(rho, score, finished, count, s.rho_max * Scalar(kBasin));
+        pick = most_promising(rho, score, ws.cautious, finished, count,
+                              s.rho_max * Scalar(kBasin));
         if (pick < 0) break;
       }
-      if (pick < 0) pick = most_promising(rho, score, finished, count, Scalar(-1));
+      if (pick < 0) pick = most_promising(rho, score, ws.cautious, finished, count, Scalar(-1));
       if (pick < 0) break;
       finished[pick] = true;
       // Once an answer is feasible, more descents only shorten it: they may not eat into what
@@ -200,6 +210,23 @@ class WindowOptimiser {
   // between them; 0.05 changed almost nothing, 0.2 skipped probes that led to better minima.
   static constexpr double kBasin = 0.1;
 
+  // A probe that ends short of the clearance by v is ranked at its objective plus w v: what its
+  // last QP's multiplier (the largest, mu) says reaching the clearance would cost in path, the
+  // first-order estimate of the objective at the nearest feasible point, with w = mu kept in
+  // [2, 100]. 100 (metres of path per metre of clearance) is the weight every probe had before
+  // session 28, and it stays where the last QP was infeasible: its multipliers price nothing.
+  // Against that fixed 100, on the five seed sets (9,925 plans with both ok; docs/design.md
+  // "Ranking the probes"): above x1.005 of NLopt 120 -> 105, above x1.01 82 -> 69, plans more
+  // than 1 % longer than the best path known 280 -> 236, the same evaluations. A fixed weight of
+  // 2 ranked infeasible probes first whatever their price, and 10 plans failed where NLopt
+  // succeeds (2 before).
+  static constexpr double kLeastViolationWeight = 2;
+  static constexpr double kMostViolationWeight = 100;
+  static Scalar violation_weight(Scalar multiplier) {
+    const Scalar lowest = Scalar(kLeastViolationWeight), highest = Scalar(kMostViolationWeight);
+    return multiplier < lowest ? lowest : multiplier < highest ? multiplier : highest;
+  }
+
   // A descent that comes within kMerge rho_max (max norm) of the point where a finished descent
   // ended (feasible on the coarse grid, and checked on the full one), feasible itself, with an
   // objective no lower than that descent's and at most kMergeGap (metres of coarse path) above
@@ -237,13 +264,14 @@ class WindowOptimiser {
   // registers spill into run()'s frame, which lies under every evaluation's (Cortex-M4F plan()
   // stack 2,052 bytes inlined, against the 2 KB target).
   SIDESTEP_NOINLINE static int most_promising(const Vector* rho, const Scalar* score,
-                                              const bool* finished, int count, Scalar basin) {
+                                              const Scalar* cautious, const bool* finished,
+                                              int count, Scalar basin) {
     int pick = -1;
     for (int j = 0; j < count; ++j) {
       if (finished[j] || (pick >= 0 && !(score[j] < score[pick]))) continue;
       bool covered = false;
       for (int k = 0; k < count && !covered && basin >= Scalar(0); ++k)
-        covered = finished[k] && !(score[j] < score[k]) &&
+        covered = finished[k] && !(cautious[j] < score[k]) &&
                   (rho[j] - rho[k]).cwiseAbs().maxCoeff() < basin;
       if (!covered) pick = j;
     }
@@ -419,6 +447,7 @@ class WindowOptimiser {
     p.clamp_in_place(rho);
     ws.merged = false;
     Descent out;
+    ws.multiplier = std::numeric_limits<Scalar>::infinity();
     if (!spend(budget)) return out;
     p.evaluate(rho, e, &ws.H);  // the first metric: the Gauss-Newton curvature
     if (start_is_candidate && e.violation() <= Scalar(0)) {
@@ -448,6 +477,7 @@ class WindowOptimiser {
       if (!step_qp(p, ws, rho, radius)) return done(e, false);
       Scalar mu_max = Scalar(0);
       for (int i = 0; i < e.constraints; ++i) mu_max = std::max(mu_max, ws.mu[i]);
+      ws.multiplier = ws.infeasible_qp ? std::numeric_limits<Scalar>::infinity() : mu_max;
       if (Scalar(2) * mu_max > nu) nu = Scalar(2) * mu_max;
       const Scalar step = ws.d.cwiseAbs().maxCoeff();
       if (step <= s.step_tolerance && e.violation() <= slack) return done(e, true);
