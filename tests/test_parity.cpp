@@ -836,7 +836,8 @@ TEST(Parity, DescentsShortOfTheirCoarseConstraintsAreNotRepairedWhileNothingIsFe
 // them within x1.005, and the same planner with `finalists` = 1 does not (the check that it is
 // the second finalist that finds them). Session 27's other two draws (--seeds 123:300,
 // attempts 204 and 295) left the test when the probes' ranking priced their violation by their
-// multipliers (session 28): one finalist finds their basin now.
+// multipliers (session 28): one finalist plans them within x1.02 now. The RV-1A draw is the
+// one kUnrepairedCases holds at N = 401.
 const DumpedCase kSecondFinalistCases[] = {
     {"ur5e, N = 751, three spheres (--seeds 99:300, attempt 40)", 2, 751, 6,
      {-4.4643291854175207, 0.99668320481995032, 2.9046373872194224, -5.1715810917019827, 2.1988907852239841, 0.55789881926842622},

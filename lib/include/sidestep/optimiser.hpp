@@ -61,10 +61,14 @@ class WindowOptimiser {
     Result result;
     Vector starts[kMaxStarts];
     Scalar score[kMaxStarts] = {};
-    // A probe's objective plus kMostViolationWeight times its violation: the estimate of its
-    // basin's objective that most_promising() trusts to say the probe lies outside a finished
-    // basin (see violation_weight()).
-    Scalar cautious[kMaxStarts] = {};
+    // A probe's objective plus kFixedViolationWeight times its violation: what most_promising()
+    // compares with a finished descent's objective to tell that the probe lies outside that
+    // basin. The score's estimate (violation_weight()) is optimistic there: in a UR5e scenario
+    // of Parity.FinalistsLeaveTheBasinsAlreadyFound two probes 0.22 and 0.64 mm short scored
+    // 4 mm below the objective the pre-designed point's descent had reached, counted as outside
+    // its basin, and both finalists merged into it (5.1 % longer than NLopt). On the five seed
+    // sets 105 / 69 plans above x1.005 / x1.01 with the score in this test, 103 / 68 with this.
+    Scalar basin_score[kMaxStarts] = {};
     bool finished[kMaxStarts] = {};
     Evaluation e, trial;
     Matrix H, H0;
@@ -112,7 +116,8 @@ class WindowOptimiser {
   // least-clearance sample in this window, used to aim the starting points.
   //
   // Budgeted multi-start: every start is first probed for a few iterations; only the most
-  // promising ones (lowest objective plus violation) are then run to convergence. Local minima
+  // promising ones (lowest objective plus priced violation, violation_weight()) are then run to
+  // convergence. Local minima
   // differ by up to ~10 % here, and which basin a start is in shows after a handful of steps.
   static const Result& run(Problem& p, const ObstacleSet<Scalar, MaxObstacles>& obstacles,
                            int hazard_sample, const PlannerSettings<Scalar>& s, Budget& budget,
@@ -142,7 +147,7 @@ class WindowOptimiser {
       const Descent d = descend(p, s, budget, ws, rho[i], best, s.probe_iterations, true,
                                 i == zero_start ? zero_radius(s) : Scalar(-1));
       score[i] = d.objective + violation_weight(ws.multiplier) * d.violation;
-      ws.cautious[i] = d.objective + Scalar(kMostViolationWeight) * d.violation;
+      ws.basin_score[i] = d.objective + Scalar(kFixedViolationWeight) * d.violation;
     }
     p.set_coarse_samples(coarse);
     ws.correct = true;
@@ -159,11 +164,11 @@ class WindowOptimiser {
       // next finalist is the most promising probe outside every finished basin, and when there
       // is none the search is over.
       if (pick < 0 && best.feasible) {
-        pick = most_promising(rho, score, ws.cautious, finished, count,
+        pick = most_promising(rho, score, ws.basin_score, finished, count,
                               s.rho_max * Scalar(kBasin));
         if (pick < 0) break;
       }
-      if (pick < 0) pick = most_promising(rho, score, ws.cautious, finished, count, Scalar(-1));
+      if (pick < 0) pick = most_promising(rho, score, ws.basin_score, finished, count, Scalar(-1));
       if (pick < 0) break;
       finished[pick] = true;
       // Once an answer is feasible, more descents only shorten it: they may not eat into what
@@ -210,20 +215,24 @@ class WindowOptimiser {
   // between them; 0.05 changed almost nothing, 0.2 skipped probes that led to better minima.
   static constexpr double kBasin = 0.1;
 
-  // A probe that ends short of the clearance by v is ranked at its objective plus w v: what its
-  // last QP's multiplier (the largest, mu) says reaching the clearance would cost in path, the
-  // first-order estimate of the objective at the nearest feasible point, with w = mu kept in
-  // [2, 100]. 100 (metres of path per metre of clearance) is the weight every probe had before
-  // session 28, and it stays where the last QP was infeasible: its multipliers price nothing.
-  // Against that fixed 100, on the five seed sets (9,925 plans with both ok; docs/design.md
-  // "Ranking the probes"): above x1.005 of NLopt 120 -> 105, above x1.01 82 -> 69, plans more
-  // than 1 % longer than the best path known 280 -> 236, the same evaluations. A fixed weight of
-  // 2 ranked infeasible probes first whatever their price, and 10 plans failed where NLopt
-  // succeeds (2 before).
-  static constexpr double kLeastViolationWeight = 2;
-  static constexpr double kMostViolationWeight = 100;
+  // The weight w of a probe's violation v in its score, objective + w v (docs/design.md,
+  // "Ranking the probes"). w = mu, the largest multiplier of the probe's last QP, clamped to
+  // [kMinViolationWeight, kFixedViolationWeight]: mu v is what the probe's own model says
+  // reaching the clearance costs in path, so the score is the first-order estimate of the
+  // objective at the nearest feasible point. kFixedViolationWeight (metres of path per metre of
+  // clearance) is the weight every probe had before session 28; an infinite or NaN mu (the last
+  // QP was infeasible: its multipliers price nothing) gets it too; a QP stopped at its step cap
+  // keeps the multipliers of its last active set. On the five seed sets (9,925 plans with both
+  // ok), against that fixed weight: above x1.005 of NLopt 120 -> 103, above x1.01 82 -> 68,
+  // plans more than 1 % longer than the best path known 280 -> 230, for the same evaluations.
+  // The factor 1 is the estimate's own: 2 mu and 4 mu gave 109 and 112 above x1.005, a floor of
+  // 0.5 gave 107 (those three with this score in the basin test too, where mu itself gave 105).
+  // A fixed weight of 2, which ranks infeasible probes first whatever their price, failed 10
+  // plans where NLopt succeeds (2 with the others).
+  static constexpr double kMinViolationWeight = 2;
+  static constexpr double kFixedViolationWeight = 100;
   static Scalar violation_weight(Scalar multiplier) {
-    const Scalar lowest = Scalar(kLeastViolationWeight), highest = Scalar(kMostViolationWeight);
+    const Scalar lowest = Scalar(kMinViolationWeight), highest = Scalar(kFixedViolationWeight);
     return multiplier < lowest ? lowest : multiplier < highest ? multiplier : highest;
   }
 
@@ -258,20 +267,21 @@ class WindowOptimiser {
     return false;
   }
 
-  // The unfinished start with the lowest probe score whose point is not within `basin` (max
-  // norm) of a finished start's point (a finished start's point is where its descent ended);
-  // basin < 0: any unfinished start. -1 when there is none. Out of line: inlined, its loops'
+  // The unfinished start with the lowest probe score that no finished start covers; a finished
+  // start (whose point is where its descent ended) covers a probe within `basin` of it (max
+  // norm) whose basin_score is no lower than the objective that descent reached. basin < 0:
+  // any unfinished start. -1 when there is none. Out of line: inlined, its loops'
   // registers spill into run()'s frame, which lies under every evaluation's (Cortex-M4F plan()
   // stack 2,052 bytes inlined, against the 2 KB target).
   SIDESTEP_NOINLINE static int most_promising(const Vector* rho, const Scalar* score,
-                                              const Scalar* cautious, const bool* finished,
+                                              const Scalar* basin_score, const bool* finished,
                                               int count, Scalar basin) {
     int pick = -1;
     for (int j = 0; j < count; ++j) {
       if (finished[j] || (pick >= 0 && !(score[j] < score[pick]))) continue;
       bool covered = false;
       for (int k = 0; k < count && !covered && basin >= Scalar(0); ++k)
-        covered = finished[k] && !(cautious[j] < score[k]) &&
+        covered = finished[k] && !(basin_score[j] < score[k]) &&
                   (rho[j] - rho[k]).cwiseAbs().maxCoeff() < basin;
       if (!covered) pick = j;
     }
