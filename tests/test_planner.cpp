@@ -71,6 +71,67 @@ TEST(WindowProblem, GradientsMatchFiniteDifferences) {
   }
 }
 
+// The probes' dips on the coarse samples themselves (WindowProblem::set_coarse_dips): each row's
+// gradient against differences of that row's value, the row never above the tip's distance at
+// its own sample, and full_grid_violation() the violation evaluate() finds without coarse dips,
+// to the bit. paper_like's sphere, then a second sphere on the path, so that dips of two
+// obstacles sit in one window.
+TEST(WindowProblem, CoarseDipsMatchFiniteDifferencesAndTheFullGridViolation) {
+  const PaperLike s;
+  PlannerD planner = make_paper_planner();
+  ASSERT_EQ(planner.plan(s.start, s.goal, s.duration), Status::ok);
+  Rng rng(71);
+  int rows = 0, violated = 0;
+  for (int obstacles = 1; obstacles <= 2; ++obstacles) {
+    if (obstacles == 2) {
+      const auto& w = planner.trajectory().window(0);
+      const Vec3<double> x = tip_position(planner.robot(), planner.trajectory().position(w.start + 0.3 * w.duration));
+      ASSERT_EQ(planner.obstacles().add(Obstacle<double>::sphere(x + Vec3<double>(0, 0, 0.05), 0.03)), Status::ok);
+    }
+    for (int coarse : {24, 40}) {
+      ProblemD p;
+      planner.window_problem(0, p, coarse);
+      for (int trial = 0; trial < 8; ++trial) {
+        const Vec rho = p.clamp(rng.vector(6, -0.6, 0.6));
+        p.set_coarse_dips(false);
+        ProblemD::Evaluation full;
+        p.evaluate(rho, full);
+        p.set_coarse_dips(true);
+        ASSERT_TRUE(p.coarse_dips());
+        ProblemD::Evaluation e;
+        p.evaluate(rho, e);
+        EXPECT_EQ(p.full_grid_violation(rho), full.violation()) << "trial " << trial;
+        violated += full.violation() > 0;
+        for (int i = 0; i < e.constraints; ++i, ++rows) {
+          const int k = e.site[i].sample, m = e.site[i].obstacle;
+          Vec3<double> x;
+          p.tip_at(k, rho, x, nullptr);
+          EXPECT_LE(e.value[i], planner.obstacles().distance_to(m, x) - p.target() + 1e-12);
+          for (int j = 0; j < 6; ++j) {
+            const double h = 1e-6;
+            Vec rp = rho, rm = rho;
+            rp[j] += h;
+            rm[j] -= h;
+            ProblemD::Evaluation ep, em;
+            p.evaluate(rp, ep);
+            p.evaluate(rm, em);
+            const auto row = [&](const ProblemD::Evaluation& f) {
+              for (int r = 0; r < f.constraints; ++r)
+                if (f.site[r] == e.site[i]) return f.value[r];
+              return std::numeric_limits<double>::quiet_NaN();
+            };
+            const double fd = (row(ep) - row(em)) / (2 * h);
+            ASSERT_TRUE(std::isfinite(fd)) << "the dip left its coarse sample at rho +- h";
+            EXPECT_NEAR(e.constraint_gradient[i][j], fd, 1e-6) << "row " << i << " j " << j;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GE(rows, 32);     // the rows checked
+  EXPECT_GE(violated, 4);  // and points where the verdicts have something to agree on
+}
+
 // The window problem moves one window's amplitudes on top of the trajectory's own terms: its tip
 // points are the trajectory's, bit for bit, at any rho (both amplitude conventions), and its
 // A failed check that names no obstacle (it failed on the box: worst_obstacle -1, worst_sample

@@ -80,11 +80,11 @@ namespace host {
 inline constexpr sidestep::Status kStatus = sidestep::Status::ok;
 inline constexpr double kPredesignedLength = 0.7099153989557203;  // m
 inline constexpr double kPredesignedMinClearance = 0.05464023513770682;  // m
-inline constexpr double kOptimisedLength = 0.7203804975744643;  // m
-inline constexpr double kMinClearance = 0.10000291979151146;  // m
+inline constexpr double kOptimisedLength = 0.7203802001189975;  // m
+inline constexpr double kMinClearance = 0.10000278120024424;  // m
 inline constexpr int kWindowCount = 1;
-inline constexpr int kEvaluations = 236;
-inline constexpr int kIterations = 108;
+inline constexpr int kEvaluations = 231;
+inline constexpr int kIterations = 104;
 inline constexpr int kStarts = 10;
 inline constexpr int kVerifications = 5;
 inline constexpr int kWorstCaseEvaluations = 600;
@@ -93,16 +93,16 @@ struct WindowRow {
   double rho[kJoints];
 };
 inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
-    {5.87, 4.0, {-0.07458163223872591, 0.004004499704358538, -0.20240720839081705, -2.0, 0.9019757928570293, 0.0}},
+    {5.87, 4.0, {-0.07471178422784963, 0.0039051229611384007, -0.20260202099896638, -2.0, 0.9026178540884399, 0.0}},
 };
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 0.7099164724349976;  // m
 inline constexpr double kPredesignedMinClearanceFloat = 0.05464022979140282;  // m
-inline constexpr double kOptimisedLengthFloat = 0.7203847169876099;  // m
-inline constexpr double kMinClearanceFloat = 0.10000764578580856;  // m
+inline constexpr double kOptimisedLengthFloat = 0.720384418964386;  // m
+inline constexpr double kMinClearanceFloat = 0.10000766068696976;  // m
 inline constexpr int kWindowCountFloat = 1;
-inline constexpr int kEvaluationsFloat = 221;
-inline constexpr int kIterationsFloat = 95;
+inline constexpr int kEvaluationsFloat = 241;
+inline constexpr int kIterationsFloat = 100;
 inline constexpr int kStartsFloat = 10;
 inline constexpr int kVerificationsFloat = 5;
 }  // namespace host

@@ -78,20 +78,20 @@ namespace host {
 inline constexpr sidestep::Status kStatus = sidestep::Status::ok;
 inline constexpr double kPredesignedLength = 0.9159267944327757;  // m
 inline constexpr double kPredesignedMinClearance = 0.040004918998455465;  // m
-inline constexpr double kOptimisedLength = 0.9686251175782108;  // m
-inline constexpr double kMinClearance = 0.10000305162407824;  // m
+inline constexpr double kOptimisedLength = 0.9686251458084633;  // m
+inline constexpr double kMinClearance = 0.10000304244911637;  // m
 inline constexpr int kWindowCount = 1;
-inline constexpr int kEvaluations = 225;
-inline constexpr int kIterations = 98;
+inline constexpr int kEvaluations = 160;
+inline constexpr int kIterations = 70;
 inline constexpr int kStarts = 10;
-inline constexpr int kVerifications = 2;
+inline constexpr int kVerifications = 3;
 inline constexpr int kWorstCaseEvaluations = 600;
 struct WindowRow {
   double start, duration;  // s
   double rho[kJoints];
 };
 inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
-    {7.0, 4.0, {0.011657224906620162, 0.04783766640902228, -0.049278169510629403, -0.021770402306636252, -0.11239969116679746, 0.19837035122696467, 1.7808688057890032e-15}},
+    {7.0, 4.0, {0.011658075953735234, 0.047853707232199096, -0.049249753144012115, -0.021800425280221143, -0.11233938475029351, 0.19832656993695089, 4.016382487030235e-15}},
 };
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 0.915927529335022;  // m
@@ -99,8 +99,8 @@ inline constexpr double kPredesignedMinClearanceFloat = 0.04000499099493027;  //
 inline constexpr double kOptimisedLengthFloat = 0.9686333537101746;  // m
 inline constexpr double kMinClearanceFloat = 0.10000764578580856;  // m
 inline constexpr int kWindowCountFloat = 1;
-inline constexpr int kEvaluationsFloat = 196;
-inline constexpr int kIterationsFloat = 77;
+inline constexpr int kEvaluationsFloat = 153;
+inline constexpr int kIterationsFloat = 67;
 inline constexpr int kStartsFloat = 10;
 inline constexpr int kVerificationsFloat = 3;
 }  // namespace host

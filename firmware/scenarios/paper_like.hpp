@@ -81,10 +81,10 @@ inline constexpr double kPredesignedMinClearance = 0.02539540512617458;  // m
 inline constexpr double kOptimisedLength = 0.5814980948081915;  // m
 inline constexpr double kMinClearance = 0.10000310515033721;  // m
 inline constexpr int kWindowCount = 1;
-inline constexpr int kEvaluations = 152;
-inline constexpr int kIterations = 96;
+inline constexpr int kEvaluations = 154;
+inline constexpr int kIterations = 86;
 inline constexpr int kStarts = 10;
-inline constexpr int kVerifications = 1;
+inline constexpr int kVerifications = 2;
 inline constexpr int kWorstCaseEvaluations = 600;
 struct WindowRow {
   double start, duration;  // s
@@ -96,13 +96,13 @@ inline constexpr WindowRow kWindows[kWindowCount > 0 ? kWindowCount : 1] = {
 inline constexpr sidestep::Status kStatusFloat = sidestep::Status::ok;
 inline constexpr double kPredesignedLengthFloat = 0.532606303691864;  // m
 inline constexpr double kPredesignedMinClearanceFloat = 0.02539537474513054;  // m
-inline constexpr double kOptimisedLengthFloat = 0.5819159150123596;  // m
-inline constexpr double kMinClearanceFloat = 0.10000774264335632;  // m
+inline constexpr double kOptimisedLengthFloat = 0.5820040106773376;  // m
+inline constexpr double kMinClearanceFloat = 0.10000777244567871;  // m
 inline constexpr int kWindowCountFloat = 1;
-inline constexpr int kEvaluationsFloat = 136;
-inline constexpr int kIterationsFloat = 78;
+inline constexpr int kEvaluationsFloat = 164;
+inline constexpr int kIterationsFloat = 83;
 inline constexpr int kStartsFloat = 10;
-inline constexpr int kVerificationsFloat = 2;
+inline constexpr int kVerificationsFloat = 3;
 }  // namespace host
 
 }  // namespace sidestep_scenario

@@ -83,8 +83,8 @@ inline constexpr double kPredesignedMinClearance = 0.02539540512617458;  // m
 inline constexpr double kOptimisedLength = 0.66512524003037;  // m
 inline constexpr double kMinClearance = 0.10000305503637895;  // m
 inline constexpr int kWindowCount = 1;
-inline constexpr int kEvaluations = 69;
-inline constexpr int kIterations = 47;
+inline constexpr int kEvaluations = 59;
+inline constexpr int kIterations = 48;
 inline constexpr int kStarts = 10;
 inline constexpr int kVerifications = 1;
 inline constexpr int kWorstCaseEvaluations = 600;
@@ -101,10 +101,10 @@ inline constexpr double kPredesignedMinClearanceFloat = 0.02539537474513054;  //
 inline constexpr double kOptimisedLengthFloat = 0.6652256846427917;  // m
 inline constexpr double kMinClearanceFloat = 0.10000765323638916;  // m
 inline constexpr int kWindowCountFloat = 1;
-inline constexpr int kEvaluationsFloat = 67;
-inline constexpr int kIterationsFloat = 48;
+inline constexpr int kEvaluationsFloat = 292;
+inline constexpr int kIterationsFloat = 77;
 inline constexpr int kStartsFloat = 10;
-inline constexpr int kVerificationsFloat = 2;
+inline constexpr int kVerificationsFloat = 4;
 }  // namespace host
 
 }  // namespace sidestep_scenario

@@ -133,6 +133,13 @@ class WindowOptimiser {
     // Probes rank basins, they need not find the minimum: a sparser grid does that for less.
     const int coarse = p.coarse_samples();
     p.set_coarse_samples(s.probe_samples);
+    // Nor do most of them need the dips' full-grid minima: the coarse samples' own parabolas
+    // model the tip's dips (WindowProblem::set_coarse_dips; link capsules keep the full-grid
+    // ones), except in the pre-designed point's probe, which follows the basin a local solver
+    // started there finds, and goes on to its descent whatever it scores. On the five seed sets
+    // (9,925 plans with both ok; docs/design.md, "Starts") above x1.005 / x1.01 of NLopt
+    // 103 / 68 -> 95 / 56 (99.04 % within), the same evaluations, the median time ratio 4-5 %
+    // lower at every N. With coarse dips in that probe too: 102 / 65, 8-10 % lower.
     // A probe is never near convergence, where the correction pays (the Maratos effect): on
     // paper_like 1 of the probes' 12 corrections was accepted, against 8 of 13 in the descents.
     ws.correct = false;
@@ -140,16 +147,20 @@ class WindowOptimiser {
       if (budget.evaluations_left <= 0) {
         best.hit_evaluation_limit = true;
         ws.correct = true;
+        p.set_coarse_samples(coarse);
+        p.set_coarse_dips(false);
         return best;
       }
       ++budget.starts;
       p.clear_pins();
+      p.set_coarse_dips(i != zero_start);
       const Descent d = descend(p, s, budget, ws, rho[i], best, s.probe_iterations, true,
                                 i == zero_start ? zero_radius(s) : Scalar(-1));
       score[i] = d.objective + violation_weight(ws.multiplier) * d.violation;
       ws.basin_score[i] = d.objective + Scalar(kFixedViolationWeight) * d.violation;
     }
     p.set_coarse_samples(coarse);
+    p.set_coarse_dips(false);
     ws.correct = true;
     // The finalists; then, while nothing feasible is known, the remaining starts in order of
     // promise (a feasible answer beats a short infeasible one), as far as the budget allows.
@@ -460,7 +471,10 @@ class WindowOptimiser {
     ws.multiplier = std::numeric_limits<Scalar>::infinity();
     if (!spend(budget)) return out;
     p.evaluate(rho, e, &ws.H);  // the first metric: the Gauss-Newton curvature
-    if (start_is_candidate && e.violation() <= Scalar(0)) {
+    // (Judged by the full-grid dips also where the probe models them on its coarse samples, so
+    // that the same starts are answers as without that.)
+    if (start_is_candidate &&
+        (p.coarse_dips() ? p.full_grid_violation(rho) : e.violation()) <= Scalar(0)) {
       // A start that is already feasible is an answer itself: the result is never longer.
       const WindowCheck<Scalar> check = p.verify(rho);
       ++budget.verifications;

@@ -116,6 +116,7 @@ class WindowProblem {
     target_ = clearance + margin;
     lambda_ = lambda;
     pinned_ = 0;
+    coarse_dips_ = false;
     const int n = traj.joints();
     scale_ = traj.amplitude_mode() == Amplitude::relative ? traj.delta() : Vector::Ones(n);
     // Fixed end points of the window's outer segments.
@@ -138,6 +139,15 @@ class WindowProblem {
     base_length_ = coarse_length(Vector::Zero(joints()));
   }
   int coarse_samples() const { return coarse_; }
+  // Whether evaluate() models the tip's dips on the coarse samples themselves (the vertex of the
+  // parabola through a coarse minimum and its coarse neighbours, from the coarse pass's own
+  // tips and Jacobians) instead of walking to the full-grid minimum and modelling it there. The
+  // optimiser's probes take it: they rank basins, and the walks were a fifth of their
+  // evaluations' work (docs/design.md, "Starts"). Link capsules keep the full-grid dips, and so
+  // does a window the coarse grid already covers sample by sample. The start-as-answer test
+  // reads full_grid_violation(), which asks what evaluate() would without it.
+  void set_coarse_dips(bool on) { coarse_dips_ = on; }
+  bool coarse_dips() const { return coarse_dips_ && !bodies_->links() && !full_grid(); }
   // The pre-designed path's length over the window on the coarse grid (what the objective is
   // measured from): the scale of its rounding noise.
   Scalar coarse_base_length() const { return base_length_; }
@@ -299,6 +309,10 @@ class WindowProblem {
   // afresh, and add_constraint() is done with it when it returns), so that their gradients sit
   // in the problem: in this frame they were 192 bytes, under the optimiser's metric update and
   // over a capsule's distance (Cortex-M7).
+  // (Also with coarse dips: a constraint the optimiser asks for again at a trial point where no
+  // coarse dip sits at its site any more takes the full grid's model there. The coarse one, on
+  // the site's coarse neighbours, took the five seed sets from 102 to 111 plans above x1.005 of
+  // NLopt, and paper_like at N = 751 from 158 to 284 evaluations.)
   Scalar dip(int k, int m, int body, const Vector& rho, Vector* gradient) const {
     Scalar c[3];
     const Vector* g[3] = {nullptr, nullptr, nullptr};
@@ -354,12 +368,43 @@ class WindowProblem {
   // BFGS refines it from there).
   void evaluate(const Vector& rho, Evaluation& e, Matrix* curvature = nullptr) const {
     coarse_pass(rho, e, curvature);
-    // Refine every candidate minimum on the full grid, then add the pinned samples.
+    // Refine every candidate minimum on the full grid (unless the coarse pass modelled the dips
+    // itself, set_coarse_dips), then add the pinned samples.
     const Candidates& cand = candidates_;
-    for (int i = 0; i < cand.count; ++i)
+    for (int i = 0; i < cand.count && !coarse_dips(); ++i)
       add_constraint(refine(cand.item[i]), cand.item[i].site.obstacle, cand.item[i].site.body, rho, e);
     for (int i = 0; i < pinned_; ++i)
       add_constraint(pinned_site_[i].sample, pinned_site_[i].obstacle, pinned_site_[i].body, rho, e);
+  }
+
+  // Right after evaluate(rho) with coarse dips: the violation evaluate() would have found at rho
+  // without them. That evaluation's candidates and the pins, walked to their full-grid minima
+  // and deduplicated by site as add_constraint() does, their dips' values the same figures.
+  SIDESTEP_NOINLINE Scalar full_grid_violation(const Vector& rho) const {
+    const Candidates& cand = candidates_;
+    int sites = 0;
+    Scalar v = Scalar(0);
+    for (int i = 0; i < cand.count + pinned_; ++i) {
+      const ConstraintSite from = i < cand.count ? cand.item[i].site : pinned_site_[i - cand.count];
+      const int k = i < cand.count ? refine(cand.item[i]) : from.sample;
+      const ConstraintSite site{settle(k, from.obstacle, from.body, rho), from.obstacle, from.body};
+      if (std::find(full_sites_, full_sites_ + sites, site) != full_sites_ + sites) continue;
+      if (sites >= kMaxActiveConstraints) break;
+      full_sites_[sites++] = site;
+      Scalar c[3];
+      const Vector* g[3];
+      int count = 0;
+      for (int kk = site.sample - 1; kk <= site.sample + 1; ++kk) {
+        if (kk < first_ || kk > last_) continue;
+        const WalkSample& w = walk_keeping(kk, site.obstacle, site.body, rho, site.sample);
+        c[count] = w.c;
+        g[count] = &w.g;
+        ++count;
+      }
+      const Scalar value = dip_vertex(c, g, count, nullptr);
+      if (value < Scalar(0)) v -= value;
+    }
+    return v;
   }
 
  private:
@@ -373,12 +418,14 @@ class WindowProblem {
     e.constraints = 0;
     Scalar length = Scalar(0);
     Vec3<Scalar> prev_x = before_;
-    // d tip / d rho at this coarse sample and the one before, taking turns (no copy); zero
-    // before the window: the samples outside it do not move.
+    // d tip / d rho at the last three coarse samples, in a ring (no copy; coarse sample i in
+    // slot i % 3, coarse dips read all three); zero before the window: the samples outside it
+    // do not move.
     PositionJacobian<Scalar, MaxJoints>* jac = coarse_jacobian_;
-    jac[0].setZero(3, n);
+    jac[2].setZero(3, n);
+    jac[0].resize(3, n);
     jac[1].resize(3, n);
-    int now = 1;
+    const bool direct = coarse_dips();
     Vec3<Scalar> x;
     // Coarse distance history per (body, obstacle) pair for local-minimum detection: c[k-2],
     // c[k-1] (pair b M + m). Each pair has its own dips: where two distances cross, the least of
@@ -396,22 +443,24 @@ class WindowProblem {
     rotor_.reset();
     for (int i = 0; i < coarse_; ++i) {
       const int k = coarse_index(i);
-      PositionJacobian<Scalar, MaxJoints>& g = jac[now];
+      PositionJacobian<Scalar, MaxJoints>& g = jac[i % 3];
       if (bodies_->links()) {
         pose_at(k, rho, pose, g);
         x = pose.tip();
       } else {
         tip_at(k, rho, x, &g, nullptr, true);
       }
-      accumulate_segment(x - prev_x, g, jac[1 - now], length, e, curvature);
+      accumulate_segment(x - prev_x, g, jac[(i + 2) % 3], length, e, curvature);
       prev_x = x;
-      now = 1 - now;
+      coarse_x_[i % 3] = x;
       for (int b = 0; b < b_count; ++b) {
         for (int m = 0; m < m_count; ++m) {
           const int pr = b * m_count + m;
           const Scalar c = coarse_distance(m, b, x, pose) - target_;
-          if (k_prev >= 0 && c_prev[pr] <= c && c_prev[pr] <= c_prev2[pr])
+          if (k_prev >= 0 && c_prev[pr] <= c && c_prev[pr] <= c_prev2[pr]) {
             cand.add(k_prev, m, b, c_prev[pr], c_prev2[pr], c);
+            if (direct) add_coarse_tip_dip(i - 1, k_prev, m, c_prev2[pr], c_prev[pr], c, e);
+          }
           c_prev2[pr] = c_prev[pr];
           c_prev[pr] = c;
         }
@@ -420,11 +469,16 @@ class WindowProblem {
     }
     // The last coarse sample is a candidate when clearance still falls towards the window end.
     for (int pr = 0; pr < pairs && k_prev >= 0; ++pr)
-      if (c_prev[pr] <= c_prev2[pr])
+      if (c_prev[pr] <= c_prev2[pr]) {
         cand.add(k_prev, pr % m_count, pr / m_count, c_prev[pr], c_prev2[pr],
                  std::numeric_limits<Scalar>::infinity());
-    jac[now].setZero();  // the sample after the window
-    accumulate_segment(after_ - prev_x, jac[now], jac[1 - now], length, e, curvature);
+        if (direct)  // (the tip alone: its pairs are the obstacles)
+          add_coarse_tip_dip(coarse_ - 1, k_prev, pr, c_prev2[pr], c_prev[pr],
+                             std::numeric_limits<Scalar>::infinity(), e);
+      }
+    jac[coarse_ % 3].setZero();  // the sample after the window
+    accumulate_segment(after_ - prev_x, jac[coarse_ % 3], jac[(coarse_ + 2) % 3], length, e,
+                       curvature);
     e.objective = length - base_length_;
     // The amplitudes A = scale rho as an expression, not a vector: a vector here sat in this
     // frame, on plan()'s deepest chain.
@@ -578,6 +632,40 @@ class WindowProblem {
     // after convergence catches a dip that slipped between coarse samples.
     const int centre = k + round_to_int(shift * spacing_);
     return centre < first_ ? first_ : (centre > last_ ? last_ : centre);
+  }
+
+  // Coarse dips (set_coarse_dips). The tip's dip at coarse sample i (full-grid k) for obstacle
+  // m, from the coarse samples i - 1, i, i + 1 themselves (left, mid, right less the target;
+  // infinite past the window) with the tips and Jacobians the coarse pass keeps of them.
+  void add_coarse_tip_dip(int i, int k, int m, Scalar left, Scalar mid, Scalar right,
+                          Evaluation& e) const {
+    Scalar c[3];
+    const Vector* g[3];
+    int count = 0;
+    const Scalar v[3] = {left, mid, right};
+    for (int o = -1; o <= 1; ++o) {
+      if (!std::isfinite(v[o + 1])) continue;
+      const int slot = (i + o + 3) % 3;
+      const ClearanceValue<Scalar> cv = obstacles_->distance_gradient(m, coarse_x_[slot]);
+      walk_[count].g = coarse_jacobian_[slot].transpose() * cv.gradient;
+      c[count] = v[o + 1];
+      g[count] = &walk_[count].g;
+      ++count;
+    }
+    // A row of e; when the coarse rows are full, in place of the shallowest where deeper (the
+    // candidates' rule, on the dips' values).
+    const Scalar value = dip_vertex(c, g, count, nullptr);
+    int row = e.constraints;
+    if (row >= kMaxActiveConstraints - kMaxPinned) {
+      row = 0;
+      for (int r = 1; r < e.constraints; ++r)
+        if (e.value[r] > e.value[row]) row = r;
+      if (!(value < e.value[row])) return;
+    } else {
+      ++e.constraints;
+    }
+    e.site[row] = ConstraintSite{k, m, 0};
+    e.value[row] = dip_vertex(c, g, count, &e.constraint_gradient[row]);
   }
 
   // Body b's distance to obstacle m on the coarse grid (x: the tip; pose: filled with link
@@ -825,7 +913,11 @@ class WindowProblem {
   // One pose serves both: the coarse loop calls no body_at(), and nothing it fills outlives
   // its sample (which keeps Planner<double> inside the C API's 16 KB).
   mutable ArmPose<Scalar, MaxJoints> pose_;
-  mutable PositionJacobian<Scalar, MaxJoints> coarse_jacobian_[2];
+  mutable PositionJacobian<Scalar, MaxJoints> coarse_jacobian_[3];
+  mutable Vec3<Scalar> coarse_x_[3];
+  // full_grid_violation()'s sites so far.
+  mutable ConstraintSite full_sites_[kMaxActiveConstraints];
+  bool coarse_dips_ = false;
   mutable Frames<Scalar, MaxJoints> body_frames_;
   // settle()'s samples, read again by add_constraint().
   mutable WalkSample walk_[kWalkSlots];
