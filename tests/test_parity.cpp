@@ -661,8 +661,8 @@ TEST(Parity, FloatPlansOfOnceHardScenariosMatchDouble) {
 // start's answer: its descent found the same minimum, and the plan came out longer than NLopt's
 // from rho = 0, whose basin a probe with a lower rank led to (parity_survey --seed 7 --samples
 // 751: 1.3 %; --seeds 7:300 at N = 1501, attempt 137: 3.2 %). The finalist now comes from outside
-// the finished descents' basins. (A third UR5e draw, 5.1 % longer by score alone, left in
-// session 29: with the probes' coarse dips its probes end elsewhere, and the plan is x1.051 of
+// the finished descents' basins. (A third UR5e draw, 5.1 % longer by score alone, was removed
+// in session 29: with the probes' coarse dips its probes end elsewhere, and the plan is x1.051 of
 // NLopt with the basin rule and without it.)
 const DumpedCase kBasinCases[] = {
     // parity_survey --seed 2026: a probe ended 0.19 rho from the zero start's answer, inside the
@@ -794,12 +794,12 @@ TEST(Parity, ADescentEndingShortOfItsConstraintsIsRestoredBeforeItsCheck) {
   EXPECT_LE(ratio, 1.005);
 }
 
-// parity_survey --seed 99: plans that spent the whole cap of 600 evaluations and failed where
+// parity_survey (--seed 99 for the first two): plans that spent the whole cap of 600 evaluations and failed where
 // NLopt finds a path. The first descents ended short of their own coarse constraints and were
 // repaired from there, max_repairs descents more each, ending where they stood, and the budget
 // was gone before the starts that lead to a feasible path had their turn. While nothing is
 // feasible, such a descent is no longer repaired (WindowOptimiser::finish). The first two are
-// of the four such failures of the five seed sets in session 26 (the first is 17.7 % longer than
+// two of the four such failures of the five seed sets in session 26 (the first is 17.7 % longer than
 // NLopt's path since session 29's coarse dips in the probes, within x1.005 before; the second
 // 22 % shorter). The third, a Panda draw of those failures, fails with the rule too since then;
 // in its place a draw (--seeds 11:300, attempt 340) that fails without the rule and is within
@@ -842,7 +842,7 @@ TEST(Parity, DescentsShortOfTheirCoarseConstraintsAreNotRepairedWhileNothingIsFe
 // the second finalist that finds them). Session 27's other two draws (--seeds 123:300,
 // attempts 204 and 295) left the test when the probes' ranking priced their violation by their
 // multipliers (session 28): one finalist plans them within x1.02 now. A RV-1A draw (--seeds
-// 99:300, attempt 303, N = 3001) left in session 29: with the probes' coarse dips both finalists
+// 99:300, attempt 303, N = 3001) was removed in session 29: with the probes' coarse dips both finalists
 // miss its basin (x1.144 of NLopt); the Panda draw took its place.
 const DumpedCase kSecondFinalistCases[] = {
     {"ur5e, N = 751, three spheres (--seeds 99:300, attempt 40)", 2, 751, 6,

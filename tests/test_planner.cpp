@@ -93,6 +93,12 @@ TEST(WindowProblem, CoarseDipsMatchFiniteDifferencesAndTheFullGridViolation) {
       planner.window_problem(0, p, coarse);
       for (int trial = 0; trial < 8; ++trial) {
         const Vec rho = p.clamp(rng.vector(6, -0.6, 0.6));
+        // From trial 4 on, pins: one inside the window, one at its first sample (pins are
+        // walked and deduplicated against the candidates' sites as well).
+        if (trial == 4) {
+          ASSERT_TRUE(p.pin((p.first_sample() + p.last_sample()) / 2, 0, 0));
+          ASSERT_TRUE(p.pin(p.first_sample(), obstacles - 1, 0));
+        }
         p.set_coarse_dips(false);
         ProblemD::Evaluation full;
         p.evaluate(rho, full);
@@ -104,6 +110,7 @@ TEST(WindowProblem, CoarseDipsMatchFiniteDifferencesAndTheFullGridViolation) {
         violated += full.violation() > 0;
         for (int i = 0; i < e.constraints; ++i, ++rows) {
           const int k = e.site[i].sample, m = e.site[i].obstacle;
+          if (trial >= 4 && i >= e.constraints - 2) break;  // the pins' rows: the full-grid model
           Vec3<double> x;
           p.tip_at(k, rho, x, nullptr);
           EXPECT_LE(e.value[i], planner.obstacles().distance_to(m, x) - p.target() + 1e-12);

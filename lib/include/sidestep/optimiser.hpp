@@ -63,11 +63,12 @@ class WindowOptimiser {
     Scalar score[kMaxStarts] = {};
     // A probe's objective plus kFixedViolationWeight times its violation: what most_promising()
     // compares with a finished descent's objective to tell that the probe lies outside that
-    // basin. The score's estimate (violation_weight()) is optimistic there: in a UR5e scenario
-    // of Parity.FinalistsLeaveTheBasinsAlreadyFound two probes 0.22 and 0.64 mm short scored
-    // 4 mm below the objective the pre-designed point's descent had reached, counted as outside
-    // its basin, and both finalists merged into it (5.1 % longer than NLopt). On the five seed
-    // sets 105 / 69 plans above x1.005 / x1.01 with the score in this test, 103 / 68 with this.
+    // basin. The score's estimate (violation_weight()) is optimistic there (session 28): in a
+    // UR5e scenario then in Parity.FinalistsLeaveTheBasinsAlreadyFound two probes 0.22 and
+    // 0.64 mm short scored 4 mm below the objective the pre-designed point's descent had
+    // reached, counted as outside its basin, and both finalists merged into it (5.1 % longer
+    // than NLopt). On the five seed sets 105 / 69 plans above x1.005 / x1.01 with the score in
+    // this test, 103 / 68 with this (session 28's code).
     Scalar basin_score[kMaxStarts] = {};
     bool finished[kMaxStarts] = {};
     Evaluation e, trial;
@@ -134,10 +135,11 @@ class WindowOptimiser {
     const int coarse = p.coarse_samples();
     p.set_coarse_samples(s.probe_samples);
     // Nor do most of them need the dips' full-grid minima: the coarse samples' own parabolas
-    // model the tip's dips (WindowProblem::set_coarse_dips; link capsules keep the full-grid
-    // ones), except in the pre-designed point's probe, which follows the basin a local solver
-    // started there finds, and goes on to its descent whatever it scores. On the five seed sets
-    // (9,925 plans with both ok; docs/design.md, "Starts") above x1.005 / x1.01 of NLopt
+    // model the tip's dips (WindowProblem::set_coarse_dips; with link capsules every dip keeps
+    // the full-grid model), except in the pre-designed point's probe, which follows the basin a
+    // local solver started there finds, and goes on to its descent whatever it scores. On the
+    // five seed sets (9,925 plans with both ok; docs/design.md, "Dips on the probes' coarse
+    // samples") above x1.005 / x1.01 of NLopt
     // 103 / 68 -> 95 / 56 (99.04 % within), the same evaluations, the median time ratio 4-5 %
     // lower at every N. With coarse dips in that probe too: 102 / 65, 8-10 % lower.
     // A probe is never near convergence, where the correction pays (the Maratos effect): on
@@ -147,6 +149,8 @@ class WindowOptimiser {
       if (budget.evaluations_left <= 0) {
         best.hit_evaluation_limit = true;
         ws.correct = true;
+        // The descents' grid and dips again, as after the probes, for whatever uses the problem
+        // next (a certificate retry's refine()); before session 29 it stayed on the probes'.
         p.set_coarse_samples(coarse);
         p.set_coarse_dips(false);
         return best;

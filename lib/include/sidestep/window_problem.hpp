@@ -142,10 +142,13 @@ class WindowProblem {
   // Whether evaluate() models the tip's dips on the coarse samples themselves (the vertex of the
   // parabola through a coarse minimum and its coarse neighbours, from the coarse pass's own
   // tips and Jacobians) instead of walking to the full-grid minimum and modelling it there. The
-  // optimiser's probes take it: they rank basins, and the walks were a fifth of their
-  // evaluations' work (docs/design.md, "Starts"). Link capsules keep the full-grid dips, and so
-  // does a window the coarse grid already covers sample by sample. The start-as-answer test
-  // reads full_grid_violation(), which asks what evaluate() would without it.
+  // optimiser's probes take it: they rank basins, and the walks were a large part of their
+  // evaluations' work (docs/design.md, "Dips on the probes' coarse samples"). With link
+  // capsules every dip keeps the full-grid model (a capsule's gradient needs its own chain,
+  // which the coarse pass does not walk, and the tip's dips alone would leave the capsules'
+  // to the walk anyway), and so does a window the coarse grid already covers sample by sample.
+  // The start-as-answer test reads full_grid_violation(), which asks what evaluate() would
+  // without it.
   void set_coarse_dips(bool on) { coarse_dips_ = on; }
   bool coarse_dips() const { return coarse_dips_ && !bodies_->links() && !full_grid(); }
   // The pre-designed path's length over the window on the coarse grid (what the objective is
@@ -311,8 +314,9 @@ class WindowProblem {
   // over a capsule's distance (Cortex-M7).
   // (Also with coarse dips: a constraint the optimiser asks for again at a trial point where no
   // coarse dip sits at its site any more takes the full grid's model there. The coarse one, on
-  // the site's coarse neighbours, took the five seed sets from 102 to 111 plans above x1.005 of
-  // NLopt, and paper_like at N = 751 from 158 to 284 evaluations.)
+  // the site's coarse neighbours, measured with coarse dips in every probe, took the five seed
+  // sets from 102 to 111 plans above x1.005 of NLopt, and paper_like at N = 751 from 158 to 284
+  // evaluations.)
   Scalar dip(int k, int m, int body, const Vector& rho, Vector* gradient) const {
     Scalar c[3];
     const Vector* g[3] = {nullptr, nullptr, nullptr};
@@ -635,8 +639,11 @@ class WindowProblem {
   }
 
   // Coarse dips (set_coarse_dips). The tip's dip at coarse sample i (full-grid k) for obstacle
-  // m, from the coarse samples i - 1, i, i + 1 themselves (left, mid, right less the target;
-  // infinite past the window) with the tips and Jacobians the coarse pass keeps of them.
+  // m, from the coarse samples i - 1, i, i + 1 themselves (left, mid, right: the coarse pass's
+  // figures, infinite past the window, say which exist) with the tips and Jacobians the coarse
+  // pass keeps of them. The values are the distances distance_gradient() gives with the
+  // gradients (the coarse pass's own for a sphere, to the bit; for a far exact ellipsoid the
+  // pass's figure is its bound, which no gradient goes with).
   void add_coarse_tip_dip(int i, int k, int m, Scalar left, Scalar mid, Scalar right,
                           Evaluation& e) const {
     Scalar c[3];
@@ -647,11 +654,13 @@ class WindowProblem {
       if (!std::isfinite(v[o + 1])) continue;
       const int slot = (i + o + 3) % 3;
       const ClearanceValue<Scalar> cv = obstacles_->distance_gradient(m, coarse_x_[slot]);
+      walk_[count].k = -1;  // (scratch here: no full-grid sample's)
       walk_[count].g = coarse_jacobian_[slot].transpose() * cv.gradient;
-      c[count] = v[o + 1];
+      c[count] = cv.distance - target_;
       g[count] = &walk_[count].g;
       ++count;
     }
+    if (count == 0) return;  // (mid is finite wherever a candidate is found)
     // A row of e; when the coarse rows are full, in place of the shallowest where deeper (the
     // candidates' rule, on the dips' values).
     const Scalar value = dip_vertex(c, g, count, nullptr);
@@ -919,7 +928,7 @@ class WindowProblem {
   mutable ConstraintSite full_sites_[kMaxActiveConstraints];
   bool coarse_dips_ = false;
   mutable Frames<Scalar, MaxJoints> body_frames_;
-  // settle()'s samples, read again by add_constraint().
+  // settle()'s samples, read again by add_constraint(); add_coarse_tip_dip()'s scratch.
   mutable WalkSample walk_[kWalkSlots];
   // evaluate()'s dips, tip_distance_at()'s Jacobian and the points on the joint axes
   // tip_jacobian() keeps until the tip is known: the bottom of plan()'s deepest chain (evaluate,
