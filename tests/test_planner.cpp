@@ -75,19 +75,37 @@ TEST(WindowProblem, GradientsMatchFiniteDifferences) {
 // gradient against differences of that row's value, the row never above the tip's distance at
 // its own sample, and full_grid_violation() the violation evaluate() finds without coarse dips,
 // to the bit. paper_like's sphere, then a second sphere on the path, so that dips of two
-// obstacles sit in one window.
+// obstacles sit in one window; then exact ellipsoids, one far from the path (its coarse figure
+// a bound: the pre-fix rows took it for the dip's value and failed here).
 TEST(WindowProblem, CoarseDipsMatchFiniteDifferencesAndTheFullGridViolation) {
   const PaperLike s;
   PlannerD planner = make_paper_planner();
   ASSERT_EQ(planner.plan(s.start, s.goal, s.duration), Status::ok);
   Rng rng(71);
   int rows = 0, violated = 0;
-  for (int obstacles = 1; obstacles <= 2; ++obstacles) {
-    if (obstacles == 2) {
-      const auto& w = planner.trajectory().window(0);
-      const Vec3<double> x = tip_position(planner.robot(), planner.trajectory().position(w.start + 0.3 * w.duration));
-      ASSERT_EQ(planner.obstacles().add(Obstacle<double>::sphere(x + Vec3<double>(0, 0, 0.05), 0.03)), Status::ok);
+  const auto& w = planner.trajectory().window(0);
+  const auto tip_at_fraction = [&](double f) {
+    return tip_position(planner.robot(), planner.trajectory().position(w.start + f * w.duration));
+  };
+  for (int stage = 1; stage <= 3; ++stage) {
+    if (stage == 2) {
+      ASSERT_EQ(planner.obstacles().add(Obstacle<double>::sphere(tip_at_fraction(0.3) + Vec3<double>(0, 0, 0.05), 0.03)), Status::ok);
     }
+    if (stage == 3) {
+      // Exact ellipsoids beside paper_like's sphere: one next to the path, and one far enough
+      // from it that the coarse pass takes its bounding sphere's bound for its distance (the
+      // rows must still hold the distances their gradients are of). Without the second sphere,
+      // so that the far one's dip is among the rows kept.
+      planner.obstacles().truncate(1);
+      ASSERT_EQ(planner.obstacles().add(Obstacle<double>::ellipsoid(tip_at_fraction(0.7) + Vec3<double>(0, 0.04, 0.06),
+                                                                    Vec3<double>(0.05, 0.02, 0.03), Vec3<double>(0.3, 0.2, 0.1))),
+                Status::ok);
+      ASSERT_EQ(planner.obstacles().add(Obstacle<double>::ellipsoid(tip_at_fraction(0.5) + Vec3<double>(0, 0, 0.45),
+                                                                    Vec3<double>(0.04, 0.02, 0.03), Vec3<double>(0.1, -0.2, 0.4))),
+                Status::ok);
+      ASSERT_EQ(planner.obstacles().set_model(EllipsoidModel::exact), Status::ok);
+    }
+    const int obstacles = planner.obstacles().size();
     for (int coarse : {24, 40}) {
       ProblemD p;
       planner.window_problem(0, p, coarse);
