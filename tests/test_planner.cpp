@@ -26,6 +26,20 @@ PlannerD make_paper_planner() {
   return p;
 }
 
+// evaluate() at rho + h and rho - h along joint j: the central differences' two points.
+struct Shifted {
+  ProblemD::Evaluation plus, minus;
+};
+Shifted evaluate_shifted(const ProblemD& p, const Vec& rho, int j, double h) {
+  Vec rp = rho, rm = rho;
+  rp[j] += h;
+  rm[j] -= h;
+  Shifted out;
+  p.evaluate(rp, out.plus);
+  p.evaluate(rm, out.minus);
+  return out;
+}
+
 TEST(WindowProblem, GradientsMatchFiniteDifferences) {
   const PaperLike s;
   PlannerD planner = make_paper_planner();
@@ -44,10 +58,8 @@ TEST(WindowProblem, GradientsMatchFiniteDifferences) {
         Vec rp = rho, rm = rho;
         rp[j] += h;
         rm[j] -= h;
-        ProblemD::Evaluation ep, em;
-        p.evaluate(rp, ep);
-        p.evaluate(rm, em);
-        EXPECT_NEAR(e.gradient[j], (ep.objective - em.objective) / (2 * h), 1e-6) << "coarse " << coarse << " j " << j;
+        const Shifted d = evaluate_shifted(p, rho, j, h);
+        EXPECT_NEAR(e.gradient[j], (d.plus.objective - d.minus.objective) / (2 * h), 1e-6) << "coarse " << coarse << " j " << j;
         // Each constraint is the smooth dip (parabolic vertex of one obstacle's distance over
         // three samples): its gradient against differences of the dip value itself, and the
         // dip against the plain distance at its samples (the vertex is never above them).
@@ -126,26 +138,24 @@ TEST(WindowProblem, CoarseDipsMatchFiniteDifferencesAndTheFullGridViolation) {
         p.evaluate(rho, e);
         EXPECT_EQ(p.full_grid_violation(rho), full.violation()) << "trial " << trial;
         violated += full.violation() > 0;
-        for (int i = 0; i < e.constraints; ++i, ++rows) {
+        // The coarse rows (from trial 4 on, the last two rows are the pins': the full-grid model).
+        const int coarse_rows = trial >= 4 ? e.constraints - 2 : e.constraints;
+        for (int i = 0; i < coarse_rows; ++i, ++rows) {
           const int k = e.site[i].sample, m = e.site[i].obstacle;
-          if (trial >= 4 && i >= e.constraints - 2) break;  // the pins' rows: the full-grid model
           Vec3<double> x;
           p.tip_at(k, rho, x, nullptr);
           EXPECT_LE(e.value[i], planner.obstacles().distance_to(m, x) - p.target() + 1e-12);
-          for (int j = 0; j < 6; ++j) {
-            const double h = 1e-6;
-            Vec rp = rho, rm = rho;
-            rp[j] += h;
-            rm[j] -= h;
-            ProblemD::Evaluation ep, em;
-            p.evaluate(rp, ep);
-            p.evaluate(rm, em);
+        }
+        for (int j = 0; j < 6; ++j) {
+          const double h = 1e-6;
+          const Shifted d = evaluate_shifted(p, rho, j, h);
+          for (int i = 0; i < coarse_rows; ++i) {
             const auto row = [&](const ProblemD::Evaluation& f) {
               for (int r = 0; r < f.constraints; ++r)
                 if (f.site[r] == e.site[i]) return f.value[r];
               return std::numeric_limits<double>::quiet_NaN();
             };
-            const double fd = (row(ep) - row(em)) / (2 * h);
+            const double fd = (row(d.plus) - row(d.minus)) / (2 * h);
             ASSERT_TRUE(std::isfinite(fd)) << "the dip left its coarse sample at rho +- h";
             EXPECT_NEAR(e.constraint_gradient[i][j], fd, 1e-6) << "row " << i << " j " << j;
           }
