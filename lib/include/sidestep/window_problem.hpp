@@ -395,17 +395,7 @@ class WindowProblem {
       if (std::find(full_sites_, full_sites_ + sites, site) != full_sites_ + sites) continue;
       if (sites >= kMaxActiveConstraints) break;
       full_sites_[sites++] = site;
-      Scalar c[3];
-      const Vector* g[3];
-      int count = 0;
-      for (int kk = site.sample - 1; kk <= site.sample + 1; ++kk) {
-        if (kk < first_ || kk > last_) continue;
-        const WalkSample& w = walk_keeping(kk, site.obstacle, site.body, rho, site.sample);
-        c[count] = w.c;
-        g[count] = &w.g;
-        ++count;
-      }
-      const Scalar value = dip_vertex(c, g, count, nullptr);
+      const Scalar value = settled_dip(site, rho, nullptr);
       if (value < Scalar(0)) v -= value;
     }
     return v;
@@ -776,19 +766,26 @@ class WindowProblem {
     if (e.constraints >= kMaxActiveConstraints) return;
     const int i = e.constraints++;
     e.site[i] = site;
-    // dip() at site.sample, from the walk's samples (the same figures: one body_at each), read
-    // where they lie: copies of their gradients sat in evaluate()'s frame, over the walk.
+    e.value[i] = settled_dip(site, rho, &e.constraint_gradient[i]);
+  }
+
+  // dip() at a site settle() just returned, from the walk's samples (the same figures: one
+  // body_at each), read where they lie: copies of their gradients sat in evaluate()'s frame,
+  // over the walk. Shared by add_constraint() and full_grid_violation(), and inlined into both,
+  // so that their frames stay the ones the firmware's stack bound was measured with.
+  SIDESTEP_ALWAYS_INLINE Scalar settled_dip(const ConstraintSite& site, const Vector& rho,
+                                            Vector* gradient) const {
     Scalar c[3];
     const Vector* g[3];
     int count = 0;
     for (int kk = site.sample - 1; kk <= site.sample + 1; ++kk) {
       if (kk < first_ || kk > last_) continue;
-      const WalkSample& w = walk_keeping(kk, m, b, rho, site.sample);
+      const WalkSample& w = walk_keeping(kk, site.obstacle, site.body, rho, site.sample);
       c[count] = w.c;
       g[count] = &w.g;
       ++count;
     }
-    e.value[i] = dip_vertex(c, g, count, &e.constraint_gradient[i]);
+    return dip_vertex(c, g, count, gradient);
   }
 
   // walk_at() for the dip around `centre`: a sample the walk did not see is evaluated into a
