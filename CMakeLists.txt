@@ -35,6 +35,16 @@ set(SIDESTEP_WARNINGS
 if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   list(REMOVE_ITEM SIDESTEP_WARNINGS -Wduplicated-cond -Wlogical-op -Wuseless-cast)
 endif()
+# What the code around the library (tests, examples, benchmarks, the reference, the Python
+# module) relaxes under GCC: -Wmaybe-uninitialized's false positives inside Eigen at -O3, and
+# -Wuseless-cast on GoogleTest's and pybind11's macros. Clang has neither warning (the sanitizer
+# and fuzz builds use it).
+set(SIDESTEP_NO_MAYBE_UNINITIALIZED "")
+set(SIDESTEP_NO_USELESS_CAST "")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set(SIDESTEP_NO_MAYBE_UNINITIALIZED -Wno-maybe-uninitialized)
+  set(SIDESTEP_NO_USELESS_CAST -Wno-useless-cast)
+endif()
 # The same for C sources (the C API's test): the C++-only warnings removed.
 set(SIDESTEP_C_WARNINGS ${SIDESTEP_WARNINGS})
 list(REMOVE_ITEM SIDESTEP_C_WARNINGS -Wold-style-cast -Wnon-virtual-dtor -Woverloaded-virtual

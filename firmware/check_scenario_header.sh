@@ -7,6 +7,8 @@
 #
 # HOST_SIM: a host_sim binary built from the same tree (e.g. build/host/host_sim/host_sim).
 # Run from anywhere; the header records the scenario path relative to the repository root.
+# The compiler the header names is where its figures came from, not a figure: a build by another
+# compiler (the sanitizer build is Clang's) is current when every figure is the same.
 set -euo pipefail
 if [[ $# -lt 1 || $# -gt 2 || ( $# -eq 2 && "$2" != "--update" ) ]]; then
   echo "usage: $0 HOST_SIM [--update]" >&2
@@ -25,7 +27,7 @@ for name in paper_like link_only panda_sphere ellipsoid_exact rate_limits_active
   if [[ "${2:-}" == "--update" ]]; then
     cp "$new" "$header"
     echo "wrote $header"
-  elif diff -u "$header" "$new"; then
+  elif diff -u -I ', compiled by ' "$header" "$new"; then
     echo "$header is current"
   else
     echo "$header is stale: run $0 $1 --update, then rebuild the firmware (its reference results changed)" >&2

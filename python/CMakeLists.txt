@@ -16,7 +16,7 @@ set_target_properties(sidestep_python PROPERTIES OUTPUT_NAME sidestep
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 target_link_libraries(sidestep_python PRIVATE sidestep::sidestep)
 # As the tests: Py_ssize_t and Eigen::Index are one type on some hosts, not on others.
-target_compile_options(sidestep_python PRIVATE ${SIDESTEP_WARNINGS} -Wno-useless-cast
-  -Wno-maybe-uninitialized)
+target_compile_options(sidestep_python PRIVATE ${SIDESTEP_WARNINGS} ${SIDESTEP_NO_USELESS_CAST}
+  ${SIDESTEP_NO_MAYBE_UNINITIALIZED})
 set(SIDESTEP_PYTHON_DIR ${CMAKE_BINARY_DIR}/python PARENT_SCOPE)
 set(SIDESTEP_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} PARENT_SCOPE)

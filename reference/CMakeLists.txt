@@ -4,4 +4,4 @@ add_library(sidestep_nlopt_reference STATIC nlopt_reference.cpp)
 target_include_directories(sidestep_nlopt_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sidestep_nlopt_reference PUBLIC sidestep::sidestep PRIVATE NLopt::nlopt)
 # -Wmaybe-uninitialized: GCC 12 false positives on Eigen fixed-capacity storage past size().
-target_compile_options(sidestep_nlopt_reference PRIVATE ${SIDESTEP_WARNINGS} -Wno-maybe-uninitialized)
+target_compile_options(sidestep_nlopt_reference PRIVATE ${SIDESTEP_WARNINGS} ${SIDESTEP_NO_MAYBE_UNINITIALIZED})

@@ -13,7 +13,10 @@ cmake -S . -B build/host -DCMAKE_BUILD_TYPE=Release > /dev/null
 cmake --build build/host -j2
 ctest --test-dir build/host --output-on-failure -j2
 host_done=$(date +%s)
-echo "== sanitizers: asan (ASan + UBSan, -fno-sanitize-recover=all)"
+# The sanitizer build is Clang's: it compiles this code base in about three quarters of GCC's
+# time (4.4 against 5.8 min on 2 cores, session 30), the build being most of this stage, and
+# it is a second compiler's view of the code (its warnings are errors too).
+echo "== sanitizers: asan (Clang, ASan + UBSan, -fno-sanitize-recover=all)"
 cmake --preset asan > /dev/null
 cmake --build --preset asan -j2
 ctest --preset asan -j2

@@ -1,8 +1,15 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The sanitizer build, said once for both compilers (GCC defines __SANITIZE_ADDRESS__, Clang
+# answers __has_feature): the heap guard counts through ASan's hooks there, and the NLopt
+# comparisons are left to the normal build.
+if(SIDESTEP_SANITIZE)
+  add_compile_definitions(SIDESTEP_SANITIZED=1)
+endif()
+
 # -Wmaybe-uninitialized: GCC 12 false positives on Eigen fixed-capacity storage past size().
-set(SIDESTEP_TEST_OPTIONS ${SIDESTEP_WARNINGS} -Wno-useless-cast -Wno-maybe-uninitialized)
+set(SIDESTEP_TEST_OPTIONS ${SIDESTEP_WARNINGS} ${SIDESTEP_NO_USELESS_CAST} ${SIDESTEP_NO_MAYBE_UNINITIALIZED})
 
 # One precompiled header for every test executable: GoogleTest, Eigen and the library's headers
 # take about 4.5 s to parse in each of some 25 test translation units, twice in CI (the host and

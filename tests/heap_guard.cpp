@@ -43,7 +43,7 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 // The C allocator: glibc exports its implementation as __libc_*, so these definitions interpose
 // malloc for the whole program and still reach the real allocator. AddressSanitizer brings its
 // own malloc and cannot be interposed; it calls hooks on every allocation instead.
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(SIDESTEP_SANITIZED)
 extern "C" int __sanitizer_install_malloc_and_free_hooks(
     void (*malloc_hook)(const volatile void*, std::size_t), void (*free_hook)(const volatile void*));
 namespace {

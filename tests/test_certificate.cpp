@@ -128,7 +128,11 @@ TEST(Certificate, IntervalBoundNeverAboveTheDenseClearance) {
     const Vec3<double> centre = xm + rng.vec3(-1, 1).normalized() * (radius + rng.uniform(0.0, 0.05));
     if (trial % 2 == 1) {  // an exact ellipsoid: the convex-distance curvature bound
       ASSERT_EQ(obstacles.set_model(EllipsoidModel::exact), Status::ok);
-      const Vec3<double> semi(radius, rng.uniform(0.3, 1.0) * radius, rng.uniform(0.1, 1.0) * radius);
+      // One draw a statement: the order a call's arguments are evaluated in is the compiler's
+      // (GCC and Clang differ), and the suite should be the same scenarios under both.
+      const double second = rng.uniform(0.3, 1.0) * radius;
+      const double third = rng.uniform(0.1, 1.0) * radius;
+      const Vec3<double> semi(radius, second, third);
       EXPECT_EQ(obstacles.add(Obstacle<double>::ellipsoid(centre, semi, rng.vec3(-3, 3))), Status::ok);
     } else {
       EXPECT_EQ(obstacles.add(Obstacle<double>::sphere(centre, radius)), Status::ok);
@@ -177,8 +181,16 @@ TEST(Certificate, IntervalBoundNeverAboveTheDenseClearance) {
     EXPECT_LE(halved, dense + 1e-12) << "trial " << trial;
     EXPECT_GE(halved, bound - 1e-12);  // halving only tightens
     // observed is a clearance the motion has (so >= the dense minimum) and, where the bound
-    // needed the halving, it is the dense minimum up to the curvature over dt / 16.
-    EXPECT_GE(observed, dense - 1e-12) << "trial " << trial;
+    // needed the halving, it is the dense minimum up to the curvature over dt / 16. That holds
+    // for a target of at least zero, as every target the planner certifies is (a >= 0, raised
+    // by retries): an exact ellipsoid's distance is computed only below twice the target, and a
+    // lower bound of at least twice it stands in elsewhere. Where the motion dips inside the
+    // obstacle the target here is negative, twice it lies below it, and such a bound can be
+    // below the dense minimum. (Found when the sanitizer build moved to Clang, which evaluates
+    // a call's arguments in another order and so drew other scenarios.)
+    if (target >= 0.0) {
+      EXPECT_GE(observed, dense - 1e-12) << "trial " << trial;
+    }
     if (bound < dense - 1e-9) {
       ++halvings;
       worst_observed_gap = std::max(worst_observed_gap, (observed - dense) / (dense - bound));

@@ -19,6 +19,11 @@ TEST(NoHeap, TheCounterSeesAllocations) {
   std::vector<int>* v = new std::vector<int>(100);
   delete v;
   EXPECT_GE(HeapCounter::stop(), 2u);
+#if defined(SIDESTEP_SANITIZED) || defined(__GLIBC__)
+  // The C allocator is counted wherever it can be: through ASan's hooks in the sanitizer build
+  // (whichever compiler builds it), by interposing glibc's malloc elsewhere on Linux.
+  EXPECT_TRUE(HeapCounter::malloc_interposed());
+#endif
   if (HeapCounter::malloc_interposed()) {
     HeapCounter::start();
     void* volatile p = std::malloc(64);

@@ -469,7 +469,7 @@ TEST(Parity, EverySeededEllipsoidScenarioPlansAndEveryOkIsFeasible) {
 // so parity means the same problem. Also how much shorter the exact model's paths are than the
 // bounding sphere's on the same scenarios.
 TEST(Parity, ExactEllipsoidScenariosMatchNlopt) {
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(SIDESTEP_SANITIZED)
   GTEST_SKIP() << "sanitizer build: the NLopt comparison runs in the normal build";
 #endif
   // A third of the sphere suite's count per robot: at least 100 scenarios in all.
@@ -882,7 +882,7 @@ TEST(Parity, CertificateRetriesLeaveAnInfeasibleSmallRegion) {
 }
 
 TEST(Parity, RandomScenariosMatchNlopt) {
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(SIDESTEP_SANITIZED)
   GTEST_SKIP() << "sanitizer build: the NLopt comparison runs in the normal build; "
                   "EverySeededScenarioPlansAndEveryOkIsFeasible covers these plans here";
 #endif
@@ -898,7 +898,7 @@ TEST(Parity, RandomScenariosMatchNlopt) {
 }
 
 TEST(Parity, WholeArmScenariosMatchNlopt) {
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(SIDESTEP_SANITIZED)
   GTEST_SKIP() << "sanitizer build: the NLopt comparison runs in the normal build";
 #endif
   // A third of the sphere suite's count per robot: at least 100 scenarios in all.
