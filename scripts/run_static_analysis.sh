@@ -24,23 +24,39 @@ quiet() {
   printf '%s\n' "$out" | grep -v "warnings\? generated\.$" || true
 }
 
-echo "== clang-tidy: lib/ and the host port (build/host/compile_commands.json)"
-# The build's GCC-only flags mean nothing to clang: not findings.
-tidy=(clang-tidy --quiet -p build/host --extra-arg=-Wno-unknown-warning-option
-      --extra-arg=-Wno-unused-command-line-argument)
-for f in lib/src/instantiations_double.cpp lib/src/instantiations_float.cpp lib/src/c_api.cpp \
-         port/host/port_host.cpp port/common/format.cpp; do
-  quiet "${tidy[@]}" "$f"
-done
+# Each clang-tidy run is one file's (or one Cortex-M counter's) and single-threaded: they run two
+# at a time, as this machine has two cores (57 -> 33 s for the whole script, session 30). Each
+# run's report is printed whole when it ends; any finding fails the script.
+tidy_job() {
+  case "$1" in
+    host)
+      # The build's GCC-only flags mean nothing to clang: not findings.
+      quiet clang-tidy --quiet -p build/host --extra-arg=-Wno-unknown-warning-option \
+        --extra-arg=-Wno-unused-command-line-argument "$2" ;;
+    cortex)
+      # The counters as port/CMakeLists.txt selects them: QEMU's icount, SysTick, DWT.
+      quiet clang-tidy --quiet port/cortex_m/port_cortex_m.cpp -- -std=c++17 --target=arm-none-eabi \
+        -mcpu=cortex-m7 -mthumb -Iport/include -Iport/cortex_m -isystem /usr/lib/arm-none-eabi/include \
+        -isystem "$ARM_CXX" -isystem "$ARM_CXX/arm-none-eabi" "$2" -DSIDESTEP_PORT_CPU_HZ=25000000u ;;
+  esac
+}
+export -f quiet tidy_job
 
-echo "== clang-tidy: the Cortex-M port, each counter (arm-none-eabi headers)"
+echo "== clang-tidy: lib/ and the host port (build/host/compile_commands.json)"
+jobs=()
+# c_api.cpp first: it takes 29 s (both planners' instantiations behind the C API), the others
+# together about as long on the second core.
+for f in lib/src/c_api.cpp lib/src/instantiations_double.cpp lib/src/instantiations_float.cpp \
+         port/host/port_host.cpp port/common/format.cpp; do
+  jobs+=("host $f")
+done
 if [ -d /usr/lib/arm-none-eabi/include ]; then
-  cxx=$(ls -d /usr/lib/arm-none-eabi/include/c++/* | head -1)
-  # The counters as port/CMakeLists.txt selects them: QEMU's icount, SysTick, DWT.
+  echo "== clang-tidy: the Cortex-M port, each counter (arm-none-eabi headers)"
+  ARM_CXX=$(ls -d /usr/lib/arm-none-eabi/include/c++/* | head -1)
+  export ARM_CXX
   for counter in -DSIDESTEP_PORT_QEMU_ICOUNT -DSIDESTEP_PORT_SYSTICK -DSIDESTEP_PORT_COUNTER_DWT; do
-    quiet clang-tidy --quiet port/cortex_m/port_cortex_m.cpp -- -std=c++17 --target=arm-none-eabi \
-      -mcpu=cortex-m7 -mthumb -Iport/include -Iport/cortex_m -isystem /usr/lib/arm-none-eabi/include \
-      -isystem "$cxx" -isystem "$cxx/arm-none-eabi" "$counter" -DSIDESTEP_PORT_CPU_HZ=25000000u
+    jobs+=("cortex $counter")
   done
 fi
+printf '%s\n' "${jobs[@]}" | xargs -P 2 -L 1 bash -c 'tidy_job "$@"' tidy_job
 echo "static analysis: clean"
