@@ -6,6 +6,9 @@
 # under QEMU when the cross toolchain is present.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# The firmware workflows' build steps (cmake --workflow takes no -j) build on every core too:
+# 58 -> 36 s for the Cortex-M4F workflow on 2 cores (session 30).
+export CMAKE_BUILD_PARALLEL_LEVEL=${CMAKE_BUILD_PARALLEL_LEVEL:-$(nproc)}
 start=$(date +%s)
 bash scripts/run_static_analysis.sh
 static_done=$(date +%s)
