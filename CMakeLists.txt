@@ -31,7 +31,7 @@ set(SIDESTEP_WARNINGS
   -Wall -Wextra -Wpedantic -Werror -Wconversion -Wsign-conversion -Wshadow
   -Wdouble-promotion -Wold-style-cast -Wcast-align -Wnull-dereference -Wnon-virtual-dtor
   -Woverloaded-virtual -Wduplicated-cond -Wlogical-op -Wuseless-cast -Wformat=2)
-# Clang (the fuzz build) has the same warnings but GCC's three below.
+# Clang (the sanitizer and fuzz builds) has the same warnings but GCC's three below.
 if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   list(REMOVE_ITEM SIDESTEP_WARNINGS -Wduplicated-cond -Wlogical-op -Wuseless-cast)
 endif()

@@ -27,7 +27,7 @@ for name in paper_like link_only panda_sphere ellipsoid_exact rate_limits_active
   if [[ "${2:-}" == "--update" ]]; then
     cp "$new" "$header"
     echo "wrote $header"
-  elif diff -u -I ', compiled by ' "$header" "$new"; then
+  elif diff -u -I "^// library's default capacities and budget settings, compiled by " "$header" "$new"; then
     echo "$header is current"
   else
     echo "$header is stale: run $0 $1 --update, then rebuild the firmware (its reference results changed)" >&2

@@ -25,9 +25,16 @@ quiet() {
 }
 
 # Each clang-tidy run is one file's (or one Cortex-M counter's) and single-threaded: they run two
-# at a time, as this machine has two cores (57 -> 33 s for the whole script, session 30). Each
-# run's report is printed whole when it ends; any finding fails the script.
+# at a time, as this machine has two cores (57 -> 34 s for the whole script, session 30). Each
+# run's report is printed whole when it ends, under a line naming the run; any finding fails the
+# script.
 tidy_job() {
+  local report status=0
+  report=$(tidy_run "$@" 2>&1) || status=$?
+  printf -- '-- clang-tidy %s\n%s\n' "$*" "$report"
+  return $status
+}
+tidy_run() {
   case "$1" in
     host)
       # The build's GCC-only flags mean nothing to clang: not findings.
@@ -40,9 +47,9 @@ tidy_job() {
         -isystem "$ARM_CXX" -isystem "$ARM_CXX/arm-none-eabi" "$2" -DSIDESTEP_PORT_CPU_HZ=25000000u ;;
   esac
 }
-export -f quiet tidy_job
+export -f quiet tidy_job tidy_run
 
-echo "== clang-tidy: lib/ and the host port (build/host/compile_commands.json)"
+echo "== clang-tidy: lib/ and the host port (build/host/compile_commands.json); the Cortex-M port, each counter (arm-none-eabi headers)"
 jobs=()
 # c_api.cpp first: it takes 29 s (both planners' instantiations behind the C API), the others
 # together about as long on the second core.
@@ -51,12 +58,14 @@ for f in lib/src/c_api.cpp lib/src/instantiations_double.cpp lib/src/instantiati
   jobs+=("host $f")
 done
 if [ -d /usr/lib/arm-none-eabi/include ]; then
-  echo "== clang-tidy: the Cortex-M port, each counter (arm-none-eabi headers)"
   ARM_CXX=$(ls -d /usr/lib/arm-none-eabi/include/c++/* | head -1)
   export ARM_CXX
   for counter in -DSIDESTEP_PORT_QEMU_ICOUNT -DSIDESTEP_PORT_SYSTICK -DSIDESTEP_PORT_COUNTER_DWT; do
     jobs+=("cortex $counter")
   done
 fi
-printf '%s\n' "${jobs[@]}" | xargs -P 2 -L 1 bash -c 'tidy_job "$@"' tidy_job
+if ! printf '%s\n' "${jobs[@]}" | xargs -P 2 -L 1 bash -c 'tidy_job "$@"' tidy_job; then
+  echo "static analysis: clang-tidy findings (above)" >&2
+  exit 1
+fi
 echo "static analysis: clean"

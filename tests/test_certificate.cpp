@@ -124,12 +124,15 @@ TEST(Certificate, IntervalBoundNeverAboveTheDenseClearance) {
     // A sphere beside the interval's midpoint, at a distance where the dip matters.
     const Vec3<double> xm = tip_position(robot, traj.position(0.5 * (t0 + t1)));
     ObstacleSet<double, O> obstacles;
+    // One draw a statement: the order in which a call's arguments (or an overloaded operator's
+    // operands) are evaluated is the compiler's, GCC's and Clang's differ, and this test should
+    // draw the same scenarios under both (the order here is the one Clang took).
     const double radius = rng.uniform(0.01, 0.08);
-    const Vec3<double> centre = xm + rng.vec3(-1, 1).normalized() * (radius + rng.uniform(0.0, 0.05));
+    const Vec3<double> direction = rng.vec3(-1, 1).normalized();
+    const double gap = rng.uniform(0.0, 0.05);
+    const Vec3<double> centre = xm + direction * (radius + gap);
     if (trial % 2 == 1) {  // an exact ellipsoid: the convex-distance curvature bound
       ASSERT_EQ(obstacles.set_model(EllipsoidModel::exact), Status::ok);
-      // One draw a statement: the order a call's arguments are evaluated in is the compiler's
-      // (GCC and Clang differ), and the suite should be the same scenarios under both.
       const double second = rng.uniform(0.3, 1.0) * radius;
       const double third = rng.uniform(0.1, 1.0) * radius;
       const Vec3<double> semi(radius, second, third);
@@ -181,14 +184,16 @@ TEST(Certificate, IntervalBoundNeverAboveTheDenseClearance) {
     EXPECT_LE(halved, dense + 1e-12) << "trial " << trial;
     EXPECT_GE(halved, bound - 1e-12);  // halving only tightens
     // observed is a clearance the motion has (so >= the dense minimum) and, where the bound
-    // needed the halving, it is the dense minimum up to the curvature over dt / 16. That holds
-    // for a target of at least zero, as every target the planner certifies is (a >= 0, raised
-    // by retries): an exact ellipsoid's distance is computed only below twice the target, and a
-    // lower bound of at least twice it stands in elsewhere. Where the motion dips inside the
-    // obstacle the target here is negative, twice it lies below it, and such a bound can be
-    // below the dense minimum. (Found when the sanitizer build moved to Clang, which evaluates
-    // a call's arguments in another order and so drew other scenarios.)
-    if (target >= 0.0) {
+    // needed the halving, it is the dense minimum up to the curvature over dt / 16. A sphere's
+    // distance is always exact; an exact ellipsoid's is computed only below twice the target,
+    // and elsewhere a lower bound of at least twice the target stands in, which is no lower
+    // than the dense minimum only where twice the target is not. The planner's target is a >= 0
+    // (its certifier's is the settings' clearance), which covers that. Here the target is the
+    // dense minimum less 1e-9, and where the motion comes within 1e-9 of the obstacle or dips
+    // inside it, twice that lies below it. (Found when the sanitizer build moved to Clang,
+    // which evaluated this test's draws in another order and drew an interval inside an
+    // ellipsoid.)
+    if (trial % 2 == 0 || 2.0 * target >= dense) {
       EXPECT_GE(observed, dense - 1e-12) << "trial " << trial;
     }
     if (bound < dense - 1e-9) {
