@@ -160,7 +160,9 @@ if(TARGET sidestep_python)
     LABELS python ENVIRONMENT "PYTHONPATH=${SIDESTEP_PYTHON_DIR};MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
 endif()
 # The CMake package three ways (docs/cmake-package.md), each a consumer project that compiles
-# only the library (-j2: the tests run serially, so the two cores are theirs): find_package against an install of this build tree (plus
+# only the library, on one core, beside the other tests (they had run alone on two, RUN_SERIAL
+# with -j2, and the host suite took 125 s; the configure steps and links left a core idle):
+# find_package against an install of this build tree (plus
 # pkg-config), add_subdirectory and FetchContent of the source tree. Label package: not in the
 # sanitizer run (CMakePresets.json); ctest -LE package skips them.
 find_program(SIDESTEP_PKG_CONFIG pkg-config)
@@ -170,9 +172,9 @@ foreach(mode find_package add_subdirectory fetchcontent)
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_${mode}
                    -DSIDESTEP_BUILD_DIR=${PROJECT_BINARY_DIR}
                    -DPKG_CONFIG=${SIDESTEP_PKG_CONFIG} -DC_COMPILER=${CMAKE_C_COMPILER}
-                   -DVERSION=${PROJECT_VERSION} -DJOBS=2
+                   -DVERSION=${PROJECT_VERSION} -DJOBS=1
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer.cmake)
-  set_tests_properties(package_${mode} PROPERTIES LABELS package TIMEOUT 900 RUN_SERIAL ON)
+  set_tests_properties(package_${mode} PROPERTIES LABELS package TIMEOUT 900)
 endforeach()
 # firmware/host_reference.sh (docs/firmware.md): the firmware's program built for the host with a
 # plain g++ command line outside CMake; it had stopped linking once when the library's
