@@ -24,13 +24,12 @@ using PlannerD = Planner<double>;
 
 Set random_obstacle(Rng& rng, const Vec3<double>& near, bool ellipsoid) {
   Set set;
-  const Vec3<double> c = near + rng.vec3(-1, 1).normalized() * rng.uniform(0.0, 0.15);
+  const Vec3<double> c = near + rng.offset(0.0, 0.15);
   if (ellipsoid) {
     EXPECT_EQ(set.set_model(EllipsoidModel::exact), Status::ok);
-    EXPECT_EQ(set.add(Obstacle<double>::ellipsoid(
-                  c, Vec3<double>(rng.uniform(0.03, 0.12), rng.uniform(0.02, 0.08), rng.uniform(0.01, 0.05)),
-                  rng.vec3(-3, 3))),
-              Status::ok);
+    const Vec3<double> semi = rng.vec3_in({0.03, 0.02, 0.01}, {0.12, 0.08, 0.05});
+    const Vec3<double> angles = rng.vec3(-3, 3);
+    EXPECT_EQ(set.add(Obstacle<double>::ellipsoid(c, semi, angles)), Status::ok);
   } else {
     EXPECT_EQ(set.add(Obstacle<double>::sphere(c, rng.uniform(0.02, 0.1))), Status::ok);
   }
@@ -40,8 +39,13 @@ Set random_obstacle(Rng& rng, const Vec3<double>& near, bool ellipsoid) {
 // A random 15 s motion of n joints with one random window: what the certificate tests sweep.
 TrajD one_window_trajectory(Rng& rng, int n) {
   TrajD traj;
-  EXPECT_EQ(traj.configure(rng.vector(n, -1.5, 1.5), rng.vector(n, -1.5, 1.5), 15.0), Status::ok);
-  EXPECT_EQ(traj.add_window(rng.uniform(2, 8), rng.uniform(2, 4), rng.vector(n, -0.5, 0.5)), Status::ok);
+  const Vec start = rng.vector(n, -1.5, 1.5);  // one draw a statement (Rng::offset says why)
+  const Vec goal = rng.vector(n, -1.5, 1.5);
+  EXPECT_EQ(traj.configure(start, goal, 15.0), Status::ok);
+  const double window_start = rng.uniform(2, 8);
+  const double window_length = rng.uniform(2, 4);
+  const Vec amplitudes = rng.vector(n, -0.5, 0.5);
+  EXPECT_EQ(traj.add_window(window_start, window_length, amplitudes), Status::ok);
   return traj;
 }
 
@@ -120,9 +124,9 @@ TEST(ArmBodies, DistancesAndGradientsAgainstDenseSamplingAndDifferences) {
   Rng rng(7102);
   double worst_distance = 0, worst_gradient = 0, worst_point = 0;
   for (int trial = 0; trial < 120; ++trial) {
-    const RobotD robot = with_link_radius(trial % 4 == 3 ? random_robot(rng, DhConvention::standard, 6)
-                                                   : preset(trial),
-                                    rng.uniform(0.0, 0.06));
+    // One draw a statement (Rng::offset says why).
+    const RobotD arm = trial % 4 == 3 ? random_robot(rng, DhConvention::standard, 6) : preset(trial);
+    const RobotD robot = with_link_radius(arm, rng.uniform(0.0, 0.06));
     const int n = robot.joints();
     Bodies bodies;
     ASSERT_EQ(bodies.configure(robot, true, 0.1, rng.uniform(0.05, 0.15)), Status::ok);
@@ -147,7 +151,15 @@ TEST(ArmBodies, DistancesAndGradientsAgainstDenseSamplingAndDifferences) {
       continue;
     }
     worst_distance = std::max(worst_distance, std::abs(d.distance - dense));
-    EXPECT_NEAR(d.distance, dense, 2e-6);  // the sampling's resolution
+    // The sampling's resolution. Where the axis passes near a sphere's centre the distance along
+    // it, sqrt(delta^2 + s^2) with delta the axis' least distance to the centre, bends sharply,
+    // and 4,000 samples of spacing h miss its minimum by up to h^2 / (8 delta) (the closest
+    // sample lies within h / 2 of it), never by more than h / 2 (the distance is 1-Lipschitz).
+    const double h = (B - A).norm() / 4000.0;
+    const double delta = d.distance + c.radius + set[0].semi_axes.x();
+    const double resolution =
+        trial % 2 == 0 && delta > 0.0 ? std::min(0.5 * h, std::max(2e-6, h * h / (8.0 * delta))) : 2e-6;
+    EXPECT_NEAR(d.distance, dense, resolution) << "trial " << trial;
     Vec g;
     Vec3<double> x;
     PositionJacobian<double, J> G;

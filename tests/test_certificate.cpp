@@ -130,7 +130,7 @@ TEST(Certificate, IntervalBoundNeverAboveTheDenseClearance) {
     const double radius = rng.uniform(0.01, 0.08);
     const Vec3<double> direction = rng.vec3(-1, 1).normalized();
     const double gap = rng.uniform(0.0, 0.05);
-    const Vec3<double> centre = xm + direction * (radius + gap);
+    const Vec3<double> centre = xm + direction * (radius + gap);  // (not offset(): radius + gap)
     if (trial % 2 == 1) {  // an exact ellipsoid: the convex-distance curvature bound
       ASSERT_EQ(obstacles.set_model(EllipsoidModel::exact), Status::ok);
       const double second = rng.uniform(0.3, 1.0) * radius;
@@ -236,7 +236,7 @@ TEST(Certificate, OkPlansKeepTheClearanceOnAFiftyTimesFinerGrid) {
       TrajD pre;
       ASSERT_EQ(pre.configure(start, goal, 15.0), Status::ok);
       const Vec3<double> x = tip_position(robot, pre.position(rng.uniform(5.0, 10.0)));
-      const Vec3<double> centre = x + rng.vec3(-1, 1).normalized() * rng.uniform(0.0, 0.05);
+      const Vec3<double> centre = x + rng.offset(0.0, 0.05);
       const double radius = rng.uniform(0.02, 0.06);
       ASSERT_EQ(planner->obstacles().add(
                     ellipsoid ? Obstacle<double>::ellipsoid(

@@ -34,7 +34,8 @@ TEST(GridScan, BodyDisplacementBoundsTheChangeOfClearance) {
     Bodies bodies;
     ASSERT_EQ(bodies.configure(robot, links, 0.1, 0.1), Status::ok);
     const Vec q0 = rng.vector(n, -2.0, 2.0);
-    const Vec q1 = q0 + rng.vector(n, -1.0, 1.0) * std::pow(10.0, rng.uniform(-4.0, 0.0));
+    const Vec step = rng.vector(n, -1.0, 1.0);  // one draw a statement (Rng::offset says why)
+    const Vec q1 = q0 + step * std::pow(10.0, rng.uniform(-4.0, 0.0));
     Pose p0, p1;
     body_pose(robot, bodies, q0, p0);
     body_pose(robot, bodies, q1, p1);
@@ -44,12 +45,13 @@ TEST(GridScan, BodyDisplacementBoundsTheChangeOfClearance) {
     }
     for (int m = 0; m < 1 + trial % 3; ++m) {
       const Vec3<double> c = p0.tip() + rng.vec3(-0.3, 0.3);
-      ASSERT_EQ(set.add(trial % 3 == 0 ? Obstacle<double>::ellipsoid(
-                                             c, Vec3<double>(rng.uniform(0.03, 0.12), rng.uniform(0.02, 0.08),
-                                                             rng.uniform(0.01, 0.05)),
-                                             rng.vec3(-3, 3))
-                                       : Obstacle<double>::sphere(c, rng.uniform(0.02, 0.1))),
-                Status::ok);
+      if (trial % 3 == 0) {
+        const Vec3<double> semi = rng.vec3_in({0.03, 0.02, 0.01}, {0.12, 0.08, 0.05});
+        const Vec3<double> angles = rng.vec3(-3, 3);
+        ASSERT_EQ(set.add(Obstacle<double>::ellipsoid(c, semi, angles)), Status::ok);
+      } else {
+        ASSERT_EQ(set.add(Obstacle<double>::sphere(c, rng.uniform(0.02, 0.1))), Status::ok);
+      }
     }
     const double c0 = arm_clearance(set, bodies, p0).distance;
     const double c1 = arm_clearance(set, bodies, p1).distance;
@@ -81,22 +83,30 @@ Case random_case(Rng& rng, int i) {
   Vec start, goal;
   random_ends(rng, c.robot, 0.1, 2.5, start, goal);
   EXPECT_EQ(c.traj.configure(start, goal, 15.0), Status::ok);
-  EXPECT_EQ(c.traj.add_window(rng.uniform(1.0, 5.0), rng.uniform(2.0, 4.0), rng.vector(n, -0.6, 0.6)), Status::ok);
+  // One draw a statement (Rng::offset says why).
+  const double first_start = rng.uniform(1.0, 5.0);
+  const double first_length = rng.uniform(2.0, 4.0);
+  const Vec first_amplitudes = rng.vector(n, -0.6, 0.6);
+  EXPECT_EQ(c.traj.add_window(first_start, first_length, first_amplitudes), Status::ok);
   if (i % 4 == 1) {
-    EXPECT_EQ(c.traj.add_window(rng.uniform(9.5, 11.0), rng.uniform(2.0, 4.0), rng.vector(n, -0.6, 0.6)), Status::ok);
+    const double second_start = rng.uniform(9.5, 11.0);
+    const double second_length = rng.uniform(2.0, 4.0);
+    const Vec second_amplitudes = rng.vector(n, -0.6, 0.6);
+    EXPECT_EQ(c.traj.add_window(second_start, second_length, second_amplitudes), Status::ok);
   }
   if (i % 3 == 0) {
     EXPECT_EQ(c.obstacles.set_model(EllipsoidModel::exact), Status::ok);
   }
   for (int m = 0; m < 1 + i % 3; ++m) {
     const Vec3<double> x = tip_position(c.robot, c.traj.position(rng.uniform(0.0, 15.0)));
-    const Vec3<double> centre = x + rng.vec3(-1, 1).normalized() * rng.uniform(0.05, 0.25);
-    EXPECT_EQ(c.obstacles.add(i % 3 == 0 ? Obstacle<double>::ellipsoid(
-                                                centre, Vec3<double>(rng.uniform(0.03, 0.1), rng.uniform(0.02, 0.06),
-                                                                     rng.uniform(0.01, 0.04)),
-                                                rng.vec3(-3, 3))
-                                          : Obstacle<double>::sphere(centre, rng.uniform(0.02, 0.08))),
-              Status::ok);
+    const Vec3<double> centre = x + rng.offset(0.05, 0.25);
+    if (i % 3 == 0) {
+      const Vec3<double> semi = rng.vec3_in({0.03, 0.02, 0.01}, {0.1, 0.06, 0.04});
+      const Vec3<double> angles = rng.vec3(-3, 3);
+      EXPECT_EQ(c.obstacles.add(Obstacle<double>::ellipsoid(centre, semi, angles)), Status::ok);
+    } else {
+      EXPECT_EQ(c.obstacles.add(Obstacle<double>::sphere(centre, rng.uniform(0.02, 0.08))), Status::ok);
+    }
   }
   const int grids[4] = {401, 751, 1501, 3001};
   c.samples = grids[i % 4];
@@ -218,8 +228,8 @@ TEST(GridScan, WindowCheckAgreesWithBruteForce) {
     ASSERT_EQ(planner->configure(robot, s), Status::ok);
     for (int m = 0; m < 1 + i % 2; ++m) {
       const Vec3<double> x = tip_position(robot, pre.position(rng.uniform(5.0, 10.0)));
-      ASSERT_EQ(planner->obstacles().add(Obstacle<double>::sphere(
-                    x + rng.vec3(-1, 1).normalized() * rng.uniform(0.0, 0.08), rng.uniform(0.02, 0.06))),
+      const Vec3<double> centre = x + rng.offset(0.0, 0.08);
+      ASSERT_EQ(planner->obstacles().add(Obstacle<double>::sphere(centre, rng.uniform(0.02, 0.06))),
                 Status::ok);
     }
     (void)planner->plan(start, goal, 15.0);

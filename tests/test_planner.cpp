@@ -319,7 +319,7 @@ TEST(Planner, RandomScenariosOnMelfaAreFeasibleWheneverOk) {
     const double tc = rng.uniform(5.0, 10.0);
     const Vec3<double> x = tip_position(robot, pre.position(tc));
     const double r = rng.uniform(0.02, 0.06);
-    const Vec3<double> centre = x + rng.vec3(-1, 1).normalized() * rng.uniform(0.0, 0.5 * (r + 0.1));
+    const Vec3<double> centre = x + rng.offset(0.0, 0.5 * (r + 0.1));
     PlannerD planner;
     EXPECT_EQ(planner.configure(robot, PlannerSettings<double>{}), Status::ok);
     EXPECT_EQ(planner.obstacles().add(Obstacle<double>::sphere(centre, r)), Status::ok);
@@ -522,9 +522,8 @@ TEST(Planner, ATightEvaluationCapIsSharedByTheWindows) {
     const int spheres = rng.integer(2, 3);
     for (int i = 0; i < spheres; ++i) {
       const double t = 2.0 + (11.0 / spheres) * (i + rng.uniform(0.3, 0.7));
-      const Obstacle<double> o = Obstacle<double>::sphere(
-          tip_position(robot, pre.position(t)) + rng.vec3(-1, 1).normalized() * rng.uniform(0.0, 0.05),
-          rng.uniform(0.02, 0.06));
+      const Vec3<double> centre = tip_position(robot, pre.position(t)) + rng.offset(0.0, 0.05);
+      const Obstacle<double> o = Obstacle<double>::sphere(centre, rng.uniform(0.02, 0.06));
       ASSERT_EQ(roomy.obstacles().add(o), Status::ok);
       ASSERT_EQ(tight.obstacles().add(o), Status::ok);
     }

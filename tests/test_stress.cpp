@@ -105,12 +105,9 @@ Case random_case(Rng& rng) {
     arm_pose(c.robot, pre.position(rng.uniform(2.0, 8.0)), pose);
     const int point = rng.integer(0, 2) == 0 ? rng.integer(1, n) : n + 1;
     const double size = rng.uniform(0.01, 0.08);
-    // One draw a statement, in the order Clang evaluates them: a call's arguments and an
-    // operator's operands are evaluated in the compiler's order, and the sanitizer build
-    // (Clang) should plan the Release build's (GCC) first scenarios, not others.
-    const Vec3<double> direction = rng.vec3(-1, 1).normalized();
-    const double offset = rng.uniform(0.0, size + 2 * s.clearance);
-    const Vec3<double> centre = pose.point[point] + direction * offset;
+    // One draw a statement (Rng::offset says why): the sanitizer run (Clang) plans the Release
+    // run's (GCC) first scenarios, not others.
+    const Vec3<double> centre = pose.point[point] + rng.offset(0.0, size + 2 * s.clearance);
     if (rng.integer(0, 1)) {
       c.obstacle[i] = Obstacle<double>::sphere(centre, size);
     } else {
@@ -258,9 +255,7 @@ TEST(Stress, RandomScenariosKeepEveryInvariant) {
         const double earliest = rng.uniform(0.0, T);
         ArmPose<double, J> pose;
         arm_pose(planner->robot(), before.position(rng.uniform(earliest, T)), pose);
-        const Vec3<double> direction = rng.vec3(-1, 1).normalized();
-        const double offset = rng.uniform(0.0, 0.3);
-        const Vec3<double> centre = pose.tip() + direction * offset;
+        const Vec3<double> centre = pose.tip() + rng.offset(0.0, 0.3);
         ASSERT_EQ(planner->obstacles().add(Obstacle<double>::sphere(centre, rng.uniform(0.01, 0.06))),
                   Status::ok);
         const Status rs = planner->replan(earliest);

@@ -34,6 +34,19 @@ class Rng {
     return v;
   }
   Vec3<double> vec3(double lo, double hi) { return {uniform(lo, hi), uniform(lo, hi), uniform(lo, hi)}; }
+  // Two draws in one expression (a call's arguments, an overloaded operator's operands) happen
+  // in the compiler's order, and GCC's and Clang's differ: the same seed would draw other
+  // scenarios in the Release build (GCC) and the sanitizer build (Clang). These draw one value
+  // after the other (a braced list's elements are evaluated in order), as Clang did.
+  // Each coordinate in its own range, x first.
+  Vec3<double> vec3_in(const Vec3<double>& lo, const Vec3<double>& hi) {
+    return {uniform(lo.x(), hi.x()), uniform(lo.y(), hi.y()), uniform(lo.z(), hi.z())};
+  }
+  // A random direction, then a distance in [lo, hi] along it.
+  Vec3<double> offset(double lo, double hi) {
+    const Vec3<double> direction = vec3(-1, 1).normalized();
+    return direction * uniform(lo, hi);
+  }
 
  private:
   std::mt19937 gen_;
