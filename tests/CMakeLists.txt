@@ -161,7 +161,8 @@ if(TARGET sidestep_python)
 endif()
 # The CMake package three ways (docs/cmake-package.md), each a consumer project that compiles
 # only the library, on one core, beside the other tests (they had run alone on two, RUN_SERIAL
-# with -j2, and the host suite took 125 s; the configure steps and links left a core idle):
+# with -j2, and the host suite took 115 s against 104 s now; their configure steps and links
+# left a core idle):
 # find_package against an install of this build tree (plus
 # pkg-config), add_subdirectory and FetchContent of the source tree. Label package: not in the
 # sanitizer run (CMakePresets.json); ctest -LE package skips them.

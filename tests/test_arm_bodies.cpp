@@ -151,14 +151,16 @@ TEST(ArmBodies, DistancesAndGradientsAgainstDenseSamplingAndDifferences) {
       continue;
     }
     worst_distance = std::max(worst_distance, std::abs(d.distance - dense));
-    // The sampling's resolution. Where the axis passes near a sphere's centre the distance along
-    // it, sqrt(delta^2 + s^2) with delta the axis' least distance to the centre, bends sharply,
-    // and 4,000 samples of spacing h miss its minimum by up to h^2 / (8 delta) (the closest
-    // sample lies within h / 2 of it), never by more than h / 2 (the distance is 1-Lipschitz).
+    // The sampling's resolution: 2e-6, but where the axis passes near a sphere's centre the
+    // distance along it, sqrt(delta^2 + e^2) with delta the axis' least distance to the centre
+    // and e the way along from there, bends sharply, and the closest of the 4,001 samples
+    // (spacing h) lies up to e = h / 2 away. With delta_s the least sampled distance to the
+    // centre, the true least is at least sqrt(delta_s^2 - h^2 / 4): the sampling alone bounds
+    // its miss, whatever the library says (at most h / 2, the distance being 1-Lipschitz).
     const double h = (B - A).norm() / 4000.0;
-    const double delta = d.distance + c.radius + set[0].semi_axes.x();
-    const double resolution =
-        trial % 2 == 0 && delta > 0.0 ? std::min(0.5 * h, std::max(2e-6, h * h / (8.0 * delta))) : 2e-6;
+    const double delta_s = dense + c.radius + set[0].semi_axes.x();
+    const double miss = delta_s - std::sqrt(std::max(0.0, delta_s * delta_s - 0.25 * h * h));
+    const double resolution = trial % 2 == 0 ? std::max(2e-6, miss) : 2e-6;
     EXPECT_NEAR(d.distance, dense, resolution) << "trial " << trial;
     Vec g;
     Vec3<double> x;

@@ -42,7 +42,7 @@ class Rng {
   Vec3<double> vec3_in(const Vec3<double>& lo, const Vec3<double>& hi) {
     return {uniform(lo.x(), hi.x()), uniform(lo.y(), hi.y()), uniform(lo.z(), hi.z())};
   }
-  // A random direction, then a distance in [lo, hi] along it.
+  // A random direction, then a distance in [lo, hi) along it.
   Vec3<double> offset(double lo, double hi) {
     const Vec3<double> direction = vec3(-1, 1).normalized();
     return direction * uniform(lo, hi);
