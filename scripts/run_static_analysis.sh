@@ -13,41 +13,32 @@ cppcheck --std=c++17 --enable=warning,style,performance,portability --inline-sup
   -Ilib/include -Ibuild/host/lib/generated/include -Iport/include -Iport/cortex_m \
   -DSIDESTEP_PORT_CPU_HZ=25000000 lib/src port
 
-# clang-tidy without its "N warnings generated" lines (those count what it did not report: the
-# system headers'); its status is kept.
-quiet() {
-  local out
-  if ! out=$("$@" 2>&1); then
-    printf '%s\n' "$out" | grep -v "warnings\? generated\.$" || true
-    return 1
-  fi
-  printf '%s\n' "$out" | grep -v "warnings\? generated\.$" || true
-}
-
 # Each clang-tidy run is one file's (or one Cortex-M counter's) and single-threaded: they run two
 # at a time, as this machine has two cores (57 -> 34 s for the whole script, session 30). Each
-# run's report is printed whole when it ends, under a line naming the run; any finding fails the
-# script.
+# run's report is printed whole when it ends, under a line naming the run, without clang-tidy's
+# "N warnings generated" lines (those count what it did not report: the system headers'); any
+# finding fails the script.
 tidy_job() {
   local report status=0
   report=$(tidy_run "$@" 2>&1) || status=$?
-  printf -- '-- clang-tidy %s\n%s\n' "$*" "$report"
+  printf -- '-- clang-tidy %s\n' "$*"
+  printf '%s\n' "$report" | grep -v "warnings\? generated\.$" || true
   return $status
 }
 tidy_run() {
   case "$1" in
     host)
       # The build's GCC-only flags mean nothing to clang: not findings.
-      quiet clang-tidy --quiet -p build/host --extra-arg=-Wno-unknown-warning-option \
+      clang-tidy --quiet -p build/host --extra-arg=-Wno-unknown-warning-option \
         --extra-arg=-Wno-unused-command-line-argument "$2" ;;
     cortex)
       # The counters as port/CMakeLists.txt selects them: QEMU's icount, SysTick, DWT.
-      quiet clang-tidy --quiet port/cortex_m/port_cortex_m.cpp -- -std=c++17 --target=arm-none-eabi \
+      clang-tidy --quiet port/cortex_m/port_cortex_m.cpp -- -std=c++17 --target=arm-none-eabi \
         -mcpu=cortex-m7 -mthumb -Iport/include -Iport/cortex_m -isystem /usr/lib/arm-none-eabi/include \
         -isystem "$ARM_CXX" -isystem "$ARM_CXX/arm-none-eabi" "$2" -DSIDESTEP_PORT_CPU_HZ=25000000u ;;
   esac
 }
-export -f quiet tidy_job tidy_run
+export -f tidy_job tidy_run
 
 echo "== clang-tidy: lib/ and the host port (build/host/compile_commands.json); the Cortex-M port, each counter (arm-none-eabi headers)"
 jobs=()
