@@ -1,9 +1,9 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# The sanitizer build, said once for both compilers (GCC defines __SANITIZE_ADDRESS__, Clang
-# answers __has_feature): the heap guard counts through ASan's hooks there, and the NLopt
-# comparisons are left to the normal build.
+# The sanitizer build, said once for both compilers: the NLopt comparisons are left to the
+# normal build there, and the heap guard must count the C allocator (through ASan's hooks,
+# heap_guard.cpp).
 if(SIDESTEP_SANITIZE)
   add_compile_definitions(SIDESTEP_SANITIZED=1)
 endif()

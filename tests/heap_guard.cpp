@@ -42,16 +42,17 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 // The C allocator: glibc exports its implementation as __libc_*, so these definitions interpose
 // malloc for the whole program and still reach the real allocator. AddressSanitizer brings its
-// own malloc and cannot be interposed; it calls hooks on every allocation instead. ASan is known
-// by the project's switch (SIDESTEP_SANITIZE) and, for a build that adds -fsanitize=address by
-// its own flags, by what each compiler says: GCC defines __SANITIZE_ADDRESS__, Clang 14 answers
-// only __has_feature.
-#if defined(__has_feature)
+// own malloc and cannot be interposed; it calls hooks on every allocation instead. Whether ASan
+// is in is the compiler's to say, however the build asked for it: GCC defines
+// __SANITIZE_ADDRESS__, Clang 14 answers only __has_feature.
+#if defined(__SANITIZE_ADDRESS__)
+#define SIDESTEP_HEAP_GUARD_ASAN 1
+#elif defined(__has_feature)
 #if __has_feature(address_sanitizer)
 #define SIDESTEP_HEAP_GUARD_ASAN 1
 #endif
 #endif
-#if defined(SIDESTEP_SANITIZED) || defined(__SANITIZE_ADDRESS__) || defined(SIDESTEP_HEAP_GUARD_ASAN)
+#if defined(SIDESTEP_HEAP_GUARD_ASAN)
 extern "C" int __sanitizer_install_malloc_and_free_hooks(
     void (*malloc_hook)(const volatile void*, std::size_t), void (*free_hook)(const volatile void*));
 namespace {

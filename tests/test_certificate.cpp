@@ -124,9 +124,7 @@ TEST(Certificate, IntervalBoundNeverAboveTheDenseClearance) {
     // A sphere beside the interval's midpoint, at a distance where the dip matters.
     const Vec3<double> xm = tip_position(robot, traj.position(0.5 * (t0 + t1)));
     ObstacleSet<double, O> obstacles;
-    // One draw a statement: the order in which a call's arguments (or an overloaded operator's
-    // operands) are evaluated is the compiler's, GCC's and Clang's differ, and this test should
-    // draw the same scenarios under both (the order here is the one Clang took).
+    // One draw a statement (Rng::offset says why).
     const double radius = rng.uniform(0.01, 0.08);
     const Vec3<double> direction = rng.vec3(-1, 1).normalized();
     const double gap = rng.uniform(0.0, 0.05);

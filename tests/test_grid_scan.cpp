@@ -83,17 +83,15 @@ Case random_case(Rng& rng, int i) {
   Vec start, goal;
   random_ends(rng, c.robot, 0.1, 2.5, start, goal);
   EXPECT_EQ(c.traj.configure(start, goal, 15.0), Status::ok);
-  // One draw a statement (Rng::offset says why).
-  const double first_start = rng.uniform(1.0, 5.0);
-  const double first_length = rng.uniform(2.0, 4.0);
-  const Vec first_amplitudes = rng.vector(n, -0.6, 0.6);
-  EXPECT_EQ(c.traj.add_window(first_start, first_length, first_amplitudes), Status::ok);
-  if (i % 4 == 1) {
-    const double second_start = rng.uniform(9.5, 11.0);
-    const double second_length = rng.uniform(2.0, 4.0);
-    const Vec second_amplitudes = rng.vector(n, -0.6, 0.6);
-    EXPECT_EQ(c.traj.add_window(second_start, second_length, second_amplitudes), Status::ok);
-  }
+  // A random window starting in [earliest, latest], one draw a statement (Rng::offset says why).
+  const auto add_window = [&](double earliest, double latest) {
+    const double start_time = rng.uniform(earliest, latest);
+    const double length = rng.uniform(2.0, 4.0);
+    const Vec amplitudes = rng.vector(n, -0.6, 0.6);
+    EXPECT_EQ(c.traj.add_window(start_time, length, amplitudes), Status::ok);
+  };
+  add_window(1.0, 5.0);
+  if (i % 4 == 1) add_window(9.5, 11.0);
   if (i % 3 == 0) {
     EXPECT_EQ(c.obstacles.set_model(EllipsoidModel::exact), Status::ok);
   }
