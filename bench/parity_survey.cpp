@@ -19,9 +19,10 @@
 // beside a random link (of at least 10 cm) instead of the tip's path: the whole-arm survey.
 // --baseline also counts plans longer than the one-common-rho baseline (slow: 2^n subsets).
 // SURVEY_CSV=FILE appends one row per scenario (N, robot, attempt, the library's status, length,
-// time, evaluations and certificate retries, NLopt's feasibility, length and time, the seed), so
-// that two builds can be compared scenario by scenario: a scenario is named by its draw (seed,
-// robot, attempt), which does not depend on what the planner answers. SURVEY_FLOAT=1 also plans
+// time, evaluations and certificate retries, NLopt's feasibility, length and time, the seed,
+// and 1 where NLopt's answer also passes the certificate between the samples), so that two
+// builds can be compared scenario by scenario: a scenario is named by its draw (seed, robot,
+// attempt), which does not depend on what the planner answers. SURVEY_FLOAT=1 also plans
 // every scenario with Planner<float> (the same scenario cast, as the Cortex-M4F build plans it)
 // and reports its length against NLopt's (double) and its evaluations on a second line per N.
 // SURVEY_DUMP=R:A prints draw A of robot R (a CSV row's robot and attempt) at every N: its start,
@@ -55,6 +56,9 @@ using bench::require_ok;
 
 struct Figures {
   std::vector<double> time_ratio, length_ratio, plan_us, nlopt_us, evaluations;
+  // Per plan of length_ratio: whether NLopt's answer also passes the library's certificate
+  // between the samples (1) or dips below a there (0): NLopt's constraints are the samples.
+  std::vector<double> reference_certified;
   int scenarios = 0, both_ok = 0, library_only = 0, nlopt_only = 0, neither = 0, above_baseline = 0;
   // SURVEY_FLOAT: the float plan's length / NLopt's where both are ok, its evaluations, and the
   // scenarios where NLopt is feasible and the float plan is not ok.
@@ -84,6 +88,7 @@ void merge(Figures& a, const Figures& b) {
   append(a.plan_us, b.plan_us);
   append(a.nlopt_us, b.nlopt_us);
   append(a.evaluations, b.evaluations);
+  append(a.reference_certified, b.reference_certified);
   append(a.float_length_ratio, b.float_length_ratio);
   append(a.float_evaluations, b.float_evaluations);
   a.scenarios += b.scenarios;
@@ -232,10 +237,10 @@ Figures survey(int samples, int per_robot, unsigned seed, bool with_baseline, st
         }
       }
       if (csv)
-        std::fprintf(csv, "%d,%d,%d,%s,%.12g,%.1f,%d,%d,%d,%.12g,%.1f,%u\n", samples, r, attempts,
-                     to_string(st), planner->statistics().optimised_length, us,
+        std::fprintf(csv, "%d,%d,%d,%s,%.12g,%.1f,%d,%d,%d,%.12g,%.1f,%u,%d\n", samples, r,
+                     attempts, to_string(st), planner->statistics().optimised_length, us,
                      planner->statistics().evaluations, planner->statistics().certificate_retries,
-                     nl.feasible ? 1 : 0, nl.path_length, nl.time_us, seed);
+                     nl.feasible ? 1 : 0, nl.path_length, nl.time_us, seed, nl.certified ? 1 : 0);
       if (ok && nl.feasible) {
         ++f.both_ok;
         f.length_ratio.push_back(planner->statistics().optimised_length / nl.path_length);
@@ -247,6 +252,7 @@ Figures survey(int samples, int per_robot, unsigned seed, bool with_baseline, st
         f.plan_us.push_back(us);
         f.nlopt_us.push_back(nl.time_us);
         f.evaluations.push_back(planner->statistics().evaluations);
+        f.reference_certified.push_back(nl.certified ? 1.0 : 0.0);
       } else if (ok) {
         ++f.library_only;
       } else if (nl.feasible) {
@@ -280,20 +286,35 @@ long count_above(const std::vector<double>& v, double x) {
   return static_cast<long>(std::count_if(v.begin(), v.end(), [&](double r) { return r > x; }));
 }
 
+// Plans above x of NLopt's length where NLopt's answer passes the certificate too: the same
+// problem on both sides, where the rest compare a certified answer with one that may dip
+// between the samples.
+long count_above_certified(const Figures& f, double x) {
+  long count = 0;
+  for (std::size_t i = 0; i < f.length_ratio.size(); ++i)
+    if (f.length_ratio[i] > x && f.reference_certified[i] > 0.5) ++count;
+  return count;
+}
+
 void print_header(const char* title) {
   std::printf("%s\n", title);
   std::printf("%6s %5s %6s | %-27s | %-27s | %9s %9s %6s | %s\n", "N", "n", "both", "time ratio med/p95/max",
-              "length ratio med/p95/max", "plan us", "nlopt us", "evals", "lib-only/nlopt-only/neither, >baseline, >1.005, >1.01");
+              "length ratio med/p95/max", "plan us", "nlopt us", "evals",
+              "lib-only/nlopt-only/neither, >baseline, >1.005, >1.01; NLopt's answer certified: "
+              "of both ok, >1.005, >1.01");
 }
 
 void print_row(int N, const Figures& f) {
-  std::printf("%6d %5d %6d | %8.4f %8.4f %8.4f | %8.5f %8.5f %8.5f | %9.0f %9.0f %6.0f | %d/%d/%d, %d, %ld, %ld\n",
+  std::printf("%6d %5d %6d | %8.4f %8.4f %8.4f | %8.5f %8.5f %8.5f | %9.0f %9.0f %6.0f | %d/%d/%d, "
+              "%d, %ld, %ld; %ld, %ld, %ld\n",
               N, f.scenarios, f.both_ok, quantile(f.time_ratio, 0.5), quantile(f.time_ratio, 0.95),
               quantile(f.time_ratio, 1.0), quantile(f.length_ratio, 0.5),
               quantile(f.length_ratio, 0.95), quantile(f.length_ratio, 1.0),
               quantile(f.plan_us, 0.5), quantile(f.nlopt_us, 0.5), quantile(f.evaluations, 0.5),
               f.library_only, f.nlopt_only, f.neither, f.above_baseline,
-              count_above(f.length_ratio, 1.005), count_above(f.length_ratio, 1.01));
+              count_above(f.length_ratio, 1.005), count_above(f.length_ratio, 1.01),
+              count_above(f.reference_certified, 0.5), count_above_certified(f, 1.005),
+              count_above_certified(f, 1.01));
   if (!f.float_length_ratio.empty() || f.float_failed > 0) {
     std::printf("%6s float: %d ok, %d not ok where NLopt is feasible | length ratio %8.5f %8.5f "
                 "%8.5f | evals %4.0f | >1.005 %ld, >1.01 %ld\n",
@@ -377,12 +398,16 @@ int main(int argc, char** argv) {
   }
   if (seeds.size() > 1) {
     print_header("all seeds together");
-    long above5 = 0, above10 = 0, both = 0, nlopt_only = 0;
+    long above5 = 0, above10 = 0, both = 0, nlopt_only = 0, certified = 0, certified5 = 0,
+         certified10 = 0;
     double median_evaluations = 0;
     for (std::size_t i = 0; i < sample_counts.size(); ++i) {
       print_row(sample_counts[i], all[i]);
       above5 += count_above(all[i].length_ratio, 1.005);
       above10 += count_above(all[i].length_ratio, 1.01);
+      certified += count_above(all[i].reference_certified, 0.5);
+      certified5 += count_above_certified(all[i], 1.005);
+      certified10 += count_above_certified(all[i], 1.01);
       both += all[i].both_ok;
       nlopt_only += all[i].nlopt_only;
       median_evaluations += quantile(all[i].evaluations, 0.5);
@@ -391,6 +416,9 @@ int main(int argc, char** argv) {
                 "%ld NLopt feasible and the plan not, mean of the per-N median evaluations %.1f\n",
                 both, above5, both > 0 ? 100.0 * static_cast<double>(both - above5) / static_cast<double>(both) : 0.0,
                 above10, nlopt_only, median_evaluations / static_cast<double>(sample_counts.size()));
+    std::printf("where NLopt's answer also passes the certificate between the samples: %ld plans "
+                "with both ok, %ld above x1.005, %ld above x1.01\n",
+                certified, certified5, certified10);
   }
   if (csv) std::fclose(csv);
   return 0;

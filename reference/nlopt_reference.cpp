@@ -268,9 +268,13 @@ NloptPlanResult solve_plan_nlopt(const PlannerD& planner, const NloptOptions& op
     out.chosen_start.push_back(chosen);
   }
   if (windows == 0) out.result = "NOT_RUN";
-  copy->measure(out.path_length, out.min_clearance);
+  const PlannerD::Measurement m = copy->measure();
+  out.path_length = m.length;
+  out.min_clearance = m.min_clearance;
+  out.certified_clearance = m.certified_clearance;
   // The reference solves the sampled problem (its constraints are the samples): judged there.
   out.feasible = all_feasible && copy->feasible_at_samples();
+  out.certified = out.feasible && m.certified_clearance >= copy->settings().clearance;
   return out;
 }
 

@@ -107,6 +107,12 @@ struct NloptPlanResult {
                                      // 2 + i = from random start i
   double path_length = 0.0;   // whole trajectory, full grid (Planner::measure)
   double min_clearance = 0.0;
+  // The certificate's bound on the clearance at every instant of the whole trajectory, as the
+  // library's last check computes it for its own answers. NLopt's constraints are the samples
+  // alone, so a feasible answer may dip below a between them (at N = 401 mostly): `certified`
+  // says whether it would pass the check the library's answers pass.
+  double certified_clearance = 0.0;
+  bool certified = false;     // feasible and certified_clearance >= a
   int evaluations = 0;        // over every window and every start
   double time_us = 0.0;       // over every window and every start
 };
