@@ -128,7 +128,9 @@ bool ControlLoop::replan(double t, Replay& rp) {
     // Keep executing the old trajectory: a refused replan leaves the planner's trajectory
     // as it was (replan is transactional). The obstacles it could not avoid are taken back,
     // so that later detections are still planned for.
-    planner_.obstacles().truncate(known);
+    const sidestep::Status taken_back = planner_.obstacles().truncate(known);
+    assert(taken_back == sidestep::Status::ok);  // known counts the obstacles added before
+    static_cast<void>(taken_back);
     if (run_status_ == sidestep::Status::ok) run_status_ = st;
   }
   rp.c2_max_error = std::max(rp.c2_max_error, d.c2_error);

@@ -112,7 +112,9 @@ class PyPlanner {
 
   void add_obstacle(const ObstacleD& o) { check("Planner.add_obstacle", planner_.obstacles().add(o)); }
   void clear_obstacles() { planner_.obstacles().clear(); }
-  void truncate_obstacles(int count) { planner_.obstacles().truncate(count); }
+  void truncate_obstacles(int count) {
+    check("Planner.truncate_obstacles", planner_.obstacles().truncate(count));
+  }
   int obstacle_count() const { return planner_.obstacles().size(); }
 
   // duration None: the planner chooses it from the rate limits (Planner::plan(start, goal)).
@@ -152,11 +154,14 @@ class PyPlanner {
 
   // The whole trajectory at the given times (or `samples` evenly spread over [0, T]): a dict of
   // numpy arrays t (n), q, qd, qdd (n x joints) and tip (n x 3).
-  py::dict sample_trajectory(py::object times, int samples) const {
+  py::dict sample_trajectory(py::object times, py::object samples_arg) const {
     require_plan("Planner.sample_trajectory");
     const auto& traj = planner_.trajectory();
     std::vector<double> t;
+    if (!times.is_none() && !samples_arg.is_none())
+      throw py::value_error("sample_trajectory: give times or samples, not both");
     if (times.is_none()) {
+      const int samples = samples_arg.is_none() ? 1501 : samples_arg.cast<int>();
       if (samples < 2) throw py::value_error("samples must be >= 2");
       for (int k = 0; k < samples; ++k)
         t.push_back(traj.duration() * static_cast<double>(k) / static_cast<double>(samples - 1));
@@ -326,7 +331,9 @@ class SidestepError(RuntimeError):
       .def_readwrite("max_evaluations", &Settings::max_evaluations)
       .def_readwrite("max_repairs", &Settings::max_repairs)
       .def_readwrite("step_tolerance", &Settings::step_tolerance)
-      .def_readwrite("objective_tolerance", &Settings::objective_tolerance);
+      .def_readwrite("objective_tolerance", &Settings::objective_tolerance)
+      .def_readwrite("duration_growth_steps", &Settings::duration_growth_steps)
+      .def_readwrite("duration_refine_steps", &Settings::duration_refine_steps);
 
   py::class_<ObstacleD>(m, "Obstacle")
       .def_static("sphere", [](const std::vector<double>& c, double r) {
@@ -394,7 +401,7 @@ class SidestepError(RuntimeError):
       .def("feasible", [](const PyPlanner& p) { return p.planner().feasible(); })
       .def("sample", &PyPlanner::sample, py::arg("t"), "(q, qd, qdd) at time t")
       .def("sample_trajectory", &PyPlanner::sample_trajectory, py::arg("times") = py::none(),
-           py::arg("samples") = 1501,
+           py::arg("samples") = py::none(),
            "dict of numpy arrays t, q, qd, qdd, tip over the given times or `samples` evenly "
-           "spread over [0, T]");
+           "spread over [0, T] (default 1501; not both)");
 }

@@ -135,6 +135,14 @@ TEST_F(BadInput, NotFiniteOrOutOfRangeSettings) {
   PlannerSettings<double> s;
   s.link_clearance = kNaN;
   EXPECT_EQ(configure_rv1a(s), Status::invalid_value);
+  // A links' clearance without link collisions would do nothing: refused, not ignored (a
+  // negative one is the default, "the same as a").
+  for (const double v : {0.0, 0.05}) {
+    s.link_clearance = v;
+    EXPECT_EQ(configure_rv1a(s), Status::invalid_value) << v;
+  }
+  s.link_clearance = -1.0;
+  EXPECT_EQ(configure_rv1a(s), Status::ok);
   expect_reusable();
 }
 

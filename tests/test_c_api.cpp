@@ -51,6 +51,63 @@ TEST(CApi, SettingsDefaultsAreTheLibrarys) {
   EXPECT_EQ(c.max_evaluations, s.max_evaluations);
   EXPECT_EQ(c.step_tolerance, s.step_tolerance);
   EXPECT_EQ(c.objective_tolerance, s.objective_tolerance);
+  EXPECT_EQ(c.duration_growth_steps, s.duration_growth_steps);
+  EXPECT_EQ(c.duration_refine_steps, s.duration_refine_steps);
+}
+
+// The duration search's two settings reach the planner through the C API: with rate limits on
+// every joint, sidestep_plan_within_limits chooses the C++ planner's T under the same settings,
+// and without refinement a T at least as long (the first T of the growth that plans ok).
+TEST(CApi, DurationSearchSettingsReachThePlanner) {
+  const PaperLike s;
+  sidestep_dh_convention convention;
+  sidestep_dh_joint rows[SIDESTEP_C_MAX_JOINTS];
+  int count = 0;
+  double tool[3];
+  ASSERT_EQ(sidestep_preset_table(SIDESTEP_ROBOT_MELFA_RV1A, &convention, rows, &count, tool),
+            SIDESTEP_OK);
+  using RobotD = Robot<double, kMaxJoints>;
+  const RobotD preset = melfa_rv1a<double, kMaxJoints>();
+  DhJoint<double> cpp_rows[kMaxJoints];
+  for (int j = 0; j < count; ++j) {
+    rows[j].max_velocity = 0.4;
+    rows[j].max_acceleration = 0.3;
+    cpp_rows[j] = preset.joint(j);
+    cpp_rows[j].max_velocity = rows[j].max_velocity;
+    cpp_rows[j].max_acceleration = rows[j].max_acceleration;
+  }
+  RobotD limited;
+  ASSERT_EQ(limited.configure(preset.convention(), cpp_rows, count, preset.tool()), Status::ok);
+  double chosen[2] = {0, 0};
+  for (int refine : {6, 0}) {
+    sidestep_settings settings;
+    ASSERT_EQ(sidestep_settings_default(&settings), SIDESTEP_OK);
+    settings.duration_refine_steps = refine;
+    static sidestep_planner c;
+    ASSERT_EQ(sidestep_planner_init(&c), SIDESTEP_OK);
+    ASSERT_EQ(sidestep_configure(&c, convention, rows, count, tool, &settings), SIDESTEP_OK);
+    ASSERT_EQ(sidestep_add_sphere(&c, paper_like_centre, paper_like_radius), SIDESTEP_OK);
+    ASSERT_EQ(sidestep_plan_within_limits(&c, paper_like_start, paper_like_goal, PAPER_LIKE_JOINTS),
+              SIDESTEP_OK);
+    double duration = 0;
+    ASSERT_EQ(sidestep_duration(&c, &duration), SIDESTEP_OK);
+    static Planner<double> cpp;
+    PlannerSettings<double> cpp_settings;
+    cpp_settings.duration_refine_steps = refine;
+    ASSERT_EQ(cpp.configure(limited, cpp_settings), Status::ok);
+    ASSERT_EQ(cpp.obstacles().add(s.sphere()), Status::ok);
+    ASSERT_EQ(cpp.plan(s.start, s.goal), Status::ok);
+    EXPECT_EQ(duration, cpp.duration_choice().duration) << "refine " << refine;
+    // Without refinement T is the shortest T without avoidance grown by whole quarters.
+    const double growths =
+        std::log(duration / cpp.duration_choice().unavoided.duration) / std::log(1.25);
+    if (refine == 0) {
+      EXPECT_NEAR(growths, std::round(growths), 1e-9) << duration;
+    }
+    EXPECT_GT(growths, 0.0);  // the bumps needed a longer T than the motion alone
+    chosen[refine == 0 ? 1 : 0] = duration;
+  }
+  EXPECT_GT(chosen[1], chosen[0]);
 }
 
 void expect_same_statistics(const sidestep_statistics& c, const PlanStatistics<double>& s) {

@@ -287,6 +287,8 @@ TYPED_TEST(CApiBadInput, SettingsAtAndPastEveryBound) {
     sidestep_settings s = this->settings_;
     s.link_clearance = kNaN;
     EXPECT_EQ(configure(s), SIDESTEP_INVALID_VALUE);
+    s.link_clearance = 0.05;  // without link_collisions it would do nothing
+    EXPECT_EQ(configure(s), SIDESTEP_INVALID_VALUE);
   }
   // The integer settings: at their bound accepted, one past it refused.
   struct Bound {
@@ -304,6 +306,8 @@ TYPED_TEST(CApiBadInput, SettingsAtAndPastEveryBound) {
       {&sidestep_settings::max_iterations, 0, -1},
       {&sidestep_settings::max_evaluations, 0, -1},
       {&sidestep_settings::max_repairs, 0, -1},
+      {&sidestep_settings::duration_growth_steps, 0, -1},
+      {&sidestep_settings::duration_refine_steps, 0, -1},
   };
   for (const Bound& b : bounds) {
     sidestep_settings s = this->settings_;

@@ -102,5 +102,20 @@ TEST(Obstacles, RejectsBadGeometryAndOverflow) {
   EXPECT_EQ(empty.clearance_gradient({0, 0, 0}).obstacle, -1);
 }
 
+TEST(Obstacles, TruncateKeepsTheFirstAndRefusesANegativeCount) {
+  Set s;
+  for (int i = 0; i < 3; ++i)
+    ASSERT_EQ(s.add(Obstacle<double>::sphere({0.1 * i, 0, 0}, 0.1)), Status::ok);
+  EXPECT_EQ(s.truncate(-1), Status::invalid_value);
+  EXPECT_EQ(s.size(), 3);
+  EXPECT_EQ(s.truncate(5), Status::ok);  // more than there are: all kept
+  EXPECT_EQ(s.size(), 3);
+  EXPECT_EQ(s.truncate(2), Status::ok);
+  ASSERT_EQ(s.size(), 2);
+  EXPECT_EQ(s[1].center.x(), 0.1);
+  EXPECT_EQ(s.truncate(0), Status::ok);
+  EXPECT_EQ(s.size(), 0);
+}
+
 }  // namespace
 }  // namespace sidestep::test

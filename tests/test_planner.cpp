@@ -108,7 +108,7 @@ TEST(WindowProblem, CoarseDipsMatchFiniteDifferencesAndTheFullGridViolation) {
       // from it that the coarse pass takes its bounding sphere's bound for its distance (the
       // rows must still hold the distances their gradients are of). Without the second sphere,
       // so that the far one's dip is among the rows kept.
-      planner.obstacles().truncate(1);
+      ASSERT_EQ(planner.obstacles().truncate(1), Status::ok);
       ASSERT_EQ(planner.obstacles().add(Obstacle<double>::ellipsoid(tip_at_fraction(0.7) + Vec3<double>(0, 0.04, 0.06),
                                                                     Vec3<double>(0.05, 0.02, 0.03), Vec3<double>(0.3, 0.2, 0.1))),
                 Status::ok);
@@ -692,7 +692,7 @@ TEST(Planner, RefusedReplanLeavesTheRunningMotionForEveryStatus) {
     EXPECT_EQ(p.attempt().placement.hazards, 2);
     c.expect_unchanged(p, "capacity_exceeded");
     // The obstacle taken back, the same replan is ok again.
-    p.obstacles().truncate(1);
+    ASSERT_EQ(p.obstacles().truncate(1), Status::ok);
     EXPECT_EQ(p.replan(2.0), Status::ok);
     EXPECT_EQ(p.trajectory().window_count(), 1);
   }

@@ -188,6 +188,10 @@ typedef struct sidestep_settings {
   int max_repairs;
   double step_tolerance;
   double objective_tolerance;
+  /* sidestep_plan_within_limits's search for a duration: growth steps of a quarter, then
+   * halvings of the bracket (PlannerSettings::duration_growth_steps / _refine_steps). */
+  int duration_growth_steps;
+  int duration_refine_steps;
 } sidestep_settings;
 
 /* The library's defaults (a = 0.1 m, T_w = 4 s, N = 1501, ...). */

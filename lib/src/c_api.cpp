@@ -153,6 +153,8 @@ Settings from_c(const sidestep_settings& c) {
   s.max_repairs = c.max_repairs;
   s.step_tolerance = c.step_tolerance;
   s.objective_tolerance = c.objective_tolerance;
+  s.duration_growth_steps = c.duration_growth_steps;
+  s.duration_refine_steps = c.duration_refine_steps;
   return s;
 }
 
@@ -257,9 +259,7 @@ template <typename Scalar, typename S>
 sidestep_status truncate_obstacles(S* storage, int count) {
   Impl<Scalar>* p = impl<Scalar>(storage);
   if (p == nullptr) return SIDESTEP_INVALID_VALUE;
-  if (count < 0) return SIDESTEP_INVALID_VALUE;
-  p->planner.obstacles().truncate(count);
-  return SIDESTEP_OK;
+  return to_c(p->planner.obstacles().truncate(count));
 }
 
 template <typename Scalar, typename S>
@@ -444,6 +444,8 @@ sidestep_status sidestep_settings_default(sidestep_settings* c) {
   c->max_repairs = s.max_repairs;
   c->step_tolerance = s.step_tolerance;
   c->objective_tolerance = s.objective_tolerance;
+  c->duration_growth_steps = s.duration_growth_steps;
+  c->duration_refine_steps = s.duration_refine_steps;
   return SIDESTEP_OK;
 }
 

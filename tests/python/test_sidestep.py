@@ -103,6 +103,18 @@ class BadInput(unittest.TestCase):
                          sidestep.Status.start_outside_limits)
         self.assertStatus(sidestep.Status.start_outside_limits, planner.plan, outside, GOAL,
                           DURATION)
+        # Inputs that would do nothing are refused, not ignored.
+        self.assertStatus(sidestep.Status.invalid_value, planner.truncate_obstacles, -1)
+        settings = sidestep.Settings()
+        settings.link_clearance = 0.05  # without link_collisions
+        self.assertStatus(sidestep.Status.invalid_value, sidestep.Planner,
+                          sidestep.Robot.melfa_rv1a(), settings)
+        planner.add_obstacle(sidestep.Obstacle.sphere(CENTRE, RADIUS))
+        self.assertEqual(planner.plan(START, GOAL, DURATION), sidestep.Status.ok)
+        with self.assertRaises(ValueError):
+            planner.sample_trajectory(times=[0.0, 1.0], samples=11)
+        self.assertEqual(len(planner.sample_trajectory(samples=11)["t"]), 11)
+        self.assertEqual(len(planner.sample_trajectory(times=[0.0, 1.0])["t"]), 2)
 
 
 class LimitsAndGoals(unittest.TestCase):
@@ -135,6 +147,16 @@ class LimitsAndGoals(unittest.TestCase):
         self.assertAlmostEqual(choice["without_avoidance"], 12.35475, delta=1e-5)
         self.assertAlmostEqual(choice["duration"], 18.158, delta=1e-3)
         self.assertAlmostEqual(planner.duration, choice["duration"], delta=0.0)
+        # Without the bracket's halvings T is the first grown T that plans ok: T0 * 1.25^k.
+        settings = sidestep.Settings()
+        settings.duration_refine_steps = 0
+        planner = sidestep.Planner(arm, settings)
+        planner.add_obstacle(sidestep.Obstacle.sphere(CENTRE, RADIUS))
+        self.assertEqual(planner.plan(START, GOAL), sidestep.Status.ok)
+        coarse = planner.duration_choice
+        growths = math.log(coarse["duration"] / coarse["without_avoidance"]) / math.log(1.25)
+        self.assertAlmostEqual(growths, round(growths), delta=1e-9)
+        self.assertGreater(coarse["duration"], choice["duration"])
 
 
 class Presets(unittest.TestCase):

@@ -89,9 +89,12 @@ class ObstacleSet {
     return Status::ok;
   }
   void clear() { count_ = 0; }
-  // Keeps obstacles [0, count) and drops the later ones (e.g. those added for a refused replan).
-  void truncate(int count) {
-    if (count >= 0 && count < count_) count_ = count;
+  // Keeps obstacles [0, count) and drops the later ones (e.g. those added for a refused replan);
+  // a count at or above size() keeps them all. invalid_value for a negative count.
+  Status truncate(int count) {
+    if (count < 0) return Status::invalid_value;
+    if (count < count_) count_ = count;
+    return Status::ok;
   }
 
   // The exact model needs every ellipsoid's semi-axes > 0 (a flat one has no inside to sign

@@ -51,7 +51,11 @@ class Planner {
         s.duration_growth_steps < 0 || s.duration_refine_steps < 0 ||
         !(s.objective_tolerance >= Scalar(0)))
       return Status::invalid_value;
-    if (!std::isfinite(s.link_clearance)) return Status::invalid_value;
+    // link_clearance is the links' clearance: without link collisions it would change nothing,
+    // so a value (>= 0) is refused there rather than silently ignored.
+    if (!std::isfinite(s.link_clearance) ||
+        (!s.link_collisions && !(s.link_clearance < Scalar(0))))
+      return Status::invalid_value;
     const Status m = obstacles_.set_model(s.ellipsoid_model);
     if (m != Status::ok) return m;
     const Status b = bodies_.configure(robot, s.link_collisions, s.clearance, s.links_clearance());

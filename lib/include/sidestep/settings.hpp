@@ -29,7 +29,9 @@ struct ProblemSettings {
   // keeps link_clearance from every obstacle too, besides the tool point's a. Self-collision
   // between links is not checked.
   bool link_collisions = false;
-  Scalar link_clearance = Scalar(-1);  // m; negative: the same as clearance
+  // m; negative: the same as clearance. A value >= 0 without link_collisions does nothing, and
+  // configure() refuses it (Status::invalid_value).
+  Scalar link_clearance = Scalar(-1);
 
   // The clearance the links keep.
   Scalar links_clearance() const { return link_clearance < Scalar(0) ? clearance : link_clearance; }
@@ -42,9 +44,10 @@ struct ProblemSettings {
   }
 };
 
-// The optimiser's budget: how hard it may work on the problem, and so its worst case. Worst case
-// = max_starts x max_iterations evaluations of the coarse window problem, plus max_starts x
-// (1 + max_repairs) full-grid verifications per window.
+// The optimiser's budget: how hard it may work on the problem, and so its worst case:
+// Planner::worst_case_evaluations() counts, per window, every start's probe, the descents and
+// their repairs with their line searches, and the certificate's retries, times the window
+// capacity, and caps the sum at max_evaluations (docs/design.md, "Bounded").
 template <typename Scalar>
 struct OptimiserBudget {
   // Window samples the optimiser works on, evenly spread over the window, whatever N is (the
