@@ -509,6 +509,36 @@ Expect parse_expect(const json& j) {
   return e;
 }
 
+// An expectation the run can never meet is refused at load, naming its key, rather than
+// failing every run with a reason that points elsewhere.
+void check_expect_can_be_checked(const Scenario& s) {
+  const Expect& e = s.expect;
+  const std::string status = e.status ? *e.status : "ok";
+  for (const auto& [key, given] :
+       {std::pair<const char*, bool>{"max_path_length", e.max_path_length.has_value()},
+        {"min_clearance", e.min_clearance.has_value()},
+        {"max_reference_gap", e.max_reference_gap.has_value()},
+        {"max_parity_gap", e.max_parity_gap.has_value()}})
+    if (given && status != "ok")
+      fail(member("expect", key), "expect.status \"" + status +
+                                      "\" leaves no optimised path to check it against");
+  if (e.min_clearance && s.obstacles.empty())
+    fail("expect.min_clearance", "the scenario has no obstacles: there is no clearance to check");
+  if (e.max_reference_gap) {
+    const json* ref = s.has_reference() ? optional_member(s.reference, "optimised") : nullptr;
+    if (ref == nullptr || !ref->is_number() || !(ref->get<double>() > 0.0))
+      fail("expect.max_reference_gap",
+           "needs reference.optimised, the reference's optimised path length (a number > 0)");
+  }
+  if (e.max_parity_gap)
+    for (std::size_t i = 0; i < s.obstacles.size(); ++i)
+      if (s.obstacles[i].detected_at > 0.0)
+        fail("expect.max_parity_gap",
+             "a replay (" + member(element("obstacles", i), "detected_at") +
+                 " > 0) runs no NLopt parity: its executed motion and the hindsight reference "
+                 "solve different problems");
+}
+
 double single_setting(const json& j, const std::string& path, const char* key) {
   object_at(j, path);
   check_keys(j, path, {key});
@@ -562,6 +592,7 @@ Scenario parse_root(const json& root, const std::string& file) {
     if (!v->is_object()) wrong_type("reference", "an object", *v);
     s.reference = *v;
   }
+  check_expect_can_be_checked(s);
   return s;
 }
 

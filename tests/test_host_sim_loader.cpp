@@ -171,8 +171,9 @@ json full_scenario() {
     "control": { "rate_hz": 500 },
     "budget": { "plan_us": 3000 },
     "expect": { "status": "ok", "max_path_length": 0.80, "min_clearance": 0.1, "windows": 1,
-                "max_reference_gap": 0.01, "max_parity_gap": 0.02 },
-    "reference": { "anything": [1, "two"], "nested": { "free": "form", "free ": 1 } }
+                "max_reference_gap": 0.01 },
+    "reference": { "optimised": 0.58, "anything": [1, "two"],
+                   "nested": { "free": "form", "free ": 1 } }
   })");
 }
 
@@ -204,9 +205,17 @@ TEST(host_sim_loader, full_scenario_loads_every_key) {
   EXPECT_DOUBLE_EQ(s.expect.min_clearance.value_or(0.0), 0.1);
   EXPECT_EQ(s.expect.windows.value_or(-1), 1);
   EXPECT_DOUBLE_EQ(s.expect.max_reference_gap.value_or(0.0), 0.01);
-  EXPECT_DOUBLE_EQ(s.expect.max_parity_gap.value_or(0.0), 0.02);
+  EXPECT_FALSE(s.expect.max_parity_gap.has_value());
   ASSERT_EQ(s.obstacles.size(), 2u);
   EXPECT_DOUBLE_EQ(s.obstacles[1].detected_at, 3.0);
+  // max_parity_gap: in a scenario without replay (a replay runs no parity: see the bad cases).
+  json plain = full_scenario();
+  plain["obstacles"][1].erase("detected_at");
+  plain["expect"]["max_parity_gap"] = 0.02;
+  const host_sim::LoadResult p =
+      host_sim::load_scenario(write_file(dir.path() / "plain.json", plain.dump(1)));
+  ASSERT_TRUE(p.ok) << p.error;
+  EXPECT_DOUBLE_EQ(p.scenario.expect.max_parity_gap.value_or(0.0), 0.02);
   EXPECT_TRUE(s.reference.contains("nested"));
 
   json custom = full_scenario();
@@ -585,6 +594,19 @@ const BadCase kBadCases[] = {
      "obstacles[0].radius", "missing required key"},
     {"reference_not_an_object", [](json& j) { j["reference"] = 0.5; }, "reference",
      "expected an object"},
+    // Expectations no run can meet: refused at load, not failed at every run.
+    {"parity_gap_in_a_replay", [](json& j) { j["expect"]["max_parity_gap"] = 0.02; },
+     "expect.max_parity_gap", "a replay (obstacles[1].detected_at > 0) runs no NLopt parity"},
+    {"reference_gap_without_the_reference_length",
+     [](json& j) { j["reference"].erase("optimised"); }, "expect.max_reference_gap",
+     "needs reference.optimised"},
+    {"reference_gap_without_a_reference", [](json& j) { j.erase("reference"); },
+     "expect.max_reference_gap", "needs reference.optimised"},
+    {"min_clearance_without_obstacles", [](json& j) { j.erase("obstacles"); },
+     "expect.min_clearance", "no obstacles"},
+    {"path_length_with_a_failure_expected",
+     [](json& j) { j["expect"]["status"] = "no_feasible_solution"; }, "expect.max_path_length",
+     "expect.status \"no_feasible_solution\" leaves no optimised path"},
     {"duplicate_key", [](json& j) { j["budget"]["plan_us"] = 12345.678; }, "budget.plan_us",
      "duplicate key", {{"12345.678", "1000, \"plan_us\": 2000"}}},
     {"syntax_error", [](json& j) { j["control"]["rate_hz"] = 12345.678; }, "control.rate_hz",
@@ -859,6 +881,20 @@ TEST(host_sim_cli, bad_scenario_exits_2_and_writes_nothing) {
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
   EXPECT_FALSE(fs::exists(out / "report.json"));
   EXPECT_FALSE(fs::exists(out / "trajectory.csv"));
+}
+
+// The firmware image has no replay: a header of a scenario with a detection time is refused,
+// naming the obstacle, instead of writing a time the image would ignore.
+TEST(host_sim_cli, header_refuses_a_detection_time) {
+  TempDir dir;
+  const std::string scenario =
+      read_file(std::string(HOST_SIM_SCENARIO_DIR) + "/late_detection_recorded.json");
+  const std::string file = write_file(dir.path() / "replay.json", scenario);
+  std::string err;
+  EXPECT_EQ(host_sim_cli("header '" + file + "'", dir.path() / "err", &err), 2) << err;
+  EXPECT_NE(err.find("].detected_at: the firmware image plans with every obstacle known"),
+            std::string::npos)
+      << err;
 }
 
 TEST(host_sim_cli, usage_errors_exit_2_and_help_exits_0) {
