@@ -11,14 +11,10 @@
 # what the image does not use. Eigen must never allocate (EIGEN_NO_MALLOC) and has no SIMD unit
 # to use on these cores (EIGEN_DONT_VECTORIZE).
 #
-# Eigen's kernels put their scratch buffers on the stack with alloca when it knows alloca (Linux,
-# macOS, MSVC) and on the heap otherwise, and on the heap anyway above
-# EIGEN_STACK_ALLOCATION_LIMIT. For newlib it does not know alloca, so the blocked kernels behind
-# Eigen::LLT of a dynamic-size matrix (llt_inplace::blocked, triangular_solve_matrix) keep calls
-# to malloc/free, even though with fixed capacities they never take them at run time.
-# EIGEN_ALLOCA plus an unreachable limit turns those fallbacks into stack buffers, so the library
-# archive references no heap function at all (checked by the firmware_no_heap_symbols test). The
-# price: Eigen's compile-time "object too big for the stack" check is off on the target.
+# No Eigen kernel with a heap fallback is left in the library (its own unblocked Cholesky,
+# cholesky.hpp, replaced Eigen::LLT), so the archive references no heap function with Eigen's
+# defaults, and its compile-time "object too big for the stack" check stays on (the
+# firmware_no_heap_symbols tests check the archives and the image).
 
 set(CMAKE_SYSTEM_NAME Generic)
 set(CMAKE_SYSTEM_PROCESSOR arm)
@@ -45,7 +41,7 @@ set(_sidestep_common_flags
     "${_sidestep_cpu_flags} -ffp-contract=off -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su")
 set(CMAKE_C_FLAGS_INIT "${_sidestep_common_flags}")
 set(CMAKE_CXX_FLAGS_INIT
-    "${_sidestep_common_flags} -fno-exceptions -fno-rtti -fno-threadsafe-statics -DEIGEN_NO_MALLOC -DEIGEN_DONT_VECTORIZE -DEIGEN_ALLOCA=__builtin_alloca -DEIGEN_STACK_ALLOCATION_LIMIT=0xFFFFFFFFu")
+    "${_sidestep_common_flags} -fno-exceptions -fno-rtti -fno-threadsafe-statics -DEIGEN_NO_MALLOC -DEIGEN_DONT_VECTORIZE")
 set(CMAKE_ASM_FLAGS_INIT "${_sidestep_cpu_flags}")
 # Release at -O2 rather than CMake's -O3: nearly as fast on these cores, and smaller. Cache
 # entries, because CMake appends its own -O3 to any *_FLAGS_RELEASE_INIT.
