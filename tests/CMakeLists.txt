@@ -41,6 +41,34 @@ sidestep_test(test_shapes test_shapes.cpp)
 sidestep_test(test_sincos test_sincos.cpp)
 sidestep_test(test_joint_rotor test_joint_rotor.cpp)
 sidestep_test(test_trajectory test_trajectory.cpp)
+find_package(Threads REQUIRED)
+sidestep_test(test_trajectory_handoff test_trajectory_handoff.cpp)
+target_link_libraries(test_trajectory_handoff PRIVATE Threads::Threads)
+# The same two-thread race under ThreadSanitizer, which reports the data race of a wrong handoff
+# even when the hardware happens to hide the torn read. Header-only (it instantiates its own
+# Trajectory), so it needs no instrumented archive; not in the sanitizer build (TSan and ASan do
+# not mix).
+if(NOT SIDESTEP_SANITIZE)
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_FLAGS -fsanitize=thread)
+  set(CMAKE_REQUIRED_LINK_OPTIONS -fsanitize=thread)
+  check_cxx_source_compiles("int main() { return 0; }" SIDESTEP_HAVE_TSAN)
+  unset(CMAKE_REQUIRED_FLAGS)
+  unset(CMAKE_REQUIRED_LINK_OPTIONS)
+  if(SIDESTEP_HAVE_TSAN)
+    add_executable(tsan_trajectory_handoff tsan_trajectory_handoff.cpp)
+    target_include_directories(tsan_trajectory_handoff PRIVATE
+      $<TARGET_PROPERTY:sidestep::sidestep,INTERFACE_INCLUDE_DIRECTORIES>)
+    target_link_libraries(tsan_trajectory_handoff PRIVATE Eigen3::Eigen Threads::Threads)
+    target_compile_features(tsan_trajectory_handoff PRIVATE cxx_std_17)
+    target_compile_options(tsan_trajectory_handoff PRIVATE ${SIDESTEP_TEST_OPTIONS} -O1 -g
+                           -fsanitize=thread)
+    target_link_options(tsan_trajectory_handoff PRIVATE -fsanitize=thread)
+    add_test(NAME tsan_trajectory_handoff COMMAND tsan_trajectory_handoff)
+    set_tests_properties(tsan_trajectory_handoff PROPERTIES LABELS unit
+                         ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1:exitcode=66")
+  endif()
+endif()
 sidestep_test(test_kinematics test_kinematics.cpp)
 sidestep_test(test_obstacles test_obstacles.cpp)
 sidestep_test(test_box_qp test_box_qp.cpp)

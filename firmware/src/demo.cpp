@@ -311,22 +311,32 @@ struct ServoRun {
   bool all_finite = true;
 };
 
-// The servo loop: one tick every 1 / rate_hz over [0, T]; each tick samples the planned
-// trajectory (measured), then the tip (measured apart) for the path length and clearance.
+// How a controller hands a plan to its servo interrupt (trajectory_handoff.hpp): the planning
+// side publishes a copy, each tick takes the latest and samples that, never the planner's own
+// trajectory, which a plan or replan in progress rewrites.
+TrajectoryHandoff<Traj> g_handoff;
+
+// The servo loop: one tick every 1 / rate_hz over [0, T]; each tick takes the latest published
+// trajectory and samples it (measured), then the tip (measured apart) for the path length and
+// clearance.
 ServoRun run_servo_loop(PlannerType& planner) {
-  const Traj& traj = planner.trajectory();
+  g_handoff.publish(planner.trajectory());
   const Robot<Scalar, kMaxJoints>& robot = planner.robot();
   const double rate = scenario::kRateHz;
   ServoRun servo;
-  servo.ticks = static_cast<int>(std::lround(dbl(traj.duration()) * rate));
+  const Traj* first = g_handoff.latest();  // just published: never null
+  if (first == nullptr) return servo;
+  servo.ticks = static_cast<int>(std::lround(dbl(first->duration()) * rate));
   typename Traj::State state;
-  Vec3<Scalar> tip = tip_position(robot, traj.position(Scalar(0)));
+  Vec3<Scalar> tip = tip_position(robot, first->position(Scalar(0)));
   Vec3<Scalar> previous_tip = tip;
   for (int k = 0; k <= servo.ticks; ++k) {
+    const Traj* traj = g_handoff.latest();
+    if (traj == nullptr) break;
     Scalar t = convert<Scalar>(static_cast<double>(k) / rate);
     std::uint64_t t0 = port::now();
     opaque(t);
-    traj.sample(t, state);
+    traj->sample(t, state);
     escape(&state);
     std::uint64_t t1 = port::now();
     servo.sample_stats.add(t1 - t0);

@@ -84,7 +84,7 @@ typedef enum sidestep_status {
   SIDESTEP_DURATION_TOO_SHORT = 9,  /* the pre-designed motion breaks a rate limit */
   SIDESTEP_UNREACHABLE = 10,        /* inverse kinematics: no posture within the limits reaches it */
   SIDESTEP_CAPACITY_EXCEEDED = 11,  /* more windows / obstacles than the capacity */
-  SIDESTEP_UNSUPPORTED = 12,        /* a documented option this build does not implement */
+  SIDESTEP_UNSUPPORTED = 12,        /* reserved: no option returns it today */
   /* Planning outcomes. */
   SIDESTEP_START_IN_COLLISION = 13,
   SIDESTEP_GOAL_IN_COLLISION = 14,

@@ -18,4 +18,5 @@
 #include "sidestep/segment_distance.hpp"
 #include "sidestep/status.hpp"
 #include "sidestep/trajectory.hpp"
+#include "sidestep/trajectory_handoff.hpp"
 #include "sidestep/types.hpp"

@@ -20,8 +20,8 @@ enum class [[nodiscard]] Status : std::uint8_t {
   goal_outside_limits,     // goal configuration violates a joint limit
   duration_too_short,      // the pre-designed motion alone breaks a velocity or acceleration limit
   unreachable,             // inverse kinematics: no posture within the limits reaches the target
-  capacity_exceeded,       // more windows / obstacles / samples than the capacity allows
-  unsupported,             // a documented option this build does not implement
+  capacity_exceeded,       // more windows / obstacles than the capacity allows
+  unsupported,             // reserved (the C API's numbering): no option returns it today
   // Planning outcomes.
   start_in_collision,      // the start tip is closer than the clearance: no window can help
   goal_in_collision,       // the goal tip is closer than the clearance
