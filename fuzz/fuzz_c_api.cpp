@@ -41,6 +41,8 @@ int any_enum(FuzzedDataProvider& in) { return in.ConsumeIntegralInRange<int>(-1,
 
 sidestep_planner planner_d;
 sidestep_plannerf planner_f;
+sidestep_handoff handoff_d;
+sidestep_f_handoff handoff_f;
 
 }  // namespace
 
@@ -50,9 +52,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (in.ConsumeBool()) {
     std::memset(&planner_d, in.ConsumeIntegral<int>() & 0xff, sizeof planner_d);
     std::memset(&planner_f, in.ConsumeIntegral<int>() & 0xff, sizeof planner_f);
+    std::memset(&handoff_d, in.ConsumeIntegral<int>() & 0xff, sizeof handoff_d);
+    std::memset(&handoff_f, in.ConsumeIntegral<int>() & 0xff, sizeof handoff_f);
   } else {
     named(sidestep_planner_init(&planner_d));
     named(sidestep_plannerf_init(&planner_f));
+    named(sidestep_handoff_init(&handoff_d));
+    named(sidestep_f_handoff_init(&handoff_f));
   }
   sidestep_settings settings;
   named(sidestep_settings_default(&settings));
@@ -60,7 +66,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const bool f = in.ConsumeBool();
     sidestep_planner* pd = in.ConsumeIntegralInRange<int>(0, 15) == 0 ? nullptr : &planner_d;
     sidestep_plannerf* pf = in.ConsumeIntegralInRange<int>(0, 15) == 0 ? nullptr : &planner_f;
-    switch (in.ConsumeIntegralInRange<int>(0, 13)) {
+    switch (in.ConsumeIntegralInRange<int>(0, 14)) {
       case 0: {  // settings, fuzzed
         settings.clearance = number(in, 0.0, 0.2);
         settings.samples = in.ConsumeIntegralInRange<int>(-2, 301);
@@ -167,6 +173,22 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       case 12:
         SIDESTEP_FUZZ_REQUIRE(fuzz_status_string(in.ConsumeIntegralInRange<int>(-2, 40)) != nullptr);
         break;
+      case 13: {  // the handoff: publish what the planner has, or sample the latest at any t
+        if (in.ConsumeBool()) {
+          named(f ? sidestep_f_handoff_publish(in.ConsumeBool() ? &handoff_f : nullptr, pf)
+                  : sidestep_handoff_publish(&handoff_d, pd));
+          break;
+        }
+        double q[SIDESTEP_C_MAX_JOINTS], qd[SIDESTEP_C_MAX_JOINTS], T = 0;
+        const double t = number(in, -1.0, 25.0);
+        const sidestep_status s =
+            f ? sidestep_f_handoff_sample(&handoff_f, t, q, qd, nullptr, &T)
+              : sidestep_handoff_sample(&handoff_d, t, q, in.ConsumeBool() ? qd : nullptr, nullptr,
+                                        in.ConsumeBool() ? &T : nullptr);
+        named(s);
+        if (s == SIDESTEP_OK && f) SIDESTEP_FUZZ_REQUIRE(std::isfinite(q[0]) && T > 0.0);
+        break;
+      }
       default: {
         double T = 0;
         int count = 0;

@@ -221,6 +221,97 @@ TEST(CApi, WholeArmPlanIsTheCppPlannersBitForBit) {
   EXPECT_GE(stats.windows, 1);  // the link was avoided
 }
 
+// The handoff gives the servo side the last published ok plan, sample for sample what
+// sidestep_sample gave for it, and keeps it through a replan until the next publish.
+template <typename Planner, typename Handoff, typename Init, typename PlannerInit,
+          typename Configure, typename AddSphere, typename Plan, typename Replan,
+          typename Publish, typename HandoffSample, typename Sample>
+void expect_handoff_follows_publish(Planner* p, Handoff* h, Init init, PlannerInit planner_init,
+                                    Configure configure_preset, AddSphere add_sphere, Plan plan,
+                                    Replan replan, Publish publish, HandoffSample handoff_sample,
+                                    Sample sample) {
+  double q[SIDESTEP_C_MAX_JOINTS], qd[SIDESTEP_C_MAX_JOINTS], qdd[SIDESTEP_C_MAX_JOINTS];
+  double duration = 0;
+  EXPECT_EQ(init(nullptr), SIDESTEP_INVALID_VALUE);
+  std::memset(static_cast<void*>(h), 0, sizeof *h);
+  EXPECT_EQ(handoff_sample(h, 1.0, q, qd, qdd, &duration), SIDESTEP_INVALID_VALUE);  // not init
+  ASSERT_EQ(init(h), SIDESTEP_OK);
+  EXPECT_EQ(handoff_sample(h, 1.0, q, qd, qdd, &duration), SIDESTEP_NOT_PLANNED);
+  std::memset(static_cast<void*>(p), 0, sizeof *p);
+  EXPECT_EQ(publish(h, p), SIDESTEP_INVALID_VALUE);  // a planner never initialised
+  EXPECT_EQ(publish(nullptr, p), SIDESTEP_INVALID_VALUE);
+  ASSERT_EQ(planner_init(p), SIDESTEP_OK);
+  ASSERT_EQ(configure_preset(p, SIDESTEP_ROBOT_MELFA_RV1A, nullptr), SIDESTEP_OK);
+  ASSERT_EQ(add_sphere(p, paper_like_centre, paper_like_radius), SIDESTEP_OK);
+  // A refused plan is not published.
+  EXPECT_EQ(plan(p, paper_like_start, paper_like_goal, PAPER_LIKE_JOINTS, -1.0),
+            SIDESTEP_INVALID_DURATION);
+  EXPECT_EQ(publish(h, p), SIDESTEP_NOT_PLANNED);
+  EXPECT_EQ(handoff_sample(h, 1.0, q, qd, qdd, &duration), SIDESTEP_NOT_PLANNED);
+
+  ASSERT_EQ(plan(p, paper_like_start, paper_like_goal, PAPER_LIKE_JOINTS, paper_like_duration),
+            SIDESTEP_OK);
+  ASSERT_EQ(publish(h, p), SIDESTEP_OK);
+  const auto same_as_planner = [&](const char* when) {
+    for (double t = 0.0; t <= 15.0; t += 0.25) {
+      double pq[SIDESTEP_C_MAX_JOINTS], pqd[SIDESTEP_C_MAX_JOINTS], pqdd[SIDESTEP_C_MAX_JOINTS];
+      ASSERT_EQ(sample(p, t, pq, pqd, pqdd), SIDESTEP_OK);
+      ASSERT_EQ(handoff_sample(h, t, q, qd, nullptr, &duration), SIDESTEP_OK);
+      EXPECT_EQ(duration, paper_like_duration);
+      for (int j = 0; j < PAPER_LIKE_JOINTS; ++j) {
+        EXPECT_EQ(q[j], pq[j]) << when << ", t = " << t << ", joint " << j;
+        EXPECT_EQ(qd[j], pqd[j]) << when;
+      }
+    }
+  };
+  same_as_planner("after the first publish");
+  EXPECT_EQ(handoff_sample(h, std::nan(""), q, qd, qdd, nullptr), SIDESTEP_INVALID_VALUE);
+
+  // A replan for a sphere on the tip's later path changes the planner's trajectory; the servo
+  // side keeps the published one until the next publish.
+  constexpr int kTimes = 61;  // every 0.25 s over [0, 15]
+  double before[kTimes][PAPER_LIKE_JOINTS];
+  for (int k = 0; k < kTimes; ++k)
+    ASSERT_EQ(handoff_sample(h, 0.25 * k, before[k], nullptr, nullptr, nullptr), SIDESTEP_OK);
+  // 9 cm above where the tip is at 9 s (the C++ planner's paper_like plan: the same motion).
+  static sidestep::Planner<double> cpp;
+  ASSERT_EQ(cpp.configure(melfa_rv1a<double, kMaxJoints>(), {}), Status::ok);
+  ASSERT_EQ(cpp.obstacles().add(PaperLike().sphere()), Status::ok);
+  ASSERT_EQ(cpp.plan(PaperLike().start, PaperLike().goal, PaperLike().duration), Status::ok);
+  const Vec3<double> x = tip_position(cpp.robot(), cpp.trajectory().position(9.0));
+  const double centre2[3] = {x.x(), x.y(), x.z() + 0.09};
+  ASSERT_EQ(add_sphere(p, centre2, 0.03), SIDESTEP_OK);
+  ASSERT_EQ(replan(p, 3.0), SIDESTEP_OK);
+  int differs = 0;
+  for (int k = 0; k < kTimes; ++k) {
+    double replanned[PAPER_LIKE_JOINTS];
+    ASSERT_EQ(sample(p, 0.25 * k, replanned, nullptr, nullptr), SIDESTEP_OK);
+    ASSERT_EQ(handoff_sample(h, 0.25 * k, q, nullptr, nullptr, nullptr), SIDESTEP_OK);
+    for (int j = 0; j < PAPER_LIKE_JOINTS; ++j) {
+      EXPECT_EQ(q[j], before[k][j]) << "t = " << 0.25 * k << ", joint " << j;
+      if (replanned[j] != before[k][j]) ++differs;
+    }
+  }
+  ASSERT_GT(differs, 0) << "the replan should change the motion";
+  ASSERT_EQ(publish(h, p), SIDESTEP_OK);
+  same_as_planner("after the replan's publish");
+}
+
+TEST(CApi, HandoffGivesTheLastPublishedOkPlan) {
+  static sidestep_planner p;
+  static sidestep_handoff h;
+  expect_handoff_follows_publish(&p, &h, sidestep_handoff_init, sidestep_planner_init,
+                                 sidestep_configure_preset, sidestep_add_sphere, sidestep_plan,
+                                 sidestep_replan, sidestep_handoff_publish,
+                                 sidestep_handoff_sample, sidestep_sample);
+  static sidestep_plannerf pf;
+  static sidestep_f_handoff hf;
+  expect_handoff_follows_publish(&pf, &hf, sidestep_f_handoff_init, sidestep_plannerf_init,
+                                 sidestep_f_configure_preset, sidestep_f_add_sphere, sidestep_f_plan,
+                                 sidestep_f_replan, sidestep_f_handoff_publish,
+                                 sidestep_f_handoff_sample, sidestep_f_sample);
+}
+
 TEST(CApi, FloatPlanIsPlannerFloatsBitForBit) {
   const PaperLike s;
   static sidestep_plannerf c;

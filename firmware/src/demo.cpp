@@ -606,6 +606,7 @@ void check_ik(const Robot<Scalar, kMaxJoints>& robot, double overhead, Verdict& 
 #if SIDESTEP_FIRMWARE_C_API
 // The C API's planner: its own static storage (sidestep_planner, SIDESTEP_PLANNER_SIZE bytes).
 sidestep_planner g_c_planner;
+sidestep_handoff g_c_handoff;  // what a C controller's servo interrupt would sample
 
 // The scenario planned once more through the C API, from its DH table, settings and obstacles as
 // a C caller would pass them, then compared with the C++ plan of the same target: the same
@@ -667,14 +668,21 @@ void check_c_api(const PlannerType& planner, Verdict& v) {
   else
     same = same && sidestep_window_count(&g_c_planner, &windows) == SIDESTEP_NOT_PLANNED &&
            sidestep_sample(&g_c_planner, 0.0, q0, nullptr, nullptr) == SIDESTEP_NOT_PLANNED;
-  // Samples every 1/16 of the motion: q, q', q'' as the servo loop would read them.
+  // Samples every 1/16 of the motion: q, q', q'' as the servo loop would read them, from the
+  // planner and through the handoff a C controller's servo interrupt samples.
+  same = same && sidestep_handoff_init(&g_c_handoff) == SIDESTEP_OK &&
+         sidestep_handoff_publish(&g_c_handoff, &g_c_planner) ==
+             (planned ? SIDESTEP_OK : SIDESTEP_NOT_PLANNED);
   for (int k = 0; same && planned && k <= 16; ++k) {
     const double t = scenario::kDuration * k / 16.0;
     double q[SIDESTEP_C_MAX_JOINTS], qd[SIDESTEP_C_MAX_JOINTS], qdd[SIDESTEP_C_MAX_JOINTS];
-    same = sidestep_sample(&g_c_planner, t, q, qd, qdd) == SIDESTEP_OK;
+    double hq[SIDESTEP_C_MAX_JOINTS], hqd[SIDESTEP_C_MAX_JOINTS], hqdd[SIDESTEP_C_MAX_JOINTS];
+    same = sidestep_sample(&g_c_planner, t, q, qd, qdd) == SIDESTEP_OK &&
+           sidestep_handoff_sample(&g_c_handoff, t, hq, hqd, hqdd, nullptr) == SIDESTEP_OK;
     const Traj::State x = planner.trajectory().sample(t);
     for (int j = 0; same && j < scenario::kJoints; ++j)
-      same = q[j] == x.q[j] && qd[j] == x.qd[j] && qdd[j] == x.qdd[j];
+      same = q[j] == x.q[j] && qd[j] == x.qd[j] && qdd[j] == x.qdd[j] && hq[j] == q[j] &&
+             hqd[j] == qd[j] && hqdd[j] == qdd[j];
   }
   print("C API (sidestep.h %s, sidestep_planner %lu of %lu bytes): plan %s, %d window(s), "
         "optimised %.16e m, %.0f %s; the same as the C++ plan bit for bit: %s\n",

@@ -69,6 +69,32 @@ typedef struct sidestep_plannerf {
   } opaque;
 } SIDESTEP_C_ALIGNED sidestep_plannerf;
 
+/* A plan handed to the servo loop (sidestep::TrajectoryHandoff, a lock-free triple buffer): the
+ * planning side publishes each ok plan, the servo tick samples the latest published one, and
+ * never a trajectory the planner is rewriting. One publisher and one sampler. Caller's storage,
+ * like the planner's; sidestep_handoff for sidestep_planner, sidestep_f_handoff for
+ * sidestep_plannerf. */
+#define SIDESTEP_HANDOFF_SIZE 2560
+#define SIDESTEP_F_HANDOFF_SIZE 1536
+
+typedef struct sidestep_handoff {
+  union {
+    unsigned char bytes[SIDESTEP_HANDOFF_SIZE];
+    long double align_ld;
+    double align_d;
+    void* align_p;
+  } opaque;
+} SIDESTEP_C_ALIGNED sidestep_handoff;
+
+typedef struct sidestep_f_handoff {
+  union {
+    unsigned char bytes[SIDESTEP_F_HANDOFF_SIZE];
+    long double align_ld;
+    double align_d;
+    void* align_p;
+  } opaque;
+} SIDESTEP_C_ALIGNED sidestep_f_handoff;
+
 /* sidestep::Status, one to one (a static_assert in the implementation checks every value). */
 typedef enum sidestep_status {
   SIDESTEP_OK = 0,
@@ -266,6 +292,17 @@ sidestep_status sidestep_window_count(const sidestep_planner* planner, int* wind
 sidestep_status sidestep_window(const sidestep_planner* planner, int w, double* start,
                                 double* duration, double* rho);
 
+/* The handoff (see sidestep_handoff above). init: empty (sample returns SIDESTEP_NOT_PLANNED
+ * until the first publish). publish (planning side): copies the planner's trajectory, which must
+ * be an ok plan's (SIDESTEP_NOT_PLANNED otherwise, and the handoff keeps what it had). sample
+ * (servo side): takes the latest published trajectory and writes q, q', q'' at t as
+ * sidestep_sample does; *duration (may be null) receives that trajectory's T. */
+sidestep_status sidestep_handoff_init(sidestep_handoff* handoff);
+sidestep_status sidestep_handoff_publish(sidestep_handoff* handoff,
+                                         const sidestep_planner* planner);
+sidestep_status sidestep_handoff_sample(sidestep_handoff* handoff, double t, double* q,
+                                        double* qd, double* qdd, double* duration);
+
 /* ---- float planner: the same calls on sidestep::Planner<float> (arguments stay double and
  * are converted with a cast, results are widened) ------------------------------------------ */
 
@@ -297,6 +334,11 @@ sidestep_status sidestep_f_duration(const sidestep_plannerf* planner, double* du
 sidestep_status sidestep_f_window_count(const sidestep_plannerf* planner, int* windows);
 sidestep_status sidestep_f_window(const sidestep_plannerf* planner, int w, double* start,
                                   double* duration, double* rho);
+sidestep_status sidestep_f_handoff_init(sidestep_f_handoff* handoff);
+sidestep_status sidestep_f_handoff_publish(sidestep_f_handoff* handoff,
+                                           const sidestep_plannerf* planner);
+sidestep_status sidestep_f_handoff_sample(sidestep_f_handoff* handoff, double t, double* q,
+                                          double* qd, double* qdd, double* duration);
 
 #ifdef __cplusplus
 }

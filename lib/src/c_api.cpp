@@ -100,6 +100,36 @@ static_assert(fits<float>(),
               "SIDESTEP_PLANNERF_SIZE / SIDESTEP_PLANNER_ALIGN in sidestep.h");
 static_assert(alignof(sidestep_planner) == SIDESTEP_PLANNER_ALIGN, "sidestep_planner alignment");
 
+// What a sidestep_handoff holds: the triple buffer of the planner's trajectory type.
+template <typename Scalar>
+struct HandoffImpl {
+  static constexpr std::uint32_t kMagic = std::is_same_v<Scalar, double> ? 0x5D5E4A0Du : 0x5D5E4A0Fu;
+  using Traj = typename sidestep::Planner<Scalar>::TrajectoryType;
+  std::uint32_t magic = kMagic;
+  sidestep::TrajectoryHandoff<Traj> handoff;
+};
+template <typename Scalar>
+struct HandoffStorageOf;
+template <>
+struct HandoffStorageOf<double> {
+  using type = sidestep_handoff;
+};
+template <>
+struct HandoffStorageOf<float> {
+  using type = sidestep_f_handoff;
+};
+template <typename Scalar>
+constexpr bool handoff_fits() {
+  using S = typename HandoffStorageOf<Scalar>::type;
+  return sizeof(HandoffImpl<Scalar>) <= sizeof(S) && alignof(HandoffImpl<Scalar>) <= alignof(S) &&
+         std::is_trivially_destructible_v<HandoffImpl<Scalar>>;
+}
+static_assert(handoff_fits<double>(),
+              "sidestep_handoff is too small or too weakly aligned: raise SIDESTEP_HANDOFF_SIZE");
+static_assert(handoff_fits<float>(),
+              "sidestep_f_handoff is too small or too weakly aligned: raise "
+              "SIDESTEP_F_HANDOFF_SIZE");
+
 sidestep_status to_c(Status s) { return static_cast<sidestep_status>(s); }
 
 // The value of a C enum the caller passed, read as its bytes: a C caller may pass any int, and
@@ -315,6 +345,49 @@ sidestep_status sample(const S* storage, double t, double* q, double* qd, double
   return SIDESTEP_OK;
 }
 
+template <typename Scalar, typename H>
+HandoffImpl<Scalar>* handoff_impl(H* storage) {
+  if (storage == nullptr) return nullptr;
+  HandoffImpl<Scalar>* h = std::launder(reinterpret_cast<HandoffImpl<Scalar>*>(storage));
+  return h->magic == HandoffImpl<Scalar>::kMagic ? h : nullptr;
+}
+
+template <typename Scalar, typename H>
+sidestep_status handoff_init(H* storage) {
+  if (storage == nullptr) return SIDESTEP_INVALID_VALUE;
+  ::new (static_cast<void*>(storage)) HandoffImpl<Scalar>();
+  return SIDESTEP_OK;
+}
+
+template <typename Scalar, typename H, typename S>
+sidestep_status handoff_publish(H* storage, const S* planner) {
+  HandoffImpl<Scalar>* h = handoff_impl<Scalar>(storage);
+  const Impl<Scalar>* p = impl<Scalar>(planner);
+  if (h == nullptr || p == nullptr) return SIDESTEP_INVALID_VALUE;
+  if (!p->planned) return SIDESTEP_NOT_PLANNED;  // a refused plan is not a motion
+  h->handoff.publish(p->planner.trajectory());
+  return SIDESTEP_OK;
+}
+
+template <typename Scalar, typename H>
+sidestep_status handoff_sample(H* storage, double t, double* q, double* qd, double* qdd,
+                               double* duration) {
+  HandoffImpl<Scalar>* h = handoff_impl<Scalar>(storage);
+  if (h == nullptr) return SIDESTEP_INVALID_VALUE;
+  if (!std::isfinite(t)) return SIDESTEP_INVALID_VALUE;
+  const typename HandoffImpl<Scalar>::Traj* traj = h->handoff.latest();
+  if (traj == nullptr) return SIDESTEP_NOT_PLANNED;
+  typename HandoffImpl<Scalar>::Traj::State s;
+  traj->sample(sidestep::convert<Scalar>(t), s);
+  for (int i = 0; i < traj->joints(); ++i) {
+    if (q != nullptr) q[i] = sidestep::convert<double>(s.q[i]);
+    if (qd != nullptr) qd[i] = sidestep::convert<double>(s.qd[i]);
+    if (qdd != nullptr) qdd[i] = sidestep::convert<double>(s.qdd[i]);
+  }
+  if (duration != nullptr) *duration = sidestep::convert<double>(traj->duration());
+  return SIDESTEP_OK;
+}
+
 template <typename Scalar, typename S>
 sidestep_status statistics(const S* storage, sidestep_statistics* out) {
   const Impl<Scalar>* p = impl<Scalar>(storage);
@@ -496,6 +569,23 @@ sidestep_status sidestep_plannerf_init(sidestep_plannerf* p) { return init<float
 SIDESTEP_C_API(sidestep_, sidestep_planner, double)
 SIDESTEP_C_API(sidestep_f_, sidestep_plannerf, float)
 #undef SIDESTEP_C_API
+
+sidestep_status sidestep_handoff_init(sidestep_handoff* h) { return handoff_init<double>(h); }
+sidestep_status sidestep_handoff_publish(sidestep_handoff* h, const sidestep_planner* p) {
+  return handoff_publish<double>(h, p);
+}
+sidestep_status sidestep_handoff_sample(sidestep_handoff* h, double t, double* q, double* qd,
+                                        double* qdd, double* duration) {
+  return handoff_sample<double>(h, t, q, qd, qdd, duration);
+}
+sidestep_status sidestep_f_handoff_init(sidestep_f_handoff* h) { return handoff_init<float>(h); }
+sidestep_status sidestep_f_handoff_publish(sidestep_f_handoff* h, const sidestep_plannerf* p) {
+  return handoff_publish<float>(h, p);
+}
+sidestep_status sidestep_f_handoff_sample(sidestep_f_handoff* h, double t, double* q, double* qd,
+                                          double* qdd, double* duration) {
+  return handoff_sample<float>(h, t, q, qd, qdd, duration);
+}
 // NOLINTEND(bugprone-macro-parentheses)
 
 }  // extern "C"

@@ -29,6 +29,7 @@ static int failures = 0;
 
 static sidestep_planner planner; /* static storage, as firmware would have it */
 static sidestep_plannerf plannerf;
+static sidestep_handoff handoff; /* what a servo interrupt would sample */
 
 static void check_names(void) {
   CHECK(strcmp(sidestep_status_string(SIDESTEP_OK), "ok") == 0);
@@ -94,6 +95,18 @@ static void check_paper_like(void) {
   CHECK_STATUS(sidestep_sample(&planner, 7.5, q, qd, qdd), SIDESTEP_OK);
   for (j = 0; j < PAPER_LIKE_JOINTS; ++j) CHECK(isfinite(q[j]) && isfinite(qd[j]) && isfinite(qdd[j]));
   CHECK(qd[0] != 0.0);
+
+  /* The servo side through the handoff: the published plan, the same samples. */
+  {
+    double hq[SIDESTEP_C_MAX_JOINTS], t_end = 0;
+    CHECK_STATUS(sidestep_handoff_init(&handoff), SIDESTEP_OK);
+    CHECK_STATUS(sidestep_handoff_sample(&handoff, 7.5, hq, NULL, NULL, &t_end),
+                 SIDESTEP_NOT_PLANNED);
+    CHECK_STATUS(sidestep_handoff_publish(&handoff, &planner), SIDESTEP_OK);
+    CHECK_STATUS(sidestep_handoff_sample(&handoff, 7.5, hq, NULL, NULL, &t_end), SIDESTEP_OK);
+    CHECK(t_end == paper_like_duration);
+    for (j = 0; j < PAPER_LIKE_JOINTS; ++j) CHECK(hq[j] == q[j]);
+  }
 
   /* The preset directly gives the same plan, bit for bit. */
   {
