@@ -11,6 +11,7 @@
 #include <iostream>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <system_error>
 #include <thread>
@@ -353,6 +354,7 @@ int merge_command(const std::vector<std::string>& inputs, const std::string& out
   Json dirs = Json::array();
   int shard_count = 0;
   std::vector<int> shards_seen;
+  std::set<std::string> seen;  // scenario directory and file of every row so far
   for (const std::string& in : inputs) {
     const fs::path file = fs::path(in) / "summary.json";
     std::ifstream stream(file);
@@ -383,7 +385,17 @@ int merge_command(const std::vector<std::string>& inputs, const std::string& out
       shard_count = count;
       shards_seen.push_back(s["shard"]["index"].get<int>());
     }
-    for (Json& row : s["rows"]) rows.push_back(std::move(row));
+    // A file is named by its scenario directory and its name: the same name in two directories
+    // is two scenarios, the same in one is the file given twice.
+    for (Json& row : s["rows"]) {
+      const std::string name = row["file"].is_string() ? row["file"].get<std::string>() : "";
+      if (!seen.insert(s["scenario_dir"].dump() + '\n' + name).second) {
+        std::cerr << "merge: " << name << " is in two summaries of " << s["scenario_dir"].dump()
+                  << '\n';
+        return kExitBadInput;
+      }
+      rows.push_back(std::move(row));
+    }
   }
   // Every shard exactly once, every scenario file exactly once: nothing lost, nothing twice.
   std::sort(shards_seen.begin(), shards_seen.end());
@@ -396,11 +408,6 @@ int merge_command(const std::vector<std::string>& inputs, const std::string& out
   std::stable_sort(rows.begin(), rows.end(), [](const Json& a, const Json& b) {
     return a["file"].get<std::string>() < b["file"].get<std::string>();
   });
-  for (std::size_t i = 1; i < rows.size(); ++i)
-    if (rows[i]["file"] == rows[i - 1]["file"] && dirs.size() == 1) {
-      std::cerr << "merge: " << rows[i]["file"].get<std::string>() << " is in two summaries\n";
-      return kExitBadInput;
-    }
   return write_summaries(dirs.size() == 1 ? dirs[0] : dirs, out_dir, std::move(rows), nullptr);
 }
 

@@ -166,13 +166,11 @@ int header_command(const std::string& path, const std::string& ns) {
   Scenario s = loaded.scenario;  // a duration left out is the double planner's choice
   // The firmware image plans once with every obstacle known (it has no replay): a detection
   // time would be written into the header and ignored.
-  for (std::size_t i = 0; i < s.obstacles.size(); ++i)
-    if (s.obstacles[i].detected_at > 0.0) {
-      std::cerr << s.file << ": obstacles[" << i
-                << "].detected_at: the firmware image plans with every obstacle known from the "
-                   "start (no replay): leave it out or 0 for a header\n";
-      return 2;
-    }
+  if (s.has_detections()) {
+    std::cerr << s.file << ": obstacles: a detected_at > 0: the firmware image plans with every "
+                 "obstacle known from the start (no replay): leave it out or 0 for a header\n";
+    return 2;
+  }
   if (s.motion.resolution != sidestep::Status::ok) {
     std::cerr << s.file << ": motion: " << sidestep::to_string(s.motion.resolution)
               << ": the firmware header needs a motion that plans\n";

@@ -153,12 +153,6 @@ void ControlLoop::add_unreached(Replay& rp) {
 
 }  // namespace
 
-bool has_detections(const Scenario& s) {
-  for (const ScenarioObstacle& o : s.obstacles)
-    if (o.detected_at > 0.0) return true;
-  return false;
-}
-
 std::optional<Replay> replay_loop(const Scenario& s, sidestep::EllipsoidModel model,
                                   PlannerD& planner, sidestep::Status plan_status,
                                   std::vector<TimedTrajectory>& pieces,

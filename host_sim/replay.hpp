@@ -18,9 +18,6 @@ using PlannerD = sidestep::Planner<double>;
 // Largest |old - new| of q, q', q'' accepted at a replan's switch (check replay.c2).
 constexpr double kC2Tolerance = 1e-9;
 
-// True when some obstacle is detected after t = 0: the run is a replay.
-bool has_detections(const Scenario& s);
-
 // The simulated control loop of a replay: ticks t = i / rate_hz over [0, T]; each tick samples
 // the trajectory being executed, then hands the obstacles detected by t to the planner and
 // replans with new windows at or after t + budget.plan_us. A replan that does not succeed leaves

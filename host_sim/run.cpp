@@ -97,7 +97,7 @@ std::string make_geometry(const Scenario& s, Setup& u) {
 
 // The planner and, in replay, the hindsight planner. Empty on success, else the message.
 std::string make_planners(const Scenario& s, Setup& u) {
-  u.replay = has_detections(s);
+  u.replay = s.has_detections();
   u.planner = std::make_unique<PlannerD>();
   sidestep::Status st = u.planner->configure(s.robot.robot, planner_settings(s, u.model));
   if (st != sidestep::Status::ok)

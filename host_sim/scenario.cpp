@@ -514,14 +514,18 @@ Expect parse_expect(const json& j) {
 void check_expect_can_be_checked(const Scenario& s) {
   const Expect& e = s.expect;
   const std::string status = e.status ? *e.status : "ok";
-  for (const auto& [key, given] :
-       {std::pair<const char*, bool>{"max_path_length", e.max_path_length.has_value()},
-        {"min_clearance", e.min_clearance.has_value()},
-        {"max_reference_gap", e.max_reference_gap.has_value()},
-        {"max_parity_gap", e.max_parity_gap.has_value()}})
-    if (given && status != "ok")
-      fail(member("expect", key), "expect.status \"" + status +
-                                      "\" leaves no optimised path to check it against");
+  // Without replay the status is the plan's, and a plan that is not ok leaves no path to
+  // measure. A replay's status is the run's (a refused replan makes it late_detection) while
+  // its figures are of the executed motion, which an ok first plan gives.
+  if (!s.has_detections())
+    for (const auto& [key, given] :
+         {std::pair<const char*, bool>{"max_path_length", e.max_path_length.has_value()},
+          {"min_clearance", e.min_clearance.has_value()},
+          {"max_reference_gap", e.max_reference_gap.has_value()},
+          {"max_parity_gap", e.max_parity_gap.has_value()}})
+      if (given && status != "ok")
+        fail(member("expect", key), "expect.status \"" + status +
+                                        "\" leaves no optimised path to check it against");
   if (e.min_clearance && s.obstacles.empty())
     fail("expect.min_clearance", "the scenario has no obstacles: there is no clearance to check");
   if (e.max_reference_gap) {
@@ -530,13 +534,10 @@ void check_expect_can_be_checked(const Scenario& s) {
       fail("expect.max_reference_gap",
            "needs reference.optimised, the reference's optimised path length (a number > 0)");
   }
-  if (e.max_parity_gap)
-    for (std::size_t i = 0; i < s.obstacles.size(); ++i)
-      if (s.obstacles[i].detected_at > 0.0)
-        fail("expect.max_parity_gap",
-             "a replay (" + member(element("obstacles", i), "detected_at") +
-                 " > 0) runs no NLopt parity: its executed motion and the hindsight reference "
-                 "solve different problems");
+  if (e.max_parity_gap && s.has_detections())
+    fail("expect.max_parity_gap",
+         "a replay (an obstacle's detected_at > 0) runs no NLopt parity: its executed motion and "
+         "the hindsight reference solve different problems");
 }
 
 double single_setting(const json& j, const std::string& path, const char* key) {

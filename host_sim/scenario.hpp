@@ -98,6 +98,12 @@ struct Scenario {
 
   int joints() const { return robot.robot.joints(); }
   bool has_reference() const { return reference.is_object(); }
+  // True when some obstacle is detected after t = 0: the run is a replay.
+  bool has_detections() const {
+    for (const ScenarioObstacle& o : obstacles)
+      if (o.detected_at > 0.0) return true;
+    return false;
+  }
 };
 
 struct LoadResult {

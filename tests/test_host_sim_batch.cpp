@@ -267,6 +267,31 @@ TEST(host_sim_batch, shards_merge_into_the_whole_batch) {
   EXPECT_EQ(host_sim_cli("batch '" + in.string() + "' --out '" + refused.string() + "' --shard 3/3",
                          dir.path() / "log"),
             2);
+
+  // A file of the same name in another directory is another scenario: merged beside the first.
+  // The same directory's summary given twice is refused, a second directory given or not.
+  const fs::path in2 = dir.path() / "in2";
+  fs::create_directories(in2);
+  write_file(in2 / "a_sphere.json", small_scenario("a_sphere", true, 10.0));
+  const fs::path other = dir.path() / "other";
+  EXPECT_EQ(host_sim_cli("batch '" + in2.string() + "' --out '" + other.string() + "'" + common,
+                         dir.path() / "log"),
+            0);
+  const std::string whole_arg = " '" + whole.string() + "'", other_arg = " '" + other.string() + "'";
+  const fs::path both = dir.path() / "both";
+  EXPECT_EQ(host_sim_cli("merge" + whole_arg + other_arg + " --out '" + both.string() + "'",
+                         dir.path() / "log"),
+            2)  // c_bad's exit
+      << read_file(dir.path() / "log");
+  EXPECT_EQ(lines(read_file(both / "summary.csv")).size(), 6u);  // header + 4 + 1
+  EXPECT_EQ(host_sim_cli("merge" + whole_arg + other_arg + whole_arg + " --out '" +
+                             refused.string() + "'",
+                         dir.path() / "log"),
+            2);
+  EXPECT_NE(read_file(dir.path() / "log").find("a_sphere.json is in two summaries of"),
+            std::string::npos)
+      << read_file(dir.path() / "log");
+  EXPECT_FALSE(fs::exists(refused / "summary.json"));
 }
 
 // trajectory.csv re-derived: x,y,z = tip_position(robot, q); x0,y0,z0 = the tip of the

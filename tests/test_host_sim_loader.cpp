@@ -216,6 +216,14 @@ TEST(host_sim_loader, full_scenario_loads_every_key) {
       host_sim::load_scenario(write_file(dir.path() / "plain.json", plain.dump(1)));
   ASSERT_TRUE(p.ok) << p.error;
   EXPECT_DOUBLE_EQ(p.scenario.expect.max_parity_gap.value_or(0.0), 0.02);
+  // A replay's status is the run's: a refused replan's late_detection still leaves the executed
+  // motion to measure, so its path and clearance expectations load.
+  json replay = full_scenario();
+  replay["expect"]["status"] = "late_detection";
+  const host_sim::LoadResult q =
+      host_sim::load_scenario(write_file(dir.path() / "replay.json", replay.dump(1)));
+  ASSERT_TRUE(q.ok) << q.error;
+  EXPECT_DOUBLE_EQ(q.scenario.expect.max_path_length.value_or(0.0), 0.80);
   EXPECT_TRUE(s.reference.contains("nested"));
 
   json custom = full_scenario();
@@ -596,7 +604,7 @@ const BadCase kBadCases[] = {
      "expected an object"},
     // Expectations no run can meet: refused at load, not failed at every run.
     {"parity_gap_in_a_replay", [](json& j) { j["expect"]["max_parity_gap"] = 0.02; },
-     "expect.max_parity_gap", "a replay (obstacles[1].detected_at > 0) runs no NLopt parity"},
+     "expect.max_parity_gap", "a replay (an obstacle's detected_at > 0) runs no NLopt parity"},
     {"reference_gap_without_the_reference_length",
      [](json& j) { j["reference"].erase("optimised"); }, "expect.max_reference_gap",
      "needs reference.optimised"},
@@ -605,8 +613,11 @@ const BadCase kBadCases[] = {
     {"min_clearance_without_obstacles", [](json& j) { j.erase("obstacles"); },
      "expect.min_clearance", "no obstacles"},
     {"path_length_with_a_failure_expected",
-     [](json& j) { j["expect"]["status"] = "no_feasible_solution"; }, "expect.max_path_length",
-     "expect.status \"no_feasible_solution\" leaves no optimised path"},
+     [](json& j) {
+       j["obstacles"][1].erase("detected_at");  // no replay: the status is the plan's
+       j["expect"]["status"] = "no_feasible_solution";
+     },
+     "expect.max_path_length", "expect.status \"no_feasible_solution\" leaves no optimised path"},
     {"duplicate_key", [](json& j) { j["budget"]["plan_us"] = 12345.678; }, "budget.plan_us",
      "duplicate key", {{"12345.678", "1000, \"plan_us\": 2000"}}},
     {"syntax_error", [](json& j) { j["control"]["rate_hz"] = 12345.678; }, "control.rate_hz",
@@ -892,7 +903,7 @@ TEST(host_sim_cli, header_refuses_a_detection_time) {
   const std::string file = write_file(dir.path() / "replay.json", scenario);
   std::string err;
   EXPECT_EQ(host_sim_cli("header '" + file + "'", dir.path() / "err", &err), 2) << err;
-  EXPECT_NE(err.find("].detected_at: the firmware image plans with every obstacle known"),
+  EXPECT_NE(err.find("obstacles: a detected_at > 0: the firmware image plans with every obstacle"),
             std::string::npos)
       << err;
 }
