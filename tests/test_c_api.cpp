@@ -95,6 +95,7 @@ TEST(CApi, DurationSearchSettingsReachThePlanner) {
     PlannerSettings<double> cpp_settings;
     cpp_settings.duration_refine_steps = refine;
     ASSERT_EQ(cpp.configure(limited, cpp_settings), Status::ok);
+    cpp.obstacles().clear();  // configure keeps them, and the planner is static
     ASSERT_EQ(cpp.obstacles().add(s.sphere()), Status::ok);
     ASSERT_EQ(cpp.plan(s.start, s.goal), Status::ok);
     EXPECT_EQ(duration, cpp.duration_choice().duration) << "refine " << refine;
@@ -108,6 +109,24 @@ TEST(CApi, DurationSearchSettingsReachThePlanner) {
     chosen[refine == 0 ? 1 : 0] = duration;
   }
   EXPECT_GT(chosen[1], chosen[0]);
+  // No growth allowed: the shortest T fails (the bumps need more), and so does the search, in
+  // the C API as in C++.
+  sidestep_settings settings;
+  ASSERT_EQ(sidestep_settings_default(&settings), SIDESTEP_OK);
+  settings.duration_growth_steps = 0;
+  static sidestep_planner c;
+  ASSERT_EQ(sidestep_planner_init(&c), SIDESTEP_OK);
+  ASSERT_EQ(sidestep_configure(&c, convention, rows, count, tool, &settings), SIDESTEP_OK);
+  ASSERT_EQ(sidestep_add_sphere(&c, paper_like_centre, paper_like_radius), SIDESTEP_OK);
+  static Planner<double> cpp;
+  PlannerSettings<double> cpp_settings;
+  cpp_settings.duration_growth_steps = 0;
+  ASSERT_EQ(cpp.configure(limited, cpp_settings), Status::ok);
+  cpp.obstacles().clear();
+  ASSERT_EQ(cpp.obstacles().add(s.sphere()), Status::ok);
+  EXPECT_EQ(cpp.plan(s.start, s.goal), Status::no_feasible_solution);
+  EXPECT_EQ(sidestep_plan_within_limits(&c, paper_like_start, paper_like_goal, PAPER_LIKE_JOINTS),
+            SIDESTEP_NO_FEASIBLE_SOLUTION);
 }
 
 void expect_same_statistics(const sidestep_statistics& c, const PlanStatistics<double>& s) {
@@ -154,6 +173,7 @@ TEST(CApi, PaperLikePlanAndReplanAreTheCppPlannersBitForBit) {
                           paper_like_duration),
             SIDESTEP_OK);
   ASSERT_EQ(cpp.configure(melfa_rv1a<double, kMaxJoints>(), {}), Status::ok);
+  cpp.obstacles().clear();  // configure keeps them, and the planner is static
   ASSERT_EQ(cpp.obstacles().add(s.sphere()), Status::ok);
   ASSERT_EQ(cpp.plan(s.start, s.goal, s.duration), Status::ok);
 
@@ -213,6 +233,7 @@ TEST(CApi, WholeArmPlanIsTheCppPlannersBitForBit) {
   static Planner<double> cpp;
   ASSERT_EQ(cpp.configure(sidestep::fixture::LinkOnly::robot(), sidestep::fixture::LinkOnly::settings()),
             Status::ok);
+  cpp.obstacles().clear();  // configure keeps them, and the planner is static
   ASSERT_EQ(cpp.obstacles().add(s.sphere()), Status::ok);
   ASSERT_EQ(cpp.plan(s.start, s.goal, s.duration), Status::ok);
   sidestep_statistics stats;
@@ -237,10 +258,12 @@ void expect_handoff_follows_publish(Planner* p, Handoff* h, Init init, PlannerIn
   EXPECT_EQ(handoff_sample(h, 1.0, q, qd, qdd, &duration), SIDESTEP_INVALID_VALUE);  // not init
   ASSERT_EQ(init(h), SIDESTEP_OK);
   EXPECT_EQ(handoff_sample(h, 1.0, q, qd, qdd, &duration), SIDESTEP_NOT_PLANNED);
+  EXPECT_EQ(handoff_sample(nullptr, 1.0, q, qd, qdd, &duration), SIDESTEP_INVALID_VALUE);
   std::memset(static_cast<void*>(p), 0, sizeof *p);
   EXPECT_EQ(publish(h, p), SIDESTEP_INVALID_VALUE);  // a planner never initialised
-  EXPECT_EQ(publish(nullptr, p), SIDESTEP_INVALID_VALUE);
+  EXPECT_EQ(publish(h, nullptr), SIDESTEP_INVALID_VALUE);
   ASSERT_EQ(planner_init(p), SIDESTEP_OK);
+  EXPECT_EQ(publish(nullptr, p), SIDESTEP_INVALID_VALUE);  // a planner that is fine, no handoff
   ASSERT_EQ(configure_preset(p, SIDESTEP_ROBOT_MELFA_RV1A, nullptr), SIDESTEP_OK);
   ASSERT_EQ(add_sphere(p, paper_like_centre, paper_like_radius), SIDESTEP_OK);
   // A refused plan is not published.
@@ -276,6 +299,7 @@ void expect_handoff_follows_publish(Planner* p, Handoff* h, Init init, PlannerIn
   // 9 cm above where the tip is at 9 s (the C++ planner's paper_like plan: the same motion).
   static sidestep::Planner<double> cpp;
   ASSERT_EQ(cpp.configure(melfa_rv1a<double, kMaxJoints>(), {}), Status::ok);
+  cpp.obstacles().clear();  // configure keeps them, and the planner is static
   ASSERT_EQ(cpp.obstacles().add(PaperLike().sphere()), Status::ok);
   ASSERT_EQ(cpp.plan(PaperLike().start, PaperLike().goal, PaperLike().duration), Status::ok);
   const Vec3<double> x = tip_position(cpp.robot(), cpp.trajectory().position(9.0));
@@ -326,6 +350,7 @@ TEST(CApi, FloatPlanIsPlannerFloatsBitForBit) {
   ASSERT_EQ(table.cast_into(robot), Status::ok);
   const PlannerSettings<float> settings = PlannerSettings<double>{}.cast<float>();
   ASSERT_EQ(cpp.configure(robot, settings), Status::ok);
+  cpp.obstacles().clear();  // configure keeps them, and the planner is static
   ASSERT_EQ(cpp.obstacles().add(s.sphere().cast<float>()), Status::ok);
   const Status st = cpp.plan(s.start.cast<float>(), s.goal.cast<float>(), 15.0f);
   ASSERT_EQ(static_cast<int>(cs), static_cast<int>(st));

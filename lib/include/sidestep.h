@@ -1,13 +1,16 @@
 /* sidestep.h: the C API of sidestep (C99; usable from C++ too). docs/c-api.md describes it.
  *
  *   static sidestep_planner planner;          (the whole planner: no heap, caller's storage)
+ *   static sidestep_handoff handoff;          (what the servo interrupt samples)
  *   sidestep_settings settings;
  *   sidestep_settings_default(&settings);
  *   sidestep_planner_init(&planner);
+ *   sidestep_handoff_init(&handoff);
  *   sidestep_configure_preset(&planner, SIDESTEP_ROBOT_MELFA_RV1A, &settings);
  *   sidestep_add_sphere(&planner, centre, radius);
  *   if (sidestep_plan(&planner, start, goal, 6, 15.0) == SIDESTEP_OK)
- *     sidestep_sample(&planner, t, q, qd, qdd);   (every servo tick)
+ *     sidestep_handoff_publish(&handoff, &planner);
+ *   sidestep_handoff_sample(&handoff, t, q, qd, qdd, NULL);   (every servo tick)
  *
  * The planner is sidestep::Planner<double> at the library's default capacities
  * (SIDESTEP_C_MAX_JOINTS joints, SIDESTEP_C_MAX_WINDOWS windows, SIDESTEP_C_MAX_OBSTACLES

@@ -75,27 +75,19 @@ struct Impl {
   sidestep::Planner<Scalar> planner;
 };
 
-template <typename Scalar>
-struct StorageOf;
-template <>
-struct StorageOf<double> {
-  using type = sidestep_planner;
-};
-template <>
-struct StorageOf<float> {
-  using type = sidestep_plannerf;
-};
-
-template <typename Scalar>
-constexpr bool fits() {
-  using S = typename StorageOf<Scalar>::type;
-  return sizeof(Impl<Scalar>) <= sizeof(S) && alignof(Impl<Scalar>) <= alignof(S) &&
-         std::is_trivially_destructible_v<Impl<Scalar>>;
+// What the caller's storage holds: an object of T with a magic number first, constructed in
+// place by the init call (the magic tells an initialised storage from garbage). It must fit the
+// storage and need no destructor (C never destroys it).
+template <typename T, typename S>
+constexpr bool fits_in() {
+  constexpr bool small_enough = sizeof(T) <= sizeof(S);
+  constexpr bool aligned_enough = alignof(T) <= alignof(S);
+  return small_enough && aligned_enough && std::is_trivially_destructible_v<T>;
 }
-static_assert(fits<double>(),
+static_assert(fits_in<Impl<double>, sidestep_planner>(),
               "sidestep_planner is too small or too weakly aligned for Planner<double>: raise "
               "SIDESTEP_PLANNER_SIZE / SIDESTEP_PLANNER_ALIGN in sidestep.h");
-static_assert(fits<float>(),
+static_assert(fits_in<Impl<float>, sidestep_plannerf>(),
               "sidestep_plannerf is too small or too weakly aligned for Planner<float>: raise "
               "SIDESTEP_PLANNERF_SIZE / SIDESTEP_PLANNER_ALIGN in sidestep.h");
 static_assert(alignof(sidestep_planner) == SIDESTEP_PLANNER_ALIGN, "sidestep_planner alignment");
@@ -108,27 +100,25 @@ struct HandoffImpl {
   std::uint32_t magic = kMagic;
   sidestep::TrajectoryHandoff<Traj> handoff;
 };
-template <typename Scalar>
-struct HandoffStorageOf;
-template <>
-struct HandoffStorageOf<double> {
-  using type = sidestep_handoff;
-};
-template <>
-struct HandoffStorageOf<float> {
-  using type = sidestep_f_handoff;
-};
-template <typename Scalar>
-constexpr bool handoff_fits() {
-  using S = typename HandoffStorageOf<Scalar>::type;
-  return sizeof(HandoffImpl<Scalar>) <= sizeof(S) && alignof(HandoffImpl<Scalar>) <= alignof(S) &&
-         std::is_trivially_destructible_v<HandoffImpl<Scalar>>;
-}
-static_assert(handoff_fits<double>(),
+static_assert(fits_in<HandoffImpl<double>, sidestep_handoff>(),
               "sidestep_handoff is too small or too weakly aligned: raise SIDESTEP_HANDOFF_SIZE");
-static_assert(handoff_fits<float>(),
+static_assert(fits_in<HandoffImpl<float>, sidestep_f_handoff>(),
               "sidestep_f_handoff is too small or too weakly aligned: raise "
               "SIDESTEP_F_HANDOFF_SIZE");
+
+template <typename T, typename S>
+sidestep_status construct_in(S* storage) {
+  if (storage == nullptr) return SIDESTEP_INVALID_VALUE;
+  ::new (static_cast<void*>(storage)) T();
+  return SIDESTEP_OK;
+}
+// The object in storage, or nullptr for null or uninitialised storage.
+template <typename T, typename S>
+T* object_in(S* storage) {
+  if (storage == nullptr) return nullptr;
+  T* p = std::launder(reinterpret_cast<T*>(storage));
+  return p->magic == T::kMagic ? p : nullptr;
+}
 
 sidestep_status to_c(Status s) { return static_cast<sidestep_status>(s); }
 
@@ -147,15 +137,11 @@ int raw(const E& e) {
 
 template <typename Scalar, typename S>
 Impl<Scalar>* impl(S* storage) {
-  if (storage == nullptr) return nullptr;
-  Impl<Scalar>* p = std::launder(reinterpret_cast<Impl<Scalar>*>(storage));
-  return p->magic == Impl<Scalar>::kMagic ? p : nullptr;
+  return object_in<Impl<Scalar>>(storage);
 }
 template <typename Scalar, typename S>
 const Impl<Scalar>* impl(const S* storage) {
-  if (storage == nullptr) return nullptr;
-  const Impl<Scalar>* p = std::launder(reinterpret_cast<const Impl<Scalar>*>(storage));
-  return p->magic == Impl<Scalar>::kMagic ? p : nullptr;
+  return object_in<const Impl<Scalar>>(storage);
 }
 
 using Settings = sidestep::PlannerSettings<double>;
@@ -222,9 +208,7 @@ Status configure_with(Impl<Scalar>& p, const RobotD& robot, const sidestep_setti
 
 template <typename Scalar, typename S>
 sidestep_status init(S* storage) {
-  if (storage == nullptr) return SIDESTEP_INVALID_VALUE;
-  ::new (static_cast<void*>(storage)) Impl<Scalar>();
-  return SIDESTEP_OK;
+  return construct_in<Impl<Scalar>>(storage);
 }
 
 template <typename Scalar, typename S>
@@ -328,40 +312,32 @@ sidestep_status replan(S* storage, double earliest) {
   return to_c(p->planner.replan(sidestep::convert<Scalar>(earliest)));  // keeps planned as is
 }
 
+// q, q', q'' of every joint of traj at t, widened to double, into the arrays not null.
+template <typename Traj>
+void sample_into(const Traj& traj, double t, double* q, double* qd, double* qdd) {
+  using Scalar = std::decay_t<decltype(traj.duration())>;
+  typename Traj::State s;
+  traj.sample(sidestep::convert<Scalar>(t), s);
+  for (int i = 0; i < traj.joints(); ++i) {
+    if (q != nullptr) q[i] = sidestep::convert<double>(s.q[i]);
+    if (qd != nullptr) qd[i] = sidestep::convert<double>(s.qd[i]);
+    if (qdd != nullptr) qdd[i] = sidestep::convert<double>(s.qdd[i]);
+  }
+}
+
 template <typename Scalar, typename S>
 sidestep_status sample(const S* storage, double t, double* q, double* qd, double* qdd) {
   const Impl<Scalar>* p = impl<Scalar>(storage);
   if (p == nullptr) return SIDESTEP_INVALID_VALUE;
   if (!p->planned) return SIDESTEP_NOT_PLANNED;
   if (!std::isfinite(t)) return SIDESTEP_INVALID_VALUE;
-  typename sidestep::Planner<Scalar>::TrajectoryType::State s;
-  p->planner.trajectory().sample(sidestep::convert<Scalar>(t), s);
-  const int n = p->planner.trajectory().joints();
-  for (int i = 0; i < n; ++i) {
-    if (q != nullptr) q[i] = sidestep::convert<double>(s.q[i]);
-    if (qd != nullptr) qd[i] = sidestep::convert<double>(s.qd[i]);
-    if (qdd != nullptr) qdd[i] = sidestep::convert<double>(s.qdd[i]);
-  }
-  return SIDESTEP_OK;
-}
-
-template <typename Scalar, typename H>
-HandoffImpl<Scalar>* handoff_impl(H* storage) {
-  if (storage == nullptr) return nullptr;
-  HandoffImpl<Scalar>* h = std::launder(reinterpret_cast<HandoffImpl<Scalar>*>(storage));
-  return h->magic == HandoffImpl<Scalar>::kMagic ? h : nullptr;
-}
-
-template <typename Scalar, typename H>
-sidestep_status handoff_init(H* storage) {
-  if (storage == nullptr) return SIDESTEP_INVALID_VALUE;
-  ::new (static_cast<void*>(storage)) HandoffImpl<Scalar>();
+  sample_into(p->planner.trajectory(), t, q, qd, qdd);
   return SIDESTEP_OK;
 }
 
 template <typename Scalar, typename H, typename S>
 sidestep_status handoff_publish(H* storage, const S* planner) {
-  HandoffImpl<Scalar>* h = handoff_impl<Scalar>(storage);
+  HandoffImpl<Scalar>* h = object_in<HandoffImpl<Scalar>>(storage);
   const Impl<Scalar>* p = impl<Scalar>(planner);
   if (h == nullptr || p == nullptr) return SIDESTEP_INVALID_VALUE;
   if (!p->planned) return SIDESTEP_NOT_PLANNED;  // a refused plan is not a motion
@@ -372,18 +348,13 @@ sidestep_status handoff_publish(H* storage, const S* planner) {
 template <typename Scalar, typename H>
 sidestep_status handoff_sample(H* storage, double t, double* q, double* qd, double* qdd,
                                double* duration) {
-  HandoffImpl<Scalar>* h = handoff_impl<Scalar>(storage);
+  HandoffImpl<Scalar>* h = object_in<HandoffImpl<Scalar>>(storage);
   if (h == nullptr) return SIDESTEP_INVALID_VALUE;
-  if (!std::isfinite(t)) return SIDESTEP_INVALID_VALUE;
+  // In sidestep_sample's order: nothing to sample first, then a bad time.
   const typename HandoffImpl<Scalar>::Traj* traj = h->handoff.latest();
   if (traj == nullptr) return SIDESTEP_NOT_PLANNED;
-  typename HandoffImpl<Scalar>::Traj::State s;
-  traj->sample(sidestep::convert<Scalar>(t), s);
-  for (int i = 0; i < traj->joints(); ++i) {
-    if (q != nullptr) q[i] = sidestep::convert<double>(s.q[i]);
-    if (qd != nullptr) qd[i] = sidestep::convert<double>(s.qd[i]);
-    if (qdd != nullptr) qdd[i] = sidestep::convert<double>(s.qdd[i]);
-  }
+  if (!std::isfinite(t)) return SIDESTEP_INVALID_VALUE;
+  sample_into(*traj, t, q, qd, qdd);
   if (duration != nullptr) *duration = sidestep::convert<double>(traj->duration());
   return SIDESTEP_OK;
 }
@@ -570,7 +541,9 @@ SIDESTEP_C_API(sidestep_, sidestep_planner, double)
 SIDESTEP_C_API(sidestep_f_, sidestep_plannerf, float)
 #undef SIDESTEP_C_API
 
-sidestep_status sidestep_handoff_init(sidestep_handoff* h) { return handoff_init<double>(h); }
+sidestep_status sidestep_handoff_init(sidestep_handoff* h) {
+  return construct_in<HandoffImpl<double>>(h);
+}
 sidestep_status sidestep_handoff_publish(sidestep_handoff* h, const sidestep_planner* p) {
   return handoff_publish<double>(h, p);
 }
@@ -578,7 +551,9 @@ sidestep_status sidestep_handoff_sample(sidestep_handoff* h, double t, double* q
                                         double* qdd, double* duration) {
   return handoff_sample<double>(h, t, q, qd, qdd, duration);
 }
-sidestep_status sidestep_f_handoff_init(sidestep_f_handoff* h) { return handoff_init<float>(h); }
+sidestep_status sidestep_f_handoff_init(sidestep_f_handoff* h) {
+  return construct_in<HandoffImpl<float>>(h);
+}
 sidestep_status sidestep_f_handoff_publish(sidestep_f_handoff* h, const sidestep_plannerf* p) {
   return handoff_publish<float>(h, p);
 }
