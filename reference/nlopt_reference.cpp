@@ -274,7 +274,8 @@ NloptPlanResult solve_plan_nlopt(const PlannerD& planner, const NloptOptions& op
   out.certified_clearance = m.certified_clearance;
   // The reference solves the sampled problem (its constraints are the samples): judged there.
   out.feasible = all_feasible && copy->feasible_at_samples();
-  out.certified = out.feasible && m.certified_clearance >= copy->settings().clearance;
+  // ... and, apart, by what the library's ok plans pass (Planner::feasible(): the certificate).
+  out.certified = out.feasible && copy->feasible();
   return out;
 }
 

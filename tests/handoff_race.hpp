@@ -5,6 +5,7 @@
 #pragma once
 
 #include <atomic>
+#include <memory>
 #include <thread>
 
 #include "sidestep/trajectory.hpp"
@@ -23,8 +24,11 @@ struct HandoffRace {
 // amplitudes k: a torn copy mixes numbers of two publications.
 inline HandoffRace run_handoff_race(int count) {
   using Traj = Trajectory<double, 7, 4>;
-  static TrajectoryHandoff<Traj> handoff;  // ~2.4 KB: not on a thread's stack
-  static Traj made;
+  // A fresh handoff each run (on the heap: 2.4 KB, and the test may run repeatedly).
+  const auto handoff_storage = std::make_unique<TrajectoryHandoff<Traj>>();
+  const auto made_storage = std::make_unique<Traj>();
+  TrajectoryHandoff<Traj>& handoff = *handoff_storage;
+  Traj& made = *made_storage;
   std::atomic<bool> done{false};
   std::thread writer([&] {
     for (int k = 0; k < count; ++k) {

@@ -18,7 +18,8 @@ Traj numbered(double k) {
 }
 
 TEST(TrajectoryHandoff, TheReaderGetsTheLatestAndKeepsWhatItHolds) {
-  static TrajectoryHandoff<Traj> h;
+  const auto storage = std::make_unique<TrajectoryHandoff<Traj>>();  // fresh on every repeat
+  TrajectoryHandoff<Traj>& h = *storage;
   EXPECT_EQ(h.latest(), nullptr);  // nothing published yet
   h.publish(numbered(1));
   const Traj* held = h.latest();

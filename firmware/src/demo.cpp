@@ -320,11 +320,14 @@ TrajectoryHandoff<Traj> g_handoff;
 // trajectory and samples it (measured), then the tip (measured apart) for the path length and
 // clearance.
 ServoRun run_servo_loop(PlannerType& planner) {
+  // A controller publishes ok plans only; the demo measures the servo loop on whatever the plan
+  // left (worst_case's refused attempt included), so it publishes either way.
   g_handoff.publish(planner.trajectory());
   const Robot<Scalar, kMaxJoints>& robot = planner.robot();
   const double rate = scenario::kRateHz;
   ServoRun servo;
-  const Traj* first = g_handoff.latest();  // just published: never null
+  // Just published, so never null; the test keeps -Wnull-dereference's analysis satisfied.
+  const Traj* first = g_handoff.latest();
   if (first == nullptr) return servo;
   servo.ticks = static_cast<int>(std::lround(dbl(first->duration()) * rate));
   typename Traj::State state;

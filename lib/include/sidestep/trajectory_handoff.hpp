@@ -6,8 +6,8 @@
 // remedy, a triple buffer: the planning side publishes a copy of each trajectory it will execute,
 // the servo side takes the latest at the start of each tick and samples that copy, and neither
 // ever waits for the other or sees a torn one. One writer and one reader (an interrupt and the
-// main loop on one core, or two threads on two cores); lock-free, no heap, three slots
-// (3 x sizeof(Trajectory) plus one atomic byte).
+// main loop on one core, or two threads on two cores); lock-free, no heap: three slots and four
+// bytes of indices (2,360 B for the default Trajectory<double> on x86-64).
 //
 //   writer (planning task):  if (planner.replan(t) == Status::ok)
 //                              handoff.publish(planner.trajectory());
