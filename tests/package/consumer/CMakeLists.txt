@@ -17,7 +17,7 @@ set(SIDESTEP_BUILD_EXAMPLES OFF CACHE BOOL "")
 set(SIDESTEP_BUILD_PYTHON OFF CACHE BOOL "")
 
 if(SIDESTEP_CONSUMER_MODE STREQUAL "find_package")
-  find_package(sidestep 0.1 REQUIRED)
+  find_package(sidestep 0.2 REQUIRED)
   set(expected_version ${sidestep_VERSION})
 elseif(SIDESTEP_CONSUMER_MODE STREQUAL "add_subdirectory")
   add_subdirectory(${SIDESTEP_SOURCE_DIR} sidestep EXCLUDE_FROM_ALL)
