@@ -494,9 +494,10 @@ sidestep_status sidestep_settings_default(sidestep_settings* c) {
 }
 
 // One entry point per call and scalar: the C names over the templates above. (P is pasted into
-// names and S, T are types: none can be parenthesised, hence the NOLINT.)
+// names; S, H and T are types, the planner's storage, its handoff's and the scalar: none can be
+// parenthesised, hence the NOLINT.)
 // NOLINTBEGIN(bugprone-macro-parentheses)
-#define SIDESTEP_C_API(P, S, T)                                                                  \
+#define SIDESTEP_C_API(P, S, H, T)                                                               \
   sidestep_status P##configure(S* p, sidestep_dh_convention c, const sidestep_dh_joint* j,      \
                                int n, const double* tool, const sidestep_settings* s) {         \
     return configure<T>(p, c, j, n, tool, s);                                                    \
@@ -533,34 +534,19 @@ sidestep_status sidestep_settings_default(sidestep_settings* c) {
   sidestep_status P##window_count(const S* p, int* n) { return window_count<T>(p, n); }          \
   sidestep_status P##window(const S* p, int w, double* start, double* d, double* rho) {          \
     return window<T>(p, w, start, d, rho);                                                       \
+  }                                                                                              \
+  sidestep_status P##handoff_init(H* h) { return construct_in<HandoffImpl<T>>(h); }              \
+  sidestep_status P##handoff_publish(H* h, const S* p) { return handoff_publish<T>(h, p); }      \
+  sidestep_status P##handoff_sample(H* h, double t, double* q, double* qd, double* qdd,          \
+                                    double* duration) {                                          \
+    return handoff_sample<T>(h, t, q, qd, qdd, duration);                                        \
   }
 
 sidestep_status sidestep_planner_init(sidestep_planner* p) { return init<double>(p); }
 sidestep_status sidestep_plannerf_init(sidestep_plannerf* p) { return init<float>(p); }
-SIDESTEP_C_API(sidestep_, sidestep_planner, double)
-SIDESTEP_C_API(sidestep_f_, sidestep_plannerf, float)
+SIDESTEP_C_API(sidestep_, sidestep_planner, sidestep_handoff, double)
+SIDESTEP_C_API(sidestep_f_, sidestep_plannerf, sidestep_f_handoff, float)
 #undef SIDESTEP_C_API
-
-sidestep_status sidestep_handoff_init(sidestep_handoff* h) {
-  return construct_in<HandoffImpl<double>>(h);
-}
-sidestep_status sidestep_handoff_publish(sidestep_handoff* h, const sidestep_planner* p) {
-  return handoff_publish<double>(h, p);
-}
-sidestep_status sidestep_handoff_sample(sidestep_handoff* h, double t, double* q, double* qd,
-                                        double* qdd, double* duration) {
-  return handoff_sample<double>(h, t, q, qd, qdd, duration);
-}
-sidestep_status sidestep_f_handoff_init(sidestep_f_handoff* h) {
-  return construct_in<HandoffImpl<float>>(h);
-}
-sidestep_status sidestep_f_handoff_publish(sidestep_f_handoff* h, const sidestep_plannerf* p) {
-  return handoff_publish<float>(h, p);
-}
-sidestep_status sidestep_f_handoff_sample(sidestep_f_handoff* h, double t, double* q, double* qd,
-                                          double* qdd, double* duration) {
-  return handoff_sample<float>(h, t, q, qd, qdd, duration);
-}
 // NOLINTEND(bugprone-macro-parentheses)
 
 }  // extern "C"
